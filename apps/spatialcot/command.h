@@ -1,0 +1,37 @@
+// Shared plumbing for the `spatialcot` subcommands. Each module's commands live in their own
+// cmd_<module>.cc and register themselves through a Register*Commands function called by main.cc.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <string>
+
+#include "spatialcot/core/status.h"
+
+namespace spatialcot::apps {
+
+/// Thrown by a subcommand callback after it has printed its error; main() exits with `code`.
+struct CommandFailed {
+  int code = 1;
+};
+
+/// Prints "error: <message>" to stderr and fails the command with `code`.
+[[noreturn]] inline void Fail(const Status& status, int code = 1) {
+  std::cerr << "error: " << status.message() << "\n";
+  throw CommandFailed{code};
+}
+
+/// Returns the value of an OK result, or fails the command with its message.
+template <typename T>
+T ValueOrFail(Result<T> result, int code = 1) {
+  if (!result.ok()) Fail(result.status(), code);
+  return std::move(result).value();
+}
+
+inline void OkOrFail(const Status& status, int code = 1) {
+  if (!status.ok()) Fail(status, code);
+}
+
+// One per module; defined in cmd_<module>.cc.
+
+}  // namespace spatialcot::apps

@@ -1,0 +1,29 @@
+// The `spatialcot` command line.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "command.h"
+#include "spatialcot/core/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "SpatialCoT: spatial reasoning planner for robots. Turns VLM rationales and image "
+      "coordinates into collision-free tabletop rearrangements and navigation plans."};
+  app.set_version_flag("--version", std::string("spatialcot ") + spatialcot::Version());
+  app.require_subcommand(1);
+  app.fallthrough(false);
+
+  // Each module's subcommands (apps/spatialcot/cmd_<module>.cc).
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const spatialcot::apps::CommandFailed& f) {
+    return f.code;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

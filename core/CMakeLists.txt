@@ -1,0 +1,17 @@
+spatialcot_add_module(core SOURCES
+  src/camera.cc
+  src/coord_text.cc
+  src/geometry.cc
+  src/image.cc
+  src/io.cc
+  src/random.cc
+  src/status.cc
+  src/tabletop.cc
+  src/version.cc
+)
+target_link_libraries(spatialcot_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::STB ZLIB::ZLIB)
+target_compile_definitions(spatialcot_core PRIVATE
+  SPATIALCOT_VERSION_STRING="${PROJECT_VERSION}"
+  SPATIALCOT_DEFAULT_SHARED_DATA_DIR="${SPATIALCOT_SHARED_DATA_DIR}")

@@ -1,0 +1,64 @@
+// Basic geometry in metric frames. Naming follows Drake: p_AB is the position of B in frame A,
+// X_AB the pose of frame B in frame A, R_AB its rotation. All lengths in metres, angles in radians.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <vector>
+
+namespace spatialcot {
+
+using Vector2 = Eigen::Vector2d;
+using Vector3 = Eigen::Vector3d;
+using Isometry3 = Eigen::Isometry3d;
+/// A simple polygon as a counter-clockwise list of vertices (no repeated last vertex).
+using Polygon2 = std::vector<Vector2>;
+
+/// A planar pose: position (x, y) in metres and heading yaw in radians (counter-clockwise from +x).
+struct Pose2 {
+  double x = 0.0;
+  double y = 0.0;
+  double yaw_rad = 0.0;
+
+  Vector2 p() const { return {x, y}; }
+  /// Maps a point from this pose's body frame into the parent frame.
+  Vector2 Transform(const Vector2& p_B) const;
+  /// Maps a point from the parent frame into this pose's body frame.
+  Vector2 InverseTransform(const Vector2& p_P) const;
+  friend bool operator==(const Pose2&, const Pose2&) = default;
+};
+
+/// Wraps an angle to (-pi, pi].
+double WrapAngle(double angle_rad);
+
+/// The plane {p : n.dot(p) + offset = 0}, with unit normal n.
+struct Plane {
+  Vector3 normal = Vector3::UnitZ();
+  double offset = 0.0;
+
+  /// The plane through `point` with (not necessarily unit) normal `normal`; throws on a zero
+  /// normal.
+  static Plane FromPointNormal(const Vector3& point, const Vector3& normal);
+  double SignedDistance(const Vector3& p) const { return normal.dot(p) + offset; }
+};
+
+/// A ray origin + t * direction, t >= 0, direction unit length.
+struct Ray {
+  Vector3 origin = Vector3::Zero();
+  Vector3 direction = Vector3::UnitZ();
+};
+
+// Polygon helpers (simple polygons, either orientation unless stated).
+double SignedArea(const Polygon2& polygon);
+/// Reverses the vertex order when the polygon is clockwise.
+Polygon2 MakeCounterClockwise(Polygon2 polygon);
+/// True when p is inside or on the boundary (within `tolerance` metres).
+bool PolygonContains(const Polygon2& polygon, const Vector2& p, double tolerance = 0.0);
+/// Signed distance from p to the polygon boundary: negative inside, positive outside.
+double SignedDistanceToPolygon(const Polygon2& polygon, const Vector2& p);
+Vector2 PolygonCentroid(const Polygon2& polygon);
+/// The four corners (CCW) of a rectangle of size size_m centred at pose.
+Polygon2 RectangleCorners(const Pose2& pose, const Vector2& size_m);
+/// Axis-aligned bounds of a polygon: {min, max}.
+std::pair<Vector2, Vector2> PolygonBounds(const Polygon2& polygon);
+
+}  // namespace spatialcot

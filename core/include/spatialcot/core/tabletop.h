@@ -1,0 +1,129 @@
+// Tabletop scene, task and goal types, with their JSON form (docs/formats.md).
+//
+// Table frame T: origin at the centre of the table top, z up, x to the robot's right, y away from
+// the robot. "In front of" means closer to the robot (smaller y), "behind" farther (larger y),
+// "left of" smaller x, "right of" larger x.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spatialcot/core/geometry.h"
+#include "spatialcot/core/io.h"
+#include "spatialcot/core/status.h"
+
+namespace spatialcot {
+
+enum class ShapeType { kBox, kCylinder };
+
+/// An object on the table or on another object.
+struct TableObject {
+  std::string id;
+  std::string category;
+  ShapeType shape = ShapeType::kBox;
+  /// Box: extents along the object's x, y, z axes. Cylinder: diameter, diameter, height.
+  Vector3 size_m = Vector3::Constant(0.1);
+  /// Pose of the object's footprint centre in T (yaw about z).
+  Pose2 pose;
+  /// Id of the object this one stands on; nullopt when it stands on the table.
+  std::optional<std::string> on;
+
+  /// The footprint outline in T (4 corners for a box, `segments` points for a cylinder).
+  Polygon2 Footprint(int segments = 24) const;
+  double height_m() const { return size_m.z(); }
+  /// Radius of the circle that encloses the footprint.
+  double BoundingRadius() const;
+};
+
+struct Table {
+  /// The table top outline in T, counter-clockwise.
+  Polygon2 polygon_T;
+  /// Height of the top above the floor.
+  double height_m = 0.75;
+};
+
+/// A table with objects. Lookups follow Has/Find (nullptr)/Get (throws std::out_of_range).
+struct TabletopScene {
+  Table table;
+  std::vector<TableObject> objects;
+
+  bool Has(const std::string& id) const { return Find(id) != nullptr; }
+  const TableObject* Find(const std::string& id) const;
+  TableObject* Find(const std::string& id);
+  const TableObject& Get(const std::string& id) const;
+  TableObject& Get(const std::string& id);
+  /// Height of the object's bottom above the table top (sum of the heights of its supports).
+  /// Throws on a support cycle or a missing support (broken invariant).
+  double BaseHeight(const std::string& id) const;
+  /// Ids of the objects standing directly on `id`.
+  std::vector<std::string> ObjectsOn(const std::string& id) const;
+  /// Checks ids unique, supports exist, no cycles, sizes positive and finite.
+  Status Validate() const;
+};
+
+enum class Relation {
+  kLeftOf,  // every subject left of reference by at least margin (x gap between extents)
+  kRightOf,
+  kInFrontOf,
+  kBehind,
+  kNear,         // centre distance between subject and reference in [min_m, max_m]
+  kOn,           // subject stands (directly) on reference
+  kInside,       // subject footprint inside region_T
+  kAligned,      // subjects' centres on one line along `axis` within tolerance_m
+  kWithinTable,  // subject footprints inside the table
+  kNoOverlap,    // no two objects at the same level overlap
+};
+
+std::string RelationName(Relation relation);
+Result<Relation> ParseRelation(const std::string& name);
+
+/// One checkable statement about the layout.
+struct Predicate {
+  Relation relation = Relation::kNoOverlap;
+  /// Object ids the predicate is about (empty for kNoOverlap / kWithinTable = all objects).
+  std::vector<std::string> subjects;
+  /// The reference object id for binary relations.
+  std::string reference;
+  double margin_m = 0.0;
+  double min_m = 0.0;
+  double max_m = std::numeric_limits<double>::infinity();
+  Polygon2 region_T;
+  /// For kAligned: "x" (a row left-right), "y" (a column front-back) or "any".
+  std::string axis = "x";
+  double tolerance_m = 0.02;
+};
+
+/// The goal holds when all predicates of at least one alternative hold.
+struct Goal {
+  std::vector<std::vector<Predicate>> any_of;
+};
+
+/// A rearrangement task. `reference_layout` is one goal layout known to pass the check; it is
+/// ground truth, for tests and the generator only: reasoners never see it.
+struct TabletopTask {
+  std::string id;
+  int level = 1;
+  std::string family;
+  std::string instruction;
+  uint64_t seed = 0;
+  int step_limit = 20;
+  TabletopScene scene;
+  Goal goal;
+  std::optional<TabletopScene> reference_layout;
+};
+
+// JSON (docs/formats.md). The readers return kInvalidArgument naming the offending field.
+Json ToJson(const TableObject& object);
+Json ToJson(const TabletopScene& scene);
+Json ToJson(const Predicate& predicate);
+Json ToJson(const Goal& goal);
+Json ToJson(const TabletopTask& task);
+Result<TableObject> TableObjectFromJson(const Json& json);
+Result<TabletopScene> SceneFromJson(const Json& json);
+Result<Predicate> PredicateFromJson(const Json& json);
+Result<Goal> GoalFromJson(const Json& json);
+Result<TabletopTask> TaskFromJson(const Json& json);
+
+}  // namespace spatialcot

@@ -1,0 +1,126 @@
+#include "spatialcot/core/geometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace spatialcot {
+
+Vector2 Pose2::Transform(const Vector2& p_B) const {
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  return {x + c * p_B.x() - s * p_B.y(), y + s * p_B.x() + c * p_B.y()};
+}
+
+Vector2 Pose2::InverseTransform(const Vector2& p_P) const {
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  const double dx = p_P.x() - x, dy = p_P.y() - y;
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
+
+double WrapAngle(double a) {
+  a = std::remainder(a, 2.0 * M_PI);
+  if (a <= -M_PI) a += 2.0 * M_PI;
+  return a;
+}
+
+Plane Plane::FromPointNormal(const Vector3& point, const Vector3& normal) {
+  const double n = normal.norm();
+  if (!(n > 0.0) || !std::isfinite(n)) {
+    throw std::invalid_argument("Plane::FromPointNormal: the normal must be non-zero and finite");
+  }
+  Plane plane;
+  plane.normal = normal / n;
+  plane.offset = -plane.normal.dot(point);
+  return plane;
+}
+
+double SignedArea(const Polygon2& polygon) {
+  double a = 0.0;
+  const size_t n = polygon.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vector2& p = polygon[i];
+    const Vector2& q = polygon[(i + 1) % n];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+Polygon2 MakeCounterClockwise(Polygon2 polygon) {
+  if (SignedArea(polygon) < 0.0) std::reverse(polygon.begin(), polygon.end());
+  return polygon;
+}
+
+namespace {
+double SegmentDistance(const Vector2& p, const Vector2& a, const Vector2& b) {
+  const Vector2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  double t = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return (a + t * ab - p).norm();
+}
+
+bool InsideStrict(const Polygon2& polygon, const Vector2& p) {
+  bool inside = false;
+  const size_t n = polygon.size();
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vector2& a = polygon[i];
+    const Vector2& b = polygon[j];
+    if ((a.y() > p.y()) != (b.y() > p.y())) {
+      const double x = (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x();
+      if (p.x() < x) inside = !inside;
+    }
+  }
+  return inside;
+}
+}  // namespace
+
+double SignedDistanceToPolygon(const Polygon2& polygon, const Vector2& p) {
+  if (polygon.empty()) return std::numeric_limits<double>::infinity();
+  double d = std::numeric_limits<double>::infinity();
+  const size_t n = polygon.size();
+  for (size_t i = 0; i < n; ++i)
+    d = std::min(d, SegmentDistance(p, polygon[i], polygon[(i + 1) % n]));
+  return InsideStrict(polygon, p) ? -d : d;
+}
+
+bool PolygonContains(const Polygon2& polygon, const Vector2& p, double tolerance) {
+  if (polygon.size() < 3) return false;
+  return SignedDistanceToPolygon(polygon, p) <= tolerance;
+}
+
+Vector2 PolygonCentroid(const Polygon2& polygon) {
+  const double a = SignedArea(polygon);
+  if (std::abs(a) < 1e-15) {
+    Vector2 c = Vector2::Zero();
+    for (const auto& p : polygon) c += p;
+    return polygon.empty() ? c : Vector2(c / static_cast<double>(polygon.size()));
+  }
+  Vector2 c = Vector2::Zero();
+  const size_t n = polygon.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vector2& p = polygon[i];
+    const Vector2& q = polygon[(i + 1) % n];
+    const double cross = p.x() * q.y() - q.x() * p.y();
+    c += (p + q) * cross;
+  }
+  return c / (6.0 * a);
+}
+
+Polygon2 RectangleCorners(const Pose2& pose, const Vector2& size_m) {
+  const double hx = 0.5 * size_m.x(), hy = 0.5 * size_m.y();
+  return {pose.Transform({-hx, -hy}), pose.Transform({hx, -hy}), pose.Transform({hx, hy}),
+          pose.Transform({-hx, hy})};
+}
+
+std::pair<Vector2, Vector2> PolygonBounds(const Polygon2& polygon) {
+  Vector2 lo = Vector2::Constant(std::numeric_limits<double>::infinity());
+  Vector2 hi = -lo;
+  for (const auto& p : polygon) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return {lo, hi};
+}
+
+}  // namespace spatialcot

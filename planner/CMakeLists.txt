@@ -1,0 +1,1 @@
+# spatialcot::planner — sources are listed here as the module is written.

@@ -1,0 +1,1 @@
+# spatialcot::scenegraph — sources are listed here as the module is written.

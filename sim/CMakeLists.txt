@@ -1,0 +1,1 @@
+# spatialcot::sim — sources are listed here as the module is written.

@@ -1,0 +1,1 @@
+# spatialcot::solvers — sources are listed here as the module is written.

@@ -1,0 +1,89 @@
+#include "spatialcot/core/tabletop.h"
+
+#include <gtest/gtest.h>
+
+namespace spatialcot {
+namespace {
+
+TabletopScene SmallScene() {
+  TabletopScene s;
+  s.table.polygon_T = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
+  TableObject plate{"plate_0",          "plate",         ShapeType::kCylinder,
+                    {0.26, 0.26, 0.02}, {0.0, 0.0, 0.0}, std::nullopt};
+  TableObject cup{"cup_0",          "cup",    ShapeType::kCylinder, {0.08, 0.08, 0.1},
+                  {0.01, 0.0, 0.0}, "plate_0"};
+  TableObject book{"book_0",          "book",          ShapeType::kBox,
+                   {0.2, 0.15, 0.03}, {0.3, 0.1, 0.4}, std::nullopt};
+  s.objects = {plate, cup, book};
+  return s;
+}
+
+TEST(TabletopTest, LookupsAndHeights) {
+  const TabletopScene s = SmallScene();
+  EXPECT_TRUE(s.Has("cup_0"));
+  EXPECT_EQ(s.Find("nope"), nullptr);
+  EXPECT_THROW(s.Get("nope"), std::out_of_range);
+  EXPECT_DOUBLE_EQ(s.BaseHeight("cup_0"), 0.02);
+  EXPECT_DOUBLE_EQ(s.BaseHeight("plate_0"), 0.0);
+  EXPECT_EQ(s.ObjectsOn("plate_0"), std::vector<std::string>{"cup_0"});
+  EXPECT_TRUE(s.Validate().ok());
+}
+
+TEST(TabletopTest, ValidateFindsBrokenScenes) {
+  TabletopScene s = SmallScene();
+  s.objects[0].on = "cup_0";  // cycle
+  EXPECT_NE(s.Validate().message().find("cycle"), std::string::npos);
+  s = SmallScene();
+  s.objects[2].id = "cup_0";
+  EXPECT_NE(s.Validate().message().find("used twice"), std::string::npos);
+  s = SmallScene();
+  s.objects[1].on = "saucer_9";
+  EXPECT_NE(s.Validate().message().find("does not exist"), std::string::npos);
+}
+
+TEST(TabletopTest, TaskJsonRoundTripIsLossless) {
+  TabletopTask t;
+  t.id = "t1";
+  t.level = 2;
+  t.family = "single_relation";
+  t.instruction = "Put the book to the right of the plate.";
+  t.seed = 123456789012345ULL;
+  t.scene = SmallScene();
+  Predicate p;
+  p.relation = Relation::kRightOf;
+  p.subjects = {"book_0"};
+  p.reference = "plate_0";
+  p.margin_m = 0.02;
+  Predicate near;
+  near.relation = Relation::kNear;
+  near.subjects = {"cup_0"};
+  near.reference = "plate_0";
+  near.max_m = 0.3;
+  Predicate inside;
+  inside.relation = Relation::kInside;
+  inside.subjects = {"book_0"};
+  inside.region_T = {{0, 0}, {0.5, 0}, {0.5, 0.4}};
+  t.goal.any_of = {{p, near}, {inside}};
+  t.reference_layout = SmallScene();
+  const Json j = ToJson(t);
+  const auto back = TaskFromJson(Json::parse(j.dump()));
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(ToJson(*back).dump(), j.dump());
+}
+
+TEST(TabletopTest, BadJsonNamesTheField) {
+  Json j = ToJson(SmallScene());
+  j["objects"][1]["shape"] = "sphere";
+  auto r = SceneFromJson(j);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("object 'cup_0'.shape"), std::string::npos);
+  j = ToJson(SmallScene());
+  j["objects"][0].erase("pose");
+  r = SceneFromJson(j);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("missing field 'pose'"), std::string::npos);
+  EXPECT_FALSE(ParseRelation("above").ok());
+}
+
+}  // namespace
+}  // namespace spatialcot

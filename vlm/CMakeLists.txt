@@ -1,0 +1,1 @@
+# spatialcot::vlm — sources are listed here as the module is written.
