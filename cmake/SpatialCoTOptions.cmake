@@ -1,6 +1,7 @@
 # Compiler flags for our own targets: spatialcot_set_warnings(target).
 function(spatialcot_set_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  # -Wno-restrict: GCC 12 false positive in std::string operator+ (GCC PR 105329).
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-restrict)
   if(SPATIALCOT_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -5,6 +5,7 @@ spatialcot_add_module(core SOURCES
   src/image.cc
   src/io.cc
   src/random.cc
+  src/scene_graph.cc
   src/status.cc
   src/tabletop.cc
   src/version.cc

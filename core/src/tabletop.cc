@@ -184,12 +184,15 @@ Json ToJson(const TabletopScene& scene) {
 Json ToJson(const Predicate& p) {
   Json j{{"relation", RelationName(p.relation)}, {"subjects", p.subjects}};
   if (!p.reference.empty()) j["reference"] = p.reference;
+  if (!p.references.empty()) j["references"] = p.references;
   if (p.margin_m != 0.0) j["margin_m"] = p.margin_m;
   if (p.relation == Relation::kNear) {
     j["min_m"] = p.min_m;
     j["max_m"] = Number(p.max_m);
   }
-  if (p.relation == Relation::kInside) j["region"] = PolygonToJson(p.region_T);
+  if (p.relation == Relation::kInside || p.relation == Relation::kOutside) {
+    j["region"] = PolygonToJson(p.region_T);
+  }
   if (p.relation == Relation::kAligned) {
     j["axis"] = p.axis;
     j["tolerance_m"] = p.tolerance_m;
@@ -297,6 +300,13 @@ Result<Predicate> PredicateFromJson(const Json& j) {
   }
   if (j.contains("reference")) {
     SPATIALCOT_ASSIGN_OR_RETURN(p.reference, StringField(j, "reference", where));
+  }
+  if (j.contains("references")) {
+    if (!j["references"].is_array()) return InvalidArgumentError(where + ".references: expected an array of ids");
+    for (const Json& s : j["references"]) {
+      if (!s.is_string()) return InvalidArgumentError(where + ".references: expected strings");
+      p.references.push_back(s.get<std::string>());
+    }
   }
   if (j.contains("margin_m")) {
     SPATIALCOT_ASSIGN_OR_RETURN(p.margin_m, NumberField(j, "margin_m", where));

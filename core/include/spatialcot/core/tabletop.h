@@ -69,8 +69,9 @@ enum class Relation {
   kInFrontOf,
   kBehind,
   kNear,         // centre distance between subject and reference in [min_m, max_m]
-  kOn,           // subject stands (directly) on reference
+  kOn,           // subject stands (directly) on reference; reference "table": on the table
   kInside,       // subject footprint inside region_T
+  kOutside,      // subject footprint entirely outside region_T (subjects empty = all objects)
   kAligned,      // subjects' centres on one line along `axis` within tolerance_m
   kWithinTable,  // subject footprints inside the table
   kNoOverlap,    // no two objects at the same level overlap
@@ -86,6 +87,10 @@ struct Predicate {
   std::vector<std::string> subjects;
   /// The reference object id for binary relations.
   std::string reference;
+  /// Instead of one reference: the predicate holds when the subjects can be matched one-to-one to
+  /// distinct references from this list so that every pair satisfies the relation ("each fork
+  /// left of its own plate"). Used when `reference` is empty.
+  std::vector<std::string> references;
   double margin_m = 0.0;
   double min_m = 0.0;
   double max_m = std::numeric_limits<double>::infinity();

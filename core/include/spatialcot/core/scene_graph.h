@@ -1,0 +1,83 @@
+// The scene graph value type: a support surface, the objects on it and their relations. Built from
+// point clouds by the scenegraph module (spatialcot/scenegraph/builder.h); read by the reasoners
+// (vlm) and the planner. Plain data: no PCL or CGAL types.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spatialcot/core/geometry.h"
+#include "spatialcot/core/io.h"
+
+namespace spatialcot {
+
+/// The support surface (table top or floor) in the cloud's frame F.
+struct SupportSurface {
+  /// Plane {p : normal.dot(p) + offset = 0}, normal pointing up (towards the objects / sensor).
+  Vector3 normal = Vector3::UnitZ();
+  double offset = 0.0;
+  int n_inliers = 0;
+  /// Support frame S in F: origin on the plane, z = normal. Footprints are in S's xy plane.
+  Isometry3 X_FS = Isometry3::Identity();
+  /// Outline of the support's inlier points in S (convex hull, CCW).
+  Polygon2 hull_S;
+};
+
+/// One segmented object.
+struct SceneObject {
+  int id = 0;
+  /// Known category (from instance labels that map to categories), else empty.
+  std::string category;
+  /// Instance label that dominated the object's points (0 when the cloud has none).
+  uint32_t label = 0;
+  /// Centroid and axis-aligned bounds in the cloud frame F, metres.
+  Vector3 centroid_F = Vector3::Zero();
+  Vector3 bbox_min_F = Vector3::Zero();
+  Vector3 bbox_max_F = Vector3::Zero();
+  /// Oriented footprint in S: centre, extents along its own axes and yaw.
+  Pose2 footprint_pose_S;
+  Vector2 footprint_size_m = Vector2::Zero();
+  /// Convex footprint polygon in S (CCW).
+  Polygon2 footprint_S;
+  /// Lowest and highest point above the support plane.
+  double bottom_m = 0.0;
+  double height_m = 0.0;
+  int n_points = 0;
+  /// Mean colour, 0-255.
+  Vector3 mean_rgb = Vector3::Zero();
+  /// Id of the object this one stands on; nullopt when it stands on the support.
+  std::optional<int> on;
+};
+
+/// A relation between two objects ("support" as object id -1 for on-the-support relations).
+struct SceneRelation {
+  int subject = 0;
+  /// "on", "supports", "left_of", "right_of", "in_front_of", "behind", "near".
+  std::string relation;
+  int object = 0;
+  /// Centre distance in the support plane for "near", else 0.
+  double distance_m = 0.0;
+};
+
+/// Lookups follow Has/Find (nullptr)/Get (throws std::out_of_range).
+struct SceneGraph {
+  std::string frame = "camera";
+  SupportSurface support;
+  std::vector<SceneObject> objects;
+  std::vector<SceneRelation> relations;
+  /// For organized clouds: per input point, the object id, -1 for the support, -2 for nothing.
+  /// Row-major width x height; empty for unorganized clouds.
+  int width = 0;
+  int height = 0;
+  std::vector<int> point_object;
+
+  bool Has(int id) const { return Find(id) != nullptr; }
+  const SceneObject* Find(int id) const;
+  const SceneObject& Get(int id) const;
+};
+
+/// The JSON of `spatialcot scenegraph --json` (docs/formats.md).
+Json ToJson(const SceneGraph& graph);
+
+}  // namespace spatialcot
