@@ -1,3 +1,5 @@
+# The `spatialcot` command line: main.cc plus one cmd_<module>.cc per module, each registering its
+# subcommands with SPATIALCOT_REGISTER_COMMANDS.
 add_executable(spatialcot
   spatialcot/main.cc
 )

@@ -1,1 +1,7 @@
-# Benchmark programs (Google Benchmark); figures go into docs/benchmarks.md, never into tests.
+# Benchmark programs (Google Benchmark or comparison scripts), one folder per module. Their figures
+# go into docs/benchmarks.md, never into tests.
+foreach(_module core sim scenegraph solvers vlm planner)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_module}/CMakeLists.txt)
+    add_subdirectory(${_module})
+  endif()
+endforeach()

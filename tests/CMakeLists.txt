@@ -18,6 +18,13 @@ spatialcot_add_test(core_test
           core/random_test.cc core/status_test.cc core/tabletop_test.cc
   LIBS spatialcot::core)
 
+# One folder (and one test executable) per module.
+foreach(_module sim scenegraph solvers vlm planner)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_module}/CMakeLists.txt)
+    add_subdirectory(${_module})
+  endif()
+endforeach()
+
 # A downstream project builds against a staged install: find_package(SpatialCoT).
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND}

@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "spatialcot/core/status.h"
 
@@ -32,6 +34,18 @@ inline void OkOrFail(const Status& status, int code = 1) {
   if (!status.ok()) Fail(status, code);
 }
 
-// One per module; defined in cmd_<module>.cc.
+/// Adds one module's subcommands to the app.
+using RegisterFn = void (*)(CLI::App& app);
+
+/// The registered modules' functions, in `order` (lower first; used for --help listing order).
+std::vector<std::pair<int, RegisterFn>>& CommandRegistry();
+
+struct CommandRegistrar {
+  CommandRegistrar(int order, RegisterFn fn) { CommandRegistry().emplace_back(order, fn); }
+};
+
+/// In cmd_<module>.cc: SPATIALCOT_REGISTER_COMMANDS(30, RegisterSolverCommands);
+#define SPATIALCOT_REGISTER_COMMANDS(order, fn) \
+  static const ::spatialcot::apps::CommandRegistrar spatialcot_registrar_##fn(order, fn)
 
 }  // namespace spatialcot::apps

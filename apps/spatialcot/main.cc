@@ -1,9 +1,17 @@
 // The `spatialcot` command line.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 
 #include "command.h"
 #include "spatialcot/core/version.h"
+
+namespace spatialcot::apps {
+std::vector<std::pair<int, RegisterFn>>& CommandRegistry() {
+  static std::vector<std::pair<int, RegisterFn>> registry;
+  return registry;
+}
+}  // namespace spatialcot::apps
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -14,6 +22,10 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
 
   // Each module's subcommands (apps/spatialcot/cmd_<module>.cc).
+  auto registry = spatialcot::apps::CommandRegistry();
+  std::stable_sort(registry.begin(), registry.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [order, fn] : registry) fn(app);
 
   try {
     app.parse(argc, argv);
