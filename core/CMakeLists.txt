@@ -1,6 +1,7 @@
 spatialcot_add_module(core SOURCES
   src/camera.cc
   src/coord_text.cc
+  src/footprint.cc
   src/geometry.cc
   src/image.cc
   src/io.cc

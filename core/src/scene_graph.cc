@@ -5,13 +5,15 @@
 namespace spatialcot {
 
 const SceneObject* SceneGraph::Find(int id) const {
-  for (const auto& o : objects) if (o.id == id) return &o;
+  for (const auto& o : objects)
+    if (o.id == id) return &o;
   return nullptr;
 }
 
 const SceneObject& SceneGraph::Get(int id) const {
   const SceneObject* o = Find(id);
-  if (o == nullptr) throw std::out_of_range("SceneGraph::Get: no object with id " + std::to_string(id));
+  if (o == nullptr)
+    throw std::out_of_range("SceneGraph::Get: no object with id " + std::to_string(id));
   return *o;
 }
 
@@ -30,8 +32,10 @@ Json ToJson(const SceneGraph& g) {
                        {"centroid", Vec(o.centroid_F)},
                        {"bbox_min", Vec(o.bbox_min_F)},
                        {"bbox_max", Vec(o.bbox_max_F)},
-                       {"footprint_pose", {{"x", o.footprint_pose_S.x}, {"y", o.footprint_pose_S.y},
-                                           {"yaw", o.footprint_pose_S.yaw_rad}}},
+                       {"footprint_pose",
+                        {{"x", o.footprint_pose_S.x},
+                         {"y", o.footprint_pose_S.y},
+                         {"yaw", o.footprint_pose_S.yaw_rad}}},
                        {"footprint_size_m", {o.footprint_size_m.x(), o.footprint_size_m.y()}},
                        {"footprint", footprint},
                        {"bottom_m", o.bottom_m},
@@ -42,14 +46,17 @@ Json ToJson(const SceneGraph& g) {
   }
   Json relations = Json::array();
   for (const auto& r : g.relations) {
-    Json j{{"subject", r.subject}, {"relation", r.relation},
+    Json j{{"subject", r.subject},
+           {"relation", r.relation},
            {"object", r.object < 0 ? Json("support") : Json(r.object)}};
     if (r.relation == "near") j["distance_m"] = r.distance_m;
     relations.push_back(j);
   }
   return Json{{"frame", g.frame},
-              {"support", {{"normal", Vec(g.support.normal)}, {"offset", g.support.offset},
-                           {"n_inliers", g.support.n_inliers}}},
+              {"support",
+               {{"normal", Vec(g.support.normal)},
+                {"offset", g.support.offset},
+                {"n_inliers", g.support.n_inliers}}},
               {"objects", objects},
               {"relations", relations}};
 }

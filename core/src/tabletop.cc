@@ -7,15 +7,8 @@
 
 namespace spatialcot {
 
-Polygon2 TableObject::Footprint(int segments) const {
-  if (shape == ShapeType::kBox) return RectangleCorners(pose, size_m.head<2>());
-  Polygon2 circle;
-  const double r = 0.5 * size_m.x();
-  for (int i = 0; i < segments; ++i) {
-    const double a = 2.0 * M_PI * i / segments;
-    circle.emplace_back(pose.x + r * std::cos(a), pose.y + r * std::sin(a));
-  }
-  return circle;
+Polygon2 TableObject::Outline(int segments) const {
+  return FootprintOutline(footprint(), pose, segments);
 }
 
 double TableObject::BoundingRadius() const {
@@ -302,7 +295,8 @@ Result<Predicate> PredicateFromJson(const Json& j) {
     SPATIALCOT_ASSIGN_OR_RETURN(p.reference, StringField(j, "reference", where));
   }
   if (j.contains("references")) {
-    if (!j["references"].is_array()) return InvalidArgumentError(where + ".references: expected an array of ids");
+    if (!j["references"].is_array())
+      return InvalidArgumentError(where + ".references: expected an array of ids");
     for (const Json& s : j["references"]) {
       if (!s.is_string()) return InvalidArgumentError(where + ".references: expected strings");
       p.references.push_back(s.get<std::string>());

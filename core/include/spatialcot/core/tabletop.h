@@ -10,13 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "spatialcot/core/footprint.h"
 #include "spatialcot/core/geometry.h"
 #include "spatialcot/core/io.h"
 #include "spatialcot/core/status.h"
 
 namespace spatialcot {
-
-enum class ShapeType { kBox, kCylinder };
 
 /// An object on the table or on another object.
 struct TableObject {
@@ -30,11 +29,13 @@ struct TableObject {
   /// Id of the object this one stands on; nullopt when it stands on the table.
   std::optional<std::string> on;
 
-  /// The footprint outline in T (4 corners for a box, `segments` points for a cylinder).
-  Polygon2 Footprint(int segments = 24) const;
+  /// The footprint outline in T (4 corners for a box, `segments` points for a cylinder), CCW.
+  Polygon2 Outline(int segments = 24) const;
   double height_m() const { return size_m.z(); }
   /// Radius of the circle that encloses the footprint.
   double BoundingRadius() const;
+  /// The footprint shape (size_m.x, size_m.y).
+  spatialcot::Footprint footprint() const { return {shape, size_m.head<2>()}; }
 };
 
 struct Table {

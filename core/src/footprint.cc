@@ -1,0 +1,107 @@
+#include "spatialcot/core/footprint.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace spatialcot {
+namespace {
+
+double SegmentPointDistance(const Vector2& a, const Vector2& b, const Vector2& p) {
+  const Vector2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+// Distance from p to a box (0 inside), and the signed distance (negative inside).
+double BoxSignedDistance(const Vector2& half, const Pose2& pose, const Vector2& p_P) {
+  const Vector2 p = pose.InverseTransform(p_P);
+  const Vector2 q = p.cwiseAbs() - half;
+  const double outside = q.cwiseMax(0.0).norm();
+  const double inside = std::min(std::max(q.x(), q.y()), 0.0);
+  return outside + inside;
+}
+
+double BoxBox(const Footprint& a, const Pose2& pa, const Footprint& b, const Pose2& pb) {
+  const Polygon2 ca = RectangleCorners(pa, a.size_m);
+  const Polygon2 cb = RectangleCorners(pb, b.size_m);
+  // Separating axes: the edge normals of both rectangles. The largest separation along an axis
+  // decides overlap; when all overlap, the smallest overlap is the penetration depth (exact for
+  // convex polygons).
+  double max_sep = -std::numeric_limits<double>::infinity();
+  for (const double yaw : {pa.yaw_rad, pb.yaw_rad}) {
+    for (int k = 0; k < 2; ++k) {
+      const double ang = yaw + k * M_PI / 2;
+      const Vector2 axis(std::cos(ang), std::sin(ang));
+      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+      for (const auto& c : ca) {
+        amin = std::min(amin, c.dot(axis));
+        amax = std::max(amax, c.dot(axis));
+      }
+      for (const auto& c : cb) {
+        bmin = std::min(bmin, c.dot(axis));
+        bmax = std::max(bmax, c.dot(axis));
+      }
+      max_sep = std::max(max_sep, std::max(bmin - amax, amin - bmax));
+    }
+  }
+  if (max_sep < 0.0) return max_sep;  // overlapping: minus the penetration depth
+  // Apart: the distance is attained between a vertex and an edge.
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      d = std::min(d, SegmentPointDistance(ca[i], ca[(i + 1) % 4], cb[j]));
+      d = std::min(d, SegmentPointDistance(cb[i], cb[(i + 1) % 4], ca[j]));
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+double Footprint::BoundingRadius() const {
+  return shape == ShapeType::kCylinder ? radius_m() : 0.5 * size_m.norm();
+}
+
+double Footprint::Area() const {
+  return shape == ShapeType::kCylinder ? M_PI * radius_m() * radius_m() : size_m.x() * size_m.y();
+}
+
+double FootprintSignedDistance(const Footprint& a, const Pose2& pa, const Footprint& b,
+                               const Pose2& pb) {
+  const bool disc_a = a.shape == ShapeType::kCylinder;
+  const bool disc_b = b.shape == ShapeType::kCylinder;
+  if (disc_a && disc_b) return (pa.p() - pb.p()).norm() - a.radius_m() - b.radius_m();
+  if (disc_a) return BoxSignedDistance(0.5 * b.size_m, pb, pa.p()) - a.radius_m();
+  if (disc_b) return BoxSignedDistance(0.5 * a.size_m, pa, pb.p()) - b.radius_m();
+  return BoxBox(a, pa, b, pb);
+}
+
+bool FootprintsOverlap(const Footprint& a, const Pose2& pa, const Footprint& b, const Pose2& pb,
+                       double clearance_m) {
+  return FootprintSignedDistance(a, pa, b, pb) < clearance_m;
+}
+
+double FootprintExcursion(const Footprint& f, const Pose2& pose, const Polygon2& region) {
+  if (f.shape == ShapeType::kCylinder) {
+    return SignedDistanceToPolygon(region, pose.p()) + f.radius_m();
+  }
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const auto& c : RectangleCorners(pose, f.size_m)) {
+    worst = std::max(worst, SignedDistanceToPolygon(region, c));
+  }
+  return worst;
+}
+
+Polygon2 FootprintOutline(const Footprint& f, const Pose2& pose, int segments) {
+  if (f.shape == ShapeType::kBox) return RectangleCorners(pose, f.size_m);
+  Polygon2 out;
+  for (int i = 0; i < segments; ++i) {
+    const double t = 2.0 * M_PI * i / segments;
+    out.emplace_back(pose.x + f.radius_m() * std::cos(t), pose.y + f.radius_m() * std::sin(t));
+  }
+  return out;
+}
+
+}  // namespace spatialcot
