@@ -1,0 +1,7 @@
+// The scenegraph module: everything.
+#pragma once
+
+#include "spatialcot/scenegraph/builder.h"
+#include "spatialcot/scenegraph/cloud_io.h"
+#include "spatialcot/scenegraph/queries.h"
+#include "spatialcot/scenegraph/scoring.h"
