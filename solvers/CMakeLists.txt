@@ -1,1 +1,9 @@
-# spatialcot::solvers — sources are listed here as the module is written.
+# spatialcot::solvers — placement refinement (Ceres, Ipopt), rearrangement sequencing, navigation
+# (grid distances, OMPL). Depends on core only; the solver libraries stay PRIVATE.
+spatialcot_add_module(solvers SOURCES
+  src/grid.cc
+  src/path_planning.cc
+)
+target_link_libraries(spatialcot_solvers
+  PUBLIC spatialcot::core
+  PRIVATE Ceres::ceres spatialcot_dep_ompl spatialcot_dep_ipopt)

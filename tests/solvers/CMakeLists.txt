@@ -1,0 +1,3 @@
+spatialcot_add_test(solvers_test
+  SOURCES navigation_test.cc
+  LIBS spatialcot::solvers)
