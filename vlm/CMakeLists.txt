@@ -1,1 +1,7 @@
-# spatialcot::vlm — sources are listed here as the module is written.
+# spatialcot::vlm: prompts, answer parsing, reasoner backends. One source per line.
+spatialcot_add_module(vlm SOURCES
+  src/parse.cc
+)
+target_link_libraries(spatialcot_vlm
+  PUBLIC spatialcot::core
+  PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,0 +1,70 @@
+// Parsing model answers into ReasonerOutput, and formatting answers in the fixed grammar.
+//
+// Manipulation grammar (what the heuristic backend writes and real VLMs are asked for):
+//   Thought: <free text, may span lines>
+//   Action: move (0.31, 0.62) to (0.55, 0.40)        (or "Action: done")
+//   Plan: move (0.31, 0.62) to (0.55, 0.40); move (0.20, 0.30) to (0.25, 0.70)     (optional)
+//   Relations: (0.55, 0.40) left_of (0.60, 0.45); (0.70, 0.52) near (0.50, 0.55)  (optional)
+// Without rationale only the Action line (the "Action:" label itself may be omitted).
+// Navigation: "Thought: ... Action: I should go to (x, y) to find the dishwasher." or the bare
+// sentence. Alignment: "yes"/"no", a category, a relation sentence, "Detected couch(s): [...]",
+// or a point.
+//
+// Coordinates are returned normalized ([0, 1], origin top-left, x right, y down) whatever the
+// model's format. See docs/vlm.md for the auto-detection rules and every accepted variant.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "spatialcot/core/status.h"
+#include "spatialcot/vlm/reasoner.h"
+
+namespace spatialcot::vlm {
+
+/// How a model writes coordinates.
+enum class CoordFormat {
+  kNormalized,  // (0.31, 0.62): [0, 1], core coord_text rules
+  kQwen1000,    // (310, 620): integers in [0, 1000] (Qwen2-VL, Qwen3-VL)
+  kPixels,      // (198, 397): pixels of the input image (Qwen2.5-VL); needs the image size
+  kMolmo,       // <point x="31.0" y="62.0" alt="...">: percentages in [0, 100]
+  kAuto,        // detected per answer (docs/vlm.md); ambiguous answers are an error
+};
+
+/// "normalized", "qwen1000", "pixels", "molmo", "auto".
+std::string CoordFormatName(CoordFormat format);
+/// Inverse of CoordFormatName; kInvalidArgument naming the known formats.
+Result<CoordFormat> ParseCoordFormat(std::string_view name);
+
+struct ParseOptions {
+  CoordFormat format = CoordFormat::kNormalized;
+  /// The size of the image the model saw (kPixels; kAuto uses it to recognize pixels).
+  int image_width_px = 0, image_height_px = 0;
+  /// Which grammar to expect for the action.
+  TaskKind kind = TaskKind::kTabletop;
+};
+
+/// Parses a model answer. Never guesses: out-of-range or non-finite values, a missing action,
+/// two conflicting actions, a move with one point, an ambiguous format are errors
+/// (kInvalidArgument for syntax, kOutOfRange for values) whose message says what was expected.
+/// `raw_text` of the result is `text` unchanged.
+Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& options = {});
+
+/// "move (0.31, 0.62) to (0.55, 0.40)". Throws std::invalid_argument for coordinates outside
+/// [0, 1] or not finite.
+std::string FormatMoveAction(const ImageMove& move);
+/// "(0.55, 0.40) left_of (0.60, 0.45)".
+std::string FormatIntendedRelation(const IntendedRelation& relation);
+/// The manipulation grammar above for a kMove or kDone output: the Thought line when
+/// `with_rationale` and the thought is not empty, the Action line, then the Plan line when
+/// `output.layout` is not empty and the Relations line when `output.relations` is not empty.
+/// Round-trips through ParseAnswer (to two decimals). Throws std::invalid_argument for another
+/// action kind or a kMove without a move.
+std::string FormatManipulationAnswer(const ReasonerOutput& output, bool with_rationale);
+/// "Thought: <thought>\nAction: I should go to (x, y) to find the <target>." (the Thought line
+/// only when `thought` is not empty). Throws std::invalid_argument for a point outside [0, 1].
+std::string FormatNavigationAnswer(const std::string& thought, const Vector2& point_norm,
+                                   const std::string& target);
+
+}  // namespace spatialcot::vlm
