@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spatialcot/core/camera.h"
@@ -22,6 +23,24 @@ enum class TaskKind {
   kTabletop,    // rearrangement: next move(s) or done
   kNavigation,  // object-goal navigation: a subgoal point
   kAlignment,   // a stage-1 alignment query (object, affordance, relation, compatibility)
+};
+
+/// What a navigation observation shows, for backends that reason from structure rather than
+/// pixels (the heuristic). Filled by the navigation planner from its perception; never the
+/// target's true position.
+struct NavigationView {
+  /// A region of the image: the room type it belongs to (e.g. "Kitchen", "" when unknown), a
+  /// representative image point and whether that point is navigable floor.
+  struct Region {
+    std::string room_type;
+    Vector2 point_norm = Vector2::Zero();
+    bool navigable = true;
+  };
+  std::vector<Region> regions;
+  /// Objects recognized in the image: type and image point.
+  std::vector<std::pair<std::string, Vector2>> visible_objects;
+  /// The object to find ("dishwasher").
+  std::string target_object;
 };
 
 /// Everything a backend may see. Pointers are non-owning and may be null where a backend does not
@@ -45,6 +64,8 @@ struct ReasonerInput {
   /// Episode and step, for replay lookups and seeding.
   std::string episode_id;
   int step = 0;
+  /// kNavigation: the structured view of the observation (optional; non-owning).
+  const NavigationView* navigation = nullptr;
 };
 
 /// A move in image coordinates: pick the top object at `start`, place it at `end`.
