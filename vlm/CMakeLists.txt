@@ -1,6 +1,10 @@
 # spatialcot::vlm: prompts, answer parsing, reasoner backends. One source per line.
 spatialcot_add_module(vlm SOURCES
+  src/noise.cc
+  src/openai.cc
   src/parse.cc
+  src/prompts.cc
+  src/replay.cc
 )
 target_link_libraries(spatialcot_vlm
   PUBLIC spatialcot::core

@@ -874,6 +874,53 @@ Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& 
   return out;
 }
 
+std::string ActionKindName(ActionKind kind) {
+  switch (kind) {
+    case ActionKind::kMove:
+      return "move";
+    case ActionKind::kDone:
+      return "done";
+    case ActionKind::kGoTo:
+      return "goto";
+    case ActionKind::kPoints:
+      return "points";
+    case ActionKind::kAnswer:
+      return "answer";
+  }
+  return "unknown";
+}
+
+Json OutputToJson(const ReasonerOutput& output) {
+  auto point = [](const Vector2& p) { return Json::array({p.x(), p.y()}); };
+  Json j = Json::object();
+  j["thought"] = output.thought;
+  j["action"] = ActionKindName(output.action);
+  Json points = Json::array();
+  if (output.move) {
+    points.push_back(point(output.move->start_norm));
+    points.push_back(point(output.move->end_norm));
+    j["move"] = Json::array({point(output.move->start_norm), point(output.move->end_norm)});
+  }
+  for (const auto& p : output.points) points.push_back(point(p));
+  j["points"] = points;
+  if (!output.layout.empty()) {
+    Json plan = Json::array();
+    for (const auto& m : output.layout) plan.push_back({point(m.start_norm), point(m.end_norm)});
+    j["plan"] = plan;
+  }
+  if (!output.relations.empty()) {
+    Json relations = Json::array();
+    for (const auto& r : output.relations) {
+      relations.push_back({{"relation", RelationName(r.relation)},
+                           {"subject", point(r.subject_norm)},
+                           {"reference", point(r.reference_norm)}});
+    }
+    j["relations"] = relations;
+  }
+  if (!output.answer.empty()) j["answer"] = output.answer;
+  return j;
+}
+
 std::string FormatMoveAction(const ImageMove& move) {
   return "move " + FormatPoint(move.start_norm) + " to " + FormatPoint(move.end_norm);
 }

@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "spatialcot/core/io.h"
 #include "spatialcot/core/status.h"
 #include "spatialcot/vlm/reasoner.h"
 
@@ -50,6 +51,14 @@ struct ParseOptions {
 /// (kInvalidArgument for syntax, kOutOfRange for values) whose message says what was expected.
 /// `raw_text` of the result is `text` unchanged.
 Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& options = {});
+
+/// "move", "done", "goto", "points", "answer".
+std::string ActionKindName(ActionKind kind);
+
+/// The CLI's JSON of a parsed answer: {"thought", "action", "points": [[x, y], ...]} plus
+/// "move": [[x, y], [x, y]], "plan": [[[x, y], [x, y]], ...], "relations": [{"relation",
+/// "subject", "reference"}, ...] and "answer" when present. Points normalized.
+Json OutputToJson(const ReasonerOutput& output);
 
 /// "move (0.31, 0.62) to (0.55, 0.40)". Throws std::invalid_argument for coordinates outside
 /// [0, 1] or not finite.
