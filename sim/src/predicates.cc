@@ -1,0 +1,510 @@
+#include "spatialcot/sim/predicates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace spatialcot::sim {
+namespace {
+
+std::string Fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3f", v);
+  return buf;
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
+// Result of one subject-reference pair.
+struct PairResult {
+  bool holds = false;
+  double violation_m = 0.0;
+  std::string detail;
+};
+
+PairResult CheckPair(const Predicate& p, const TableObject& s, const TableObject& r) {
+  PairResult out;
+  const Vector2 hs = FootprintHalfExtentsT(s);
+  const Vector2 hr = FootprintHalfExtentsT(r);
+  double gap = 0.0;
+  switch (p.relation) {
+    case Relation::kLeftOf:
+      gap = (r.pose.x - hr.x()) - (s.pose.x + hs.x());
+      break;
+    case Relation::kRightOf:
+      gap = (s.pose.x - hs.x()) - (r.pose.x + hr.x());
+      break;
+    case Relation::kInFrontOf:
+      gap = (r.pose.y - hr.y()) - (s.pose.y + hs.y());
+      break;
+    case Relation::kBehind:
+      gap = (s.pose.y - hs.y()) - (r.pose.y + hr.y());
+      break;
+    case Relation::kNear: {
+      const double d = (s.pose.p() - r.pose.p()).norm();
+      out.holds = d >= p.min_m && d <= p.max_m;
+      out.violation_m = std::max({0.0, d - p.max_m, p.min_m - d});
+      out.detail = s.id + " near " + r.id + ": distance " + Fmt(d) + " m in [" + Fmt(p.min_m) +
+                   ", " + Fmt(p.max_m) + "]";
+      return out;
+    }
+    case Relation::kOn: {
+      out.holds = s.on.has_value() && *s.on == r.id;
+      out.violation_m = out.holds ? 0.0 : std::max(1e-3, (s.pose.p() - r.pose.p()).norm());
+      out.detail = s.id + " on " + r.id + ": stands on " + (s.on ? *s.on : std::string("table"));
+      return out;
+    }
+    default:
+      out.detail = "not a binary relation";
+      return out;
+  }
+  out.holds = gap >= p.margin_m;
+  out.violation_m = std::max(0.0, p.margin_m - gap);
+  out.detail = s.id + " " + RelationName(p.relation) + " " + r.id + ": gap " + Fmt(gap) +
+               " m >= " + Fmt(p.margin_m) + " m";
+  return out;
+}
+
+// Maximum bipartite matching (Kuhn); ok[i][j]: subject i may take reference j.
+bool MatchAll(const std::vector<std::vector<bool>>& ok, size_t n_refs,
+              std::vector<int>* assignment) {
+  std::vector<int> ref_owner(n_refs, -1);
+  std::function<bool(size_t, std::vector<bool>&)> augment = [&](size_t i,
+                                                                 std::vector<bool>& seen) {
+    for (size_t j = 0; j < n_refs; ++j) {
+      if (!ok[i][j] || seen[j]) continue;
+      seen[j] = true;
+      if (ref_owner[j] < 0 || augment(static_cast<size_t>(ref_owner[j]), seen)) {
+        ref_owner[j] = static_cast<int>(i);
+        return true;
+      }
+    }
+    return false;
+  };
+  for (size_t i = 0; i < ok.size(); ++i) {
+    std::vector<bool> seen(n_refs, false);
+    if (!augment(i, seen)) return false;
+  }
+  assignment->assign(ok.size(), -1);
+  for (size_t j = 0; j < n_refs; ++j)
+    if (ref_owner[j] >= 0) (*assignment)[static_cast<size_t>(ref_owner[j])] = static_cast<int>(j);
+  return true;
+}
+
+bool IsConvex(const Polygon2& poly) {
+  const size_t n = poly.size();
+  int sign = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Vector2 a = poly[(i + 1) % n] - poly[i];
+    const Vector2 b = poly[(i + 2) % n] - poly[(i + 1) % n];
+    const double cross = a.x() * b.y() - a.y() * b.x();
+    if (std::abs(cross) < 1e-15) continue;
+    const int s = cross > 0 ? 1 : -1;
+    if (sign == 0) sign = s;
+    if (s != sign) return false;
+  }
+  return true;
+}
+
+bool SegmentsCrossProperly(const Vector2& a, const Vector2& b, const Vector2& c,
+                           const Vector2& d) {
+  auto orient = [](const Vector2& p, const Vector2& q, const Vector2& r) {
+    return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
+  };
+  const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c),
+               d4 = orient(a, b, d);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+// >= 0 when the footprint lies entirely outside the region (touching allowed); < 0 otherwise
+// (minus a penetration measure).
+double OutsideSeparation(const TableObject& o, const Polygon2& region) {
+  if (o.shape == ShapeType::kCylinder) {
+    return SignedDistanceToPolygon(region, o.pose.p()) - 0.5 * o.size_m.x();
+  }
+  const Polygon2 box = RectangleCorners(o.pose, o.size_m.head<2>());
+  if (IsConvex(region)) {
+    double max_sep = -std::numeric_limits<double>::infinity();
+    auto test_axes = [&](const Polygon2& poly) {
+      for (size_t i = 0; i < poly.size(); ++i) {
+        const Vector2 e = poly[(i + 1) % poly.size()] - poly[i];
+        if (e.norm() < 1e-15) continue;
+        const Vector2 axis = Vector2(-e.y(), e.x()).normalized();
+        double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+        for (const auto& c : box) {
+          amin = std::min(amin, c.dot(axis));
+          amax = std::max(amax, c.dot(axis));
+        }
+        for (const auto& c : region) {
+          bmin = std::min(bmin, c.dot(axis));
+          bmax = std::max(bmax, c.dot(axis));
+        }
+        max_sep = std::max(max_sep, std::max(bmin - amax, amin - bmax));
+      }
+    };
+    test_axes(box);
+    test_axes(region);
+    return max_sep;
+  }
+  // Non-convex region: boolean test, negative measure = deepest box corner inside.
+  double deepest = 0.0;
+  bool inside = false;
+  for (const auto& c : box) {
+    const double sd = SignedDistanceToPolygon(region, c);
+    if (sd < 0) {
+      inside = true;
+      deepest = std::min(deepest, sd);
+    }
+  }
+  for (const auto& v : region) {
+    const Vector2 q = o.pose.InverseTransform(v);
+    if (std::abs(q.x()) < 0.5 * o.size_m.x() && std::abs(q.y()) < 0.5 * o.size_m.y()) inside = true;
+  }
+  for (size_t i = 0; i < 4 && !inside; ++i)
+    for (size_t j = 0; j < region.size() && !inside; ++j)
+      if (SegmentsCrossProperly(box[i], box[(i + 1) % 4], region[j],
+                                region[(j + 1) % region.size()]))
+        inside = true;
+  return inside ? std::min(deepest, -1e-6) : 0.0;
+}
+
+std::vector<const TableObject*> Resolve(const std::vector<std::string>& ids,
+                                        const TabletopScene& scene, std::string* missing) {
+  std::vector<const TableObject*> out;
+  if (ids.empty()) {
+    for (const auto& o : scene.objects) out.push_back(&o);
+    return out;
+  }
+  for (const auto& id : ids) {
+    const TableObject* o = scene.Find(id);
+    if (o == nullptr) {
+      *missing = id;
+      return {};
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace
+
+Vector2 FootprintHalfExtentsT(const TableObject& o) {
+  if (o.shape == ShapeType::kCylinder) return Vector2::Constant(0.5 * o.size_m.x());
+  const double c = std::abs(std::cos(o.pose.yaw_rad)), s = std::abs(std::sin(o.pose.yaw_rad));
+  const double hx = 0.5 * o.size_m.x(), hy = 0.5 * o.size_m.y();
+  return {c * hx + s * hy, s * hx + c * hy};
+}
+
+bool FootprintContainsPoint(const TableObject& o, const Vector2& p_T) {
+  if (o.shape == ShapeType::kCylinder) return (p_T - o.pose.p()).norm() <= 0.5 * o.size_m.x();
+  const Vector2 q = o.pose.InverseTransform(p_T);
+  return std::abs(q.x()) <= 0.5 * o.size_m.x() && std::abs(q.y()) <= 0.5 * o.size_m.y();
+}
+
+PredicateCheck CheckPredicate(const Predicate& p, const TabletopScene& scene) {
+  PredicateCheck out;
+  out.predicate = p;
+  std::string missing;
+  const std::string name = RelationName(p.relation);
+  auto fail_missing = [&](const std::string& id) {
+    out.holds = false;
+    out.violation_m = 1.0;
+    out.detail = name + ": no object '" + id + "' in the scene";
+    return out;
+  };
+
+  switch (p.relation) {
+    case Relation::kLeftOf:
+    case Relation::kRightOf:
+    case Relation::kInFrontOf:
+    case Relation::kBehind:
+    case Relation::kNear:
+    case Relation::kOn: {
+      if (p.subjects.empty()) {
+        out.detail = name + ": no subjects";
+        out.violation_m = 1.0;
+        return out;
+      }
+      auto subjects = Resolve(p.subjects, scene, &missing);
+      if (!missing.empty()) return fail_missing(missing);
+      if (!p.reference.empty() || p.references.empty()) {
+        const std::string ref = p.reference;
+        if (p.relation == Relation::kOn && ref == "table") {
+          out.holds = true;
+          std::vector<std::string> bad;
+          for (const TableObject* s : subjects) {
+            if (s->on) {
+              out.holds = false;
+              bad.push_back(s->id + " is on " + *s->on);
+            }
+          }
+          out.violation_m = out.holds ? 0.0 : 1.0;
+          out.detail = Join(p.subjects) + " on table" + (bad.empty() ? "" : ": " + Join(bad));
+          return out;
+        }
+        const TableObject* r = scene.Find(ref);
+        if (r == nullptr) return fail_missing(ref);
+        out.holds = true;
+        for (const TableObject* s : subjects) {
+          const PairResult pr = CheckPair(p, *s, *r);
+          out.holds = out.holds && pr.holds;
+          out.violation_m = std::max(out.violation_m, pr.violation_m);
+          out.detail += (out.detail.empty() ? "" : "; ") + pr.detail;
+        }
+        return out;
+      }
+      // One-to-one matching against `references`.
+      auto refs = Resolve(p.references, scene, &missing);
+      if (!missing.empty()) return fail_missing(missing);
+      std::vector<std::vector<bool>> ok(subjects.size(), std::vector<bool>(refs.size()));
+      std::vector<double> best(subjects.size(), std::numeric_limits<double>::infinity());
+      for (size_t i = 0; i < subjects.size(); ++i) {
+        for (size_t j = 0; j < refs.size(); ++j) {
+          if (subjects[i] == refs[j]) continue;
+          const PairResult pr = CheckPair(p, *subjects[i], *refs[j]);
+          ok[i][j] = pr.holds;
+          best[i] = std::min(best[i], pr.violation_m);
+        }
+      }
+      std::vector<int> assignment;
+      out.holds = subjects.size() <= refs.size() && MatchAll(ok, refs.size(), &assignment);
+      if (out.holds) {
+        for (size_t i = 0; i < subjects.size(); ++i) {
+          out.detail += (out.detail.empty() ? "" : "; ") +
+                        CheckPair(p, *subjects[i], *refs[static_cast<size_t>(assignment[i])]).detail;
+        }
+      } else {
+        for (double b : best) out.violation_m = std::max(out.violation_m, std::isfinite(b) ? b : 1.0);
+        if (out.violation_m <= 0.0) out.violation_m = 1e-3;  // each fits, but not one-to-one
+        out.detail = Join(p.subjects) + " " + name + " distinct ones of {" + Join(p.references) +
+                     "}: no one-to-one matching";
+      }
+      return out;
+    }
+    case Relation::kInside:
+    case Relation::kOutside: {
+      auto subjects = Resolve(p.subjects, scene, &missing);
+      if (!missing.empty()) return fail_missing(missing);
+      if (p.region_T.size() < 3) {
+        out.detail = name + ": the region needs at least 3 vertices";
+        out.violation_m = 1.0;
+        return out;
+      }
+      out.holds = true;
+      std::vector<std::string> bad;
+      for (const TableObject* s : subjects) {
+        double v = 0.0;
+        if (p.relation == Relation::kInside) {
+          v = std::max(0.0, FootprintExcursion(s->footprint(), s->pose, p.region_T));
+        } else {
+          v = std::max(0.0, -OutsideSeparation(*s, p.region_T));
+        }
+        if (v > 0.0) {
+          out.holds = false;
+          bad.push_back(s->id + " by " + Fmt(v) + " m");
+        }
+        out.violation_m = std::max(out.violation_m, v);
+      }
+      out.detail = (p.subjects.empty() ? std::string("all objects") : Join(p.subjects)) + " " +
+                   name + " region" + (bad.empty() ? "" : ": " + Join(bad));
+      return out;
+    }
+    case Relation::kAligned: {
+      auto subjects = Resolve(p.subjects, scene, &missing);
+      if (!missing.empty()) return fail_missing(missing);
+      std::vector<Vector2> c;
+      for (const TableObject* s : subjects) c.push_back(s->pose.p());
+      auto half_width = [&](const Vector2& normal) {
+        double lo = 1e300, hi = -1e300;
+        for (const auto& q : c) {
+          lo = std::min(lo, q.dot(normal));
+          hi = std::max(hi, q.dot(normal));
+        }
+        return 0.5 * (hi - lo);
+      };
+      double hw = 0.0;
+      if (c.size() >= 2) {
+        if (p.axis == "x") {
+          hw = half_width(Vector2::UnitY());
+        } else if (p.axis == "y") {
+          hw = half_width(Vector2::UnitX());
+        } else {
+          // The narrowest strip has one side along a hull edge: try every pair's direction.
+          hw = std::numeric_limits<double>::infinity();
+          for (size_t i = 0; i < c.size(); ++i)
+            for (size_t j = i + 1; j < c.size(); ++j) {
+              const Vector2 d = c[j] - c[i];
+              if (d.norm() < 1e-12) continue;
+              hw = std::min(hw, half_width(Vector2(-d.y(), d.x()).normalized()));
+            }
+          if (!std::isfinite(hw)) hw = 0.0;
+        }
+      }
+      out.holds = hw <= p.tolerance_m;
+      out.violation_m = std::max(0.0, hw - p.tolerance_m);
+      out.detail = Join(p.subjects) + " aligned along " + p.axis + ": half-width " + Fmt(hw) +
+                   " m <= " + Fmt(p.tolerance_m) + " m";
+      return out;
+    }
+    case Relation::kWithinTable: {
+      auto subjects = Resolve(p.subjects, scene, &missing);
+      if (!missing.empty()) return fail_missing(missing);
+      out.holds = true;
+      std::vector<std::string> bad;
+      for (const TableObject* s : subjects) {
+        const double e = FootprintExcursion(s->footprint(), s->pose, scene.table.polygon_T);
+        if (e > 0.0) {
+          out.holds = false;
+          bad.push_back(s->id + " sticks out " + Fmt(e) + " m");
+        }
+        out.violation_m = std::max(out.violation_m, std::max(0.0, e));
+      }
+      out.detail = "within table" + (bad.empty() ? std::string() : ": " + Join(bad));
+      return out;
+    }
+    case Relation::kNoOverlap: {
+      auto subjects = Resolve(p.subjects, scene, &missing);
+      if (!missing.empty()) return fail_missing(missing);
+      out.holds = true;
+      std::vector<std::string> bad;
+      for (size_t i = 0; i < subjects.size(); ++i) {
+        for (size_t j = i + 1; j < subjects.size(); ++j) {
+          const TableObject& a = *subjects[i];
+          const TableObject& b = *subjects[j];
+          if (a.on != b.on) continue;  // different levels
+          const double d = FootprintSignedDistance(a.footprint(), a.pose, b.footprint(), b.pose);
+          if (d < 0.0) {
+            out.holds = false;
+            bad.push_back(a.id + "/" + b.id + " by " + Fmt(-d) + " m");
+            out.violation_m = std::max(out.violation_m, -d);
+          }
+        }
+      }
+      out.detail = "no overlap" + (bad.empty() ? std::string() : ": " + Join(bad));
+      return out;
+    }
+  }
+  out.detail = "unknown relation";
+  out.violation_m = 1.0;
+  return out;
+}
+
+GoalCheck CheckGoal(const Goal& goal, const TabletopScene& scene) {
+  GoalCheck best;
+  size_t best_failures = std::numeric_limits<size_t>::max();
+  for (size_t a = 0; a < goal.any_of.size(); ++a) {
+    std::vector<PredicateCheck> checks;
+    size_t failures = 0;
+    for (const auto& p : goal.any_of[a]) {
+      checks.push_back(CheckPredicate(p, scene));
+      if (!checks.back().holds) ++failures;
+    }
+    if (failures < best_failures) {
+      best_failures = failures;
+      best.alternative = static_cast<int>(a);
+      best.checks = std::move(checks);
+      best.holds = failures == 0;
+      if (best.holds) break;
+    }
+  }
+  return best;
+}
+
+std::string GoalCheck::Summary() const {
+  std::ostringstream os;
+  os << (holds ? "goal holds" : "goal does not hold") << " (alternative " << alternative << ")\n";
+  for (const auto& c : checks) {
+    os << (c.holds ? "[ok]   " : "[FAIL] ") << RelationName(c.predicate.relation) << ": "
+       << c.detail;
+    if (!c.holds) os << " (violation " << Fmt(c.violation_m) << " m)";
+    os << "\n";
+  }
+  return os.str();
+}
+
+Predicate MakeBinary(Relation relation, const std::string& subject, const std::string& reference,
+                     double margin_m) {
+  Predicate p;
+  p.relation = relation;
+  p.subjects = {subject};
+  p.reference = reference;
+  p.margin_m = margin_m;
+  return p;
+}
+
+Predicate MakeMatched(Relation relation, std::vector<std::string> subjects,
+                      std::vector<std::string> references, double margin_m) {
+  Predicate p;
+  p.relation = relation;
+  p.subjects = std::move(subjects);
+  p.references = std::move(references);
+  p.margin_m = relation == Relation::kNear || relation == Relation::kOn ? 0.0 : margin_m;
+  return p;
+}
+
+Predicate MakeNear(const std::string& subject, const std::string& reference, double max_m,
+                   double min_m) {
+  Predicate p;
+  p.relation = Relation::kNear;
+  p.subjects = {subject};
+  p.reference = reference;
+  p.min_m = min_m;
+  p.max_m = max_m;
+  return p;
+}
+
+Predicate MakeOn(const std::string& subject, const std::string& reference) {
+  Predicate p;
+  p.relation = Relation::kOn;
+  p.subjects = {subject};
+  p.reference = reference;
+  return p;
+}
+
+Predicate MakeInside(std::vector<std::string> subjects, Polygon2 region_T) {
+  Predicate p;
+  p.relation = Relation::kInside;
+  p.subjects = std::move(subjects);
+  p.region_T = std::move(region_T);
+  return p;
+}
+
+Predicate MakeOutside(std::vector<std::string> subjects, Polygon2 region_T) {
+  Predicate p;
+  p.relation = Relation::kOutside;
+  p.subjects = std::move(subjects);
+  p.region_T = std::move(region_T);
+  return p;
+}
+
+Predicate MakeAligned(std::vector<std::string> subjects, const std::string& axis,
+                      double tolerance_m) {
+  Predicate p;
+  p.relation = Relation::kAligned;
+  p.subjects = std::move(subjects);
+  p.axis = axis;
+  p.tolerance_m = tolerance_m;
+  return p;
+}
+
+Predicate MakeWithinTable() {
+  Predicate p;
+  p.relation = Relation::kWithinTable;
+  return p;
+}
+
+Predicate MakeNoOverlap() {
+  Predicate p;
+  p.relation = Relation::kNoOverlap;
+  return p;
+}
+
+}  // namespace spatialcot::sim

@@ -1,0 +1,2 @@
+#include "spatialcot/sim/predicates.h"
+#include <gtest/gtest.h>
