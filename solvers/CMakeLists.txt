@@ -3,6 +3,11 @@
 spatialcot_add_module(solvers SOURCES
   src/grid.cc
   src/path_planning.cc
+  src/placement.cc
+  src/placement_ceres.cc
+  src/placement_ipopt.cc
+  src/placement_json.cc
+  src/placement_generator.cc
 )
 target_link_libraries(spatialcot_solvers
   PUBLIC spatialcot::core

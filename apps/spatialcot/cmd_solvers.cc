@@ -1,0 +1,160 @@
+// `spatialcot path` (MovingAI grid queries, grid or OMPL planner) and `spatialcot refine`
+// (placement problems, docs/solvers.md).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "command.h"
+#include "spatialcot/core/io.h"
+#include "spatialcot/solvers/navigation.h"
+#include "spatialcot/solvers/placement.h"
+
+namespace spatialcot::apps {
+namespace {
+
+struct PathArgs {
+  std::string map_path;
+  std::string scen_path;
+  int limit = 0;
+  std::string planner = "ompl";
+  double time_limit_s = 2.0;
+  double robot_radius = 0.0;
+  uint64_t seed = 1;
+  std::string json_out;
+};
+
+Json CellJson(const solvers::GridCell& c) { return Json::array({c.col, c.row}); }
+
+void RunPath(const PathArgs& args) {
+  const solvers::OccupancyGrid grid = ValueOrFail(solvers::ReadMovingAiMap(args.map_path));
+  std::vector<solvers::MovingAiQuery> queries =
+      ValueOrFail(solvers::ReadMovingAiScenario(args.scen_path));
+  if (args.limit > 0 && static_cast<int>(queries.size()) > args.limit) queries.resize(args.limit);
+  solvers::PathOptions options;
+  options.planner = args.planner;
+  options.time_limit_s = args.time_limit_s;
+  options.robot_radius_m = args.robot_radius;
+  options.seed = args.seed;
+  try {
+    options.Validate();
+  } catch (const std::invalid_argument& e) {
+    Fail(InvalidArgumentError(e.what()));
+  }
+  Json out_queries = Json::array();
+  int solved = 0;
+  double sum_ratio = 0.0, max_ratio = 0.0, sum_ms = 0.0;
+  int ratio_count = 0;
+  for (const auto& q : queries) {
+    if (q.map_width != grid.width || q.map_height != grid.height) {
+      Fail(InvalidArgumentError("scenario query for map " + q.map_name + " (" +
+                                std::to_string(q.map_width) + "x" + std::to_string(q.map_height) +
+                                ") does not match the map size " + std::to_string(grid.width) +
+                                "x" + std::to_string(grid.height)));
+    }
+    const solvers::PathResult r =
+        solvers::PlanPath(grid, grid.CellCenter(q.start), grid.CellCenter(q.goal), options);
+    Json jq;
+    jq["start"] = CellJson(q.start);
+    jq["goal"] = CellJson(q.goal);
+    jq["optimal"] = q.optimal_length;
+    jq["status"] = solvers::PathStatusName(r.status);
+    jq["time_ms"] = r.time_ms;
+    sum_ms += r.time_ms;
+    if (r.solved()) {
+      ++solved;
+      jq["length"] = r.length_m / grid.resolution_m;
+      if (q.optimal_length > 0.0) {
+        const double ratio = r.length_m / grid.resolution_m / q.optimal_length;
+        jq["ratio"] = ratio;
+        sum_ratio += ratio;
+        max_ratio = std::max(max_ratio, ratio);
+        ++ratio_count;
+      }
+      Json w = Json::array();
+      for (const auto& p : r.waypoints) w.push_back(Json::array({p.x(), p.y()}));
+      jq["waypoints"] = w;
+    } else {
+      jq["length"] = nullptr;
+      jq["message"] = r.message;
+    }
+    out_queries.push_back(jq);
+  }
+  Json out;
+  out["map"] = args.map_path;
+  out["scenario"] = args.scen_path;
+  out["planner"] = args.planner;
+  out["queries"] = out_queries;
+  Json summary;
+  summary["solved"] = solved;
+  summary["total"] = static_cast<int>(queries.size());
+  summary["mean_ratio"] = ratio_count > 0 ? sum_ratio / ratio_count : 0.0;
+  summary["max_ratio"] = max_ratio;
+  summary["mean_time_ms"] = queries.empty() ? 0.0 : sum_ms / queries.size();
+  out["summary"] = summary;
+  OkOrFail(WriteJsonFile(args.json_out, out));
+  std::cout << args.planner << ": solved " << solved << "/" << queries.size() << ", mean ratio "
+            << summary["mean_ratio"].get<double>() << ", max ratio " << max_ratio << ", mean time "
+            << summary["mean_time_ms"].get<double>() << " ms\n";
+}
+
+struct RefineArgs {
+  std::string problem_path;
+  std::string solver = "auto";
+  std::string json_out;
+  uint64_t seed = 1;
+};
+
+void RunRefine(const RefineArgs& args) {
+  const Json j = ValueOrFail(ReadJsonFile(args.problem_path));
+  const solvers::PlacementProblem problem = ValueOrFail(solvers::PlacementProblemFromJson(j));
+  solvers::RefineOptions options;
+  options.solver = ValueOrFail(solvers::ParseSolverKind(args.solver));
+  options.seed = args.seed;
+  const auto result = solvers::Refine(problem, options);
+  Json out;
+  if (result.ok()) {
+    out = solvers::ToJson(*result, problem);
+    OkOrFail(WriteJsonFile(args.json_out, out));
+    std::cout << result->summary.BriefReport() << "\n";
+    return;
+  }
+  if (result.status().code() == StatusCode::kInfeasible) {
+    // An infeasible problem is an answer, written as such; the exit code says so too.
+    out["feasible"] = false;
+    out["status"] = std::string(StatusCodeName(result.status().code()));
+    out["message"] = result.status().message();
+    OkOrFail(WriteJsonFile(args.json_out, out));
+  }
+  Fail(result.status(), 2);
+}
+
+void RegisterSolverCommands(CLI::App& app) {
+  auto path_args = std::make_shared<PathArgs>();
+  CLI::App* path = app.add_subcommand("path", "Plan paths for MovingAI grid queries");
+  path->add_option("--map", path_args->map_path, "MovingAI .map file")->required();
+  path->add_option("--scen", path_args->scen_path, "MovingAI .scen file")->required();
+  path->add_option("--limit", path_args->limit, "Only the first N queries (0 = all)");
+  path->add_option("--planner", path_args->planner, "ompl or grid")
+      ->check(CLI::IsMember({"ompl", "grid"}));
+  path->add_option("--time-limit", path_args->time_limit_s, "OMPL time budget per query, s");
+  path->add_option("--robot-radius", path_args->robot_radius, "Robot radius, cells");
+  path->add_option("--seed", path_args->seed, "OMPL seed");
+  path->add_option("--json", path_args->json_out, "Output JSON")->required();
+  path->callback([path_args] { RunPath(*path_args); });
+
+  auto refine_args = std::make_shared<RefineArgs>();
+  CLI::App* refine = app.add_subcommand("refine", "Refine a placement problem (docs/solvers.md)");
+  refine->add_option("problem", refine_args->problem_path, "Placement problem JSON")->required();
+  refine->add_option("--solver", refine_args->solver, "ceres, ipopt or auto")
+      ->check(CLI::IsMember({"ceres", "ipopt", "auto"}));
+  refine->add_option("--seed", refine_args->seed, "Seed of the restarts");
+  refine->add_option("--json", refine_args->json_out, "Output JSON")->required();
+  refine->callback([refine_args] { RunRefine(*refine_args); });
+}
+
+SPATIALCOT_REGISTER_COMMANDS(30, RegisterSolverCommands);
+
+}  // namespace
+}  // namespace spatialcot::apps

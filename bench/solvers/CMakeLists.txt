@@ -1,0 +1,3 @@
+add_executable(solvers_placement_bench placement_bench.cc)
+target_link_libraries(solvers_placement_bench PRIVATE spatialcot::solvers)
+spatialcot_set_warnings(solvers_placement_bench)

@@ -1,0 +1,182 @@
+// Placement refinement benchmark: seeded generated problems per object count, solved by Ceres,
+// Ipopt and auto; every answer goes through the exact check. Also dumps the problems (JSON
+// lines) for the SciPy SLSQP comparison (slsqp_compare.py) and checks SLSQP's answers exactly.
+//
+//   placement_bench [--sizes 3,5,10,20,40] [--count 1000] [--seed 1] [--solvers ceres,ipopt,auto]
+//                   [--dump problems.jsonl] [--check-slsqp slsqp_results.jsonl]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "spatialcot/core/io.h"
+#include "spatialcot/core/random.h"
+#include "spatialcot/solvers/placement.h"
+
+using namespace spatialcot;
+using namespace spatialcot::solvers;
+
+namespace {
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+// Problem i of a size: even i "normal" (15-35 % covered, candidates 0-5 cm off), odd i "hard"
+// (40-50 % covered, candidates 10-15 cm off); 10 % infeasible by construction.
+GeneratedPlacementProblem MakeProblem(int size, int i, uint64_t seed) {
+  RandomGenerator rng = RandomGenerator(seed).Fork(static_cast<uint64_t>(size) * 100000 + i);
+  PlacementGeneratorOptions o;
+  o.num_objects = size;
+  const bool hard = i % 2 == 1;
+  o.coverage = hard ? rng.Uniform(0.40, 0.50) : rng.Uniform(0.15, 0.35);
+  o.candidate_offset_min_m = hard ? 0.10 : 0.0;
+  o.candidate_offset_max_m = hard ? 0.15 : 0.05;
+  o.num_relations = std::max(1, size / 5);
+  o.infeasible_probability = 0.1;
+  return GeneratePlacementProblem(o, rng);
+}
+
+struct Stats {
+  int feasible_problems = 0, solved_exact = 0, infeasible_problems = 0, infeasible_reported = 0;
+  int wrong = 0;  // reported feasible but failing the exact check (must stay 0)
+  std::vector<double> times_feasible;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes = {3, 5, 10, 20, 40};
+  int count = 1000;
+  uint64_t seed = 1;
+  std::vector<std::string> solvers = {"ceres", "ipopt", "auto"};
+  std::string dump, check_slsqp;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    auto next = [&]() -> std::string { return a + 1 < argc ? argv[++a] : ""; };
+    if (arg == "--sizes") {
+      sizes.clear();
+      for (const auto& s : Split(next())) sizes.push_back(std::stoi(s));
+    } else if (arg == "--count") {
+      count = std::stoi(next());
+    } else if (arg == "--seed") {
+      seed = std::stoull(next());
+    } else if (arg == "--solvers") {
+      solvers = Split(next());
+    } else if (arg == "--dump") {
+      dump = next();
+    } else if (arg == "--check-slsqp") {
+      check_slsqp = next();
+    } else {
+      std::cerr << "unknown argument " << arg << "\n";
+      return 2;
+    }
+  }
+  if (!dump.empty()) {
+    std::ofstream out(dump);
+    for (int size : sizes) {
+      for (int i = 0; i < count; ++i) {
+        const auto g = MakeProblem(size, i, seed);
+        Json j;
+        j["size"] = size;
+        j["index"] = i;
+        j["hard"] = i % 2 == 1;
+        j["feasible_by_construction"] = g.feasible;
+        j["problem"] = ToJson(g.problem);
+        out << j.dump() << "\n";
+      }
+    }
+    std::cout << "wrote " << dump << "\n";
+    if (solvers.empty() || solvers[0] == "none") return 0;
+  }
+  if (!check_slsqp.empty()) {
+    // Each line: {"size", "index", "poses": [[x, y], ...], "time_ms", "success"}.
+    std::ifstream in(check_slsqp);
+    std::string line;
+    std::map<std::pair<int, bool>, Stats> st;
+    while (std::getline(in, line)) {
+      const Json j = Json::parse(line);
+      const int size = j["size"], i = j["index"];
+      const auto g = MakeProblem(size, i, seed);
+      Stats& s = st[{size, i % 2 == 1}];
+      if (!g.feasible) continue;
+      ++s.feasible_problems;
+      std::vector<Pose2> poses;
+      for (size_t k = 0; k < g.problem.objects.size(); ++k) {
+        const auto& o = g.problem.objects[k];
+        const Pose2 base = o.movable ? o.candidate_pose : o.current_pose;
+        poses.push_back(
+            {j["poses"][k][0].get<double>(), j["poses"][k][1].get<double>(), base.yaw_rad});
+      }
+      if (CheckPlacement(g.problem, poses).empty()) ++s.solved_exact;
+      s.times_feasible.push_back(j["time_ms"].get<double>());
+    }
+    std::printf(
+        "| solver | objects | set | feasible problems | exactly feasible | median ms | p90 ms "
+        "|\n|---|---|---|---|---|---|---|\n");
+    for (const auto& [key, s] : st) {
+      std::printf("| slsqp | %d | %s | %d | %.1f %% | %.2f | %.2f |\n", key.first,
+                  key.second ? "hard" : "normal", s.feasible_problems,
+                  100.0 * s.solved_exact / std::max(1, s.feasible_problems),
+                  Percentile(s.times_feasible, 0.5), Percentile(s.times_feasible, 0.9));
+    }
+    return 0;
+  }
+  std::printf(
+      "| solver | objects | set | feasible problems | exactly feasible | infeasible problems | "
+      "reported infeasible | wrong | median ms | p90 ms | max ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& solver : solvers) {
+    RefineOptions options;
+    options.solver = ParseSolverKind(solver).value();
+    for (int size : sizes) {
+      Stats by_set[2];
+      for (int i = 0; i < count; ++i) {
+        const auto g = MakeProblem(size, i, seed);
+        Stats& s = by_set[i % 2];
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto r = Refine(g.problem, options);
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
+        const bool claims = r.ok();
+        const bool exact = claims && CheckPlacement(g.problem, r->poses).empty();
+        if (claims && !exact) ++s.wrong;
+        if (g.feasible) {
+          ++s.feasible_problems;
+          if (exact) ++s.solved_exact;
+          s.times_feasible.push_back(ms);
+        } else {
+          ++s.infeasible_problems;
+          if (!claims && r.status().code() == StatusCode::kInfeasible) ++s.infeasible_reported;
+        }
+      }
+      for (int set = 0; set < 2; ++set) {
+        const Stats& s = by_set[set];
+        std::printf("| %s | %d | %s | %d | %.1f %% | %d | %d | %d | %.2f | %.2f | %.2f |\n",
+                    solver.c_str(), size, set ? "hard" : "normal", s.feasible_problems,
+                    100.0 * s.solved_exact / std::max(1, s.feasible_problems),
+                    s.infeasible_problems, s.infeasible_reported, s.wrong,
+                    Percentile(s.times_feasible, 0.5), Percentile(s.times_feasible, 0.9),
+                    Percentile(s.times_feasible, 1.0));
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}

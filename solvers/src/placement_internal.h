@@ -1,0 +1,89 @@
+// Internal model shared by the placement refiners: every requirement as a term g(p) <= 0 over the
+// positions of one or two objects, with its gradient.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "spatialcot/solvers/placement.h"
+
+namespace spatialcot::solvers::internal {
+
+struct ObjInfo {
+  std::string id;
+  Footprint footprint;
+  double yaw_rad = 0.0;
+  bool movable = true;
+  /// Index into the movable positions, -1 for fixed objects.
+  int var = -1;
+  Vector2 fixed_p = Vector2::Zero();
+  Vector2 candidate_p = Vector2::Zero();
+  /// Half extents of the footprint's axis-aligned box in the problem frame.
+  Vector2 half_aabb = Vector2::Zero();
+  double bounding_radius = 0.0;
+  /// Half projection length of the footprint on a unit axis.
+  double ProjectionRadius(const Vector2& u) const;
+};
+
+enum class TermType {
+  kSeparation,  // convex in the positions (pairs, outside): linearize conservatively
+  kLinear,      // linear already (relations, convex region edges, aligned)
+  kNearMax,     // |pA - pB| - max <= 0 (convex, nonlinear)
+  kGeneric,     // anything else (non-convex region): linearized locally
+};
+
+struct Term {
+  TermType type = TermType::kLinear;
+  std::string kind;  // "overlap", "region", relation name
+  std::string a, b;
+  /// Object indices involved (1 or 2).
+  std::vector<int> objs;
+  /// g(p) with p[k] the position of objs[k]; fills grad[k] = dg/dp_k.
+  std::function<double(const Vector2* p, Vector2* grad)> eval;
+  /// Extra requirement added on top of the solve margin (e.g. clearance is inside eval).
+  double max_value = 0.0;
+};
+
+struct Model {
+  const PlacementProblem* problem = nullptr;
+  std::vector<ObjInfo> objs;
+  std::vector<int> movable;        // object index of each variable block
+  std::vector<Term> static_terms;  // region, relations
+  bool region_convex = false;
+  std::vector<std::pair<Vector2, double>> region_halfplanes;  // n.x <= b
+  /// Pair separation term (c - sep <= 0).
+  Term PairTerm(int i, int j) const;
+  /// Pairs (movable-movable, movable-fixed) whose bounding circles come within `slack` of each
+  /// other (beyond the clearance) at positions p.
+  std::vector<std::pair<int, int>> NearbyPairs(const std::vector<Vector2>& p, double slack) const;
+  /// Positions of all objects from the variable vector (2 per movable object).
+  std::vector<Vector2> Positions(const double* x) const;
+  std::vector<Pose2> Poses(const std::vector<Vector2>& p) const;
+  double EvalTerm(const Term& t, const std::vector<Vector2>& p, std::vector<Vector2>* grad) const;
+};
+
+/// Builds the model; kInvalidArgument for malformed constraints.
+Result<Model> BuildModel(const PlacementProblem& problem);
+
+/// Separation (SAT, a lower bound of the exact distance; minus the penetration depth when
+/// overlapping) of objects a, b and its gradient with respect to d = p_b - p_a.
+double PairSeparation(const ObjInfo& a, const ObjInfo& b, const Vector2& d, Vector2* grad_d);
+
+struct SolveStats {
+  int iterations = 0;
+  std::string termination;
+};
+
+/// Soft-penalty continuation with Ceres from positions p0 (all objects); returns all positions.
+std::vector<Vector2> SolveCeres(const Model& model, const std::vector<Vector2>& p0,
+                                const RefineOptions& options, SolveStats* stats);
+/// Hard constraints linearized at the current point, re-linearized for a few rounds, Ipopt.
+std::vector<Vector2> SolveIpopt(const Model& model, const std::vector<Vector2>& p0,
+                                const RefineOptions& options, SolveStats* stats);
+
+/// Largest violation (exact check) of the layout.
+double MaxViolation(const PlacementProblem& problem, const std::vector<Pose2>& poses,
+                    double tolerance_m, std::string* worst = nullptr);
+
+}  // namespace spatialcot::solvers::internal
