@@ -1,1 +1,14 @@
-# spatialcot::scenegraph — sources are listed here as the module is written.
+# spatialcot::scenegraph — point clouds to scene graphs (PCL inside, private).
+spatialcot_add_module(scenegraph
+  SOURCES
+    src/builder.cc
+    src/cloud_io.cc
+    src/geometry2d.cc
+    src/neighbours.cc
+    src/queries.cc
+    src/render.cc
+    src/scoring.cc
+)
+target_link_libraries(spatialcot_scenegraph
+  PUBLIC spatialcot::core
+  PRIVATE pcl_common pcl_io pcl_kdtree PkgConfig::CAIRO)

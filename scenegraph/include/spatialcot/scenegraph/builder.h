@@ -49,9 +49,14 @@ struct BuilderOptions {
   double cluster_distance_per_m = 0.008;
   /// Points on a concave crease whose normals differ by more than this are boundaries
   /// (separates touching objects); <= 0 disables the crease test.
-  double concave_angle_deg = 25.0;
-  /// Pixel radius of the organized normal estimate (and of the crease test).
-  int normal_radius_px = 4;
+  double concave_angle_deg = 35.0;
+  /// Organized clouds are segmented on every `organized_stride`-th pixel of every
+  /// `organized_stride`-th row; each input pixel then takes its cell's object when close (1 =
+  /// full resolution).
+  int organized_stride = 2;
+  /// Radius, in working pixels (after the stride), of the organized normal estimate and of the
+  /// crease test.
+  int normal_radius_px = 2;
   /// Voxel size for unorganized clouds (0 = none).
   double voxel_size_m = 0.004;
   /// Segments with fewer points are merged into a touching object or dropped.

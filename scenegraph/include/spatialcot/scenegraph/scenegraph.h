@@ -4,4 +4,5 @@
 #include "spatialcot/scenegraph/builder.h"
 #include "spatialcot/scenegraph/cloud_io.h"
 #include "spatialcot/scenegraph/queries.h"
+#include "spatialcot/scenegraph/render.h"
 #include "spatialcot/scenegraph/scoring.h"

@@ -1,0 +1,125 @@
+// The C++ side of the Open3D comparison (bench/scenegraph/compare_open3d.py): for each cloud,
+// the median build time over --repeat runs and the mOSD-style score, as one JSON line per file.
+//   scenegraph_compare [--repeat N] [--unorganized] [--no-stack] [--no-crease] [--verbose] CLOUD...
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "spatialcot/core/io.h"
+#include "spatialcot/scenegraph/scenegraph.h"
+
+int main(int argc, char** argv) {
+  namespace sg = spatialcot::scenegraph;
+  int repeat = 5;
+  double concave = -1;
+  int radius = -1;
+  bool unorganized = false, verbose = false, no_stack = false, no_crease = false;
+  std::vector<std::string> files;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--repeat" && i + 1 < argc) {
+      repeat = std::max(1, std::stoi(argv[++i]));
+    } else if (a == "--unorganized") {
+      unorganized = true;
+    } else if (a == "--concave" && i + 1 < argc) {
+      concave = std::stod(argv[++i]);
+    } else if (a == "--radius" && i + 1 < argc) {
+      radius = std::stoi(argv[++i]);
+    } else if (a == "--no-stack") {
+      no_stack = true;
+    } else if (a == "--no-crease") {
+      no_crease = true;
+    } else if (a == "--verbose") {
+      verbose = true;
+    } else {
+      files.push_back(a);
+    }
+  }
+  int rc = 0;
+  for (const auto& f : files) {
+    auto loaded = sg::LoadPointCloud(f);
+    if (!loaded.ok()) {
+      std::cerr << f << ": " << loaded.status() << "\n";
+      rc = 1;
+      continue;
+    }
+    spatialcot::PointCloud cloud = std::move(loaded).value();
+    if (unorganized) {
+      // Drop the organization (and the invalid points), keeping labels: the unorganized path.
+      std::vector<spatialcot::CloudPoint> pts;
+      for (const auto& p : cloud.points) {
+        if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) pts.push_back(p);
+      }
+      cloud.points = std::move(pts);
+      cloud.width = static_cast<int>(cloud.points.size());
+      cloud.height = 1;
+    }
+    sg::BuilderOptions options;
+    options.assign_points_unorganized = true;
+    if (concave >= 0) options.concave_angle_deg = concave;
+    if (radius > 0) options.normal_radius_px = radius;
+    if (no_stack) options.min_stack_surface_height_m = -1;
+    if (no_crease) options.concave_angle_deg = 0;
+    std::vector<double> times;
+    spatialcot::Result<spatialcot::SceneGraph> graph = spatialcot::InternalError("not run");
+    for (int r = 0; r < repeat; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      graph = sg::BuildSceneGraph(cloud, options);
+      times.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(times.begin(), times.end());
+    spatialcot::Json j{
+        {"file", f}, {"median_ms", times[times.size() / 2]}, {"min_ms", times.front()}};
+    if (!graph.ok()) {
+      j["error"] = graph.status().message();
+      rc = 1;
+    } else {
+      j["n_objects"] = graph->objects.size();
+      j["n_support_inliers"] = graph->support.n_inliers;
+      auto score = sg::ScoreAgainstLabels(*graph, cloud);
+      if (score.ok()) {
+        j["precision"] = score->precision;
+        j["recall"] = score->recall;
+        j["median_centroid_error_m"] = score->median_centroid_error_m;
+        j["mean_iou"] = score->mean_iou;
+        j["n_segments"] = score->n_segments;
+        j["n_matched"] = score->n_matched;
+      }
+      if (verbose) {
+        std::map<uint32_t, int> gt;
+        std::map<std::pair<int, uint32_t>, int> inter;
+        std::map<int, int> det;
+        for (size_t i = 0; i < cloud.points.size(); ++i) {
+          const auto& p = cloud.points[i];
+          if (std::isfinite(p.z)) ++gt[p.label];
+          const int id = graph->point_object[i];
+          if (id >= 0) {
+            ++det[id];
+            ++inter[{id, p.label}];
+          }
+        }
+        for (const auto& [l, c] : gt) {
+          if (l < 10) continue;
+          std::cerr << "  gt " << l << " n=" << c << ":";
+          for (const auto& [k, v] : inter) {
+            if (k.second == l)
+              std::cerr << " det" << k.first << " iou=" << double(v) / (c + det[k.first] - v);
+          }
+          std::cerr << "\n";
+        }
+        for (const auto& o : graph->objects) {
+          std::cerr << "  " << o.id << " n=" << o.n_points << " label=" << o.label << " c=["
+                    << o.centroid_F.transpose() << "] bottom=" << o.bottom_m
+                    << " top=" << o.height_m << " on=" << (o.on ? *o.on : -1) << "\n";
+        }
+      }
+    }
+    std::cout << j.dump() << std::endl;
+  }
+  return rc;
+}

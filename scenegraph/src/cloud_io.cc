@@ -1,0 +1,217 @@
+// PCD / PLY loading through PCL's PCLPointCloud2 (any field layout), with unit handling.
+#include "spatialcot/scenegraph/cloud_io.h"
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+namespace spatialcot::scenegraph {
+namespace {
+
+std::string Lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& cloud, const std::string& name) {
+  for (const auto& f : cloud.fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+// Reads one scalar of any PCL datatype as double.
+double ReadScalar(const uint8_t* p, uint8_t datatype) {
+  switch (datatype) {
+    case pcl::PCLPointField::INT8: {
+      int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case pcl::PCLPointField::UINT8:
+      return *p;
+    case pcl::PCLPointField::INT16: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::UINT16: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::INT32: {
+      int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::UINT32: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::FLOAT32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::FLOAT64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
+    default:
+      return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+}  // namespace
+
+Result<LengthUnits> ParseLengthUnits(const std::string& text) {
+  const std::string t = Lower(text);
+  if (t == "m" || t == "metres" || t == "meters") return LengthUnits::kMetres;
+  if (t == "mm" || t == "millimetres" || t == "millimeters") return LengthUnits::kMillimetres;
+  if (t == "auto") return LengthUnits::kAuto;
+  return InvalidArgumentError("unknown length unit '" + text + "' (use m, mm or auto)");
+}
+
+std::string ToString(LengthUnits units) {
+  switch (units) {
+    case LengthUnits::kMetres:
+      return "m";
+    case LengthUnits::kMillimetres:
+      return "mm";
+    case LengthUnits::kAuto:
+      return "auto";
+  }
+  return "auto";
+}
+
+double MedianRange(const PointCloud& cloud) {
+  std::vector<float> r;
+  r.reserve(cloud.points.size() / 4 + 1);
+  // Every 4th point is plenty for a median.
+  for (size_t i = 0; i < cloud.points.size(); i += 4) {
+    const auto& p = cloud.points[i];
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) {
+      r.push_back(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z));
+    }
+  }
+  if (r.empty()) {
+    for (const auto& p : cloud.points) {
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) {
+        r.push_back(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z));
+      }
+    }
+  }
+  if (r.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+  return r[r.size() / 2];
+}
+
+void ScaleCloud(PointCloud& cloud, double scale) {
+  const auto s = static_cast<float>(scale);
+  for (auto& p : cloud.points) {
+    p.x *= s;
+    p.y *= s;
+    p.z *= s;
+  }
+}
+
+Result<PointCloud> LoadPointCloud(const std::filesystem::path& path, const LoadOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return NotFoundError("point cloud file not found: " + path.string());
+  }
+  const std::string ext = Lower(path.extension().string());
+  pcl::PCLPointCloud2 blob;
+  int rc = -1;
+  try {
+    if (ext == ".pcd") {
+      pcl::PCDReader reader;
+      rc = reader.read(path.string(), blob);
+    } else if (ext == ".ply") {
+      pcl::PLYReader reader;
+      rc = reader.read(path.string(), blob);
+    } else {
+      return InvalidArgumentError("unsupported point cloud extension '" + ext + "' of " +
+                                  path.string() + " (use .pcd or .ply)");
+    }
+  } catch (const std::exception& e) {
+    return IoError("cannot read " + path.string() + ": " + e.what());
+  }
+  if (rc < 0) return IoError("cannot read point cloud " + path.string() + " (PCL error)");
+
+  const auto* fx = FindField(blob, "x");
+  const auto* fy = FindField(blob, "y");
+  const auto* fz = FindField(blob, "z");
+  if (!fx || !fy || !fz) {
+    return InvalidArgumentError(path.string() + " has no x/y/z fields");
+  }
+  const pcl::PCLPointField* frgb = FindField(blob, "rgba");
+  if (!frgb) frgb = FindField(blob, "rgb");
+  const pcl::PCLPointField* fr = FindField(blob, "red");
+  const pcl::PCLPointField* fg = FindField(blob, "green");
+  const pcl::PCLPointField* fb = FindField(blob, "blue");
+  const pcl::PCLPointField* flabel = FindField(blob, "label");
+
+  const size_t n = size_t(blob.width) * blob.height;
+  if (blob.data.size() < n * blob.point_step) {
+    return InvalidArgumentError(path.string() + " is truncated");
+  }
+  PointCloud cloud;
+  cloud.frame = options.frame;
+  cloud.width = static_cast<int>(blob.width);
+  cloud.height = static_cast<int>(std::max<uint32_t>(1, blob.height));
+  cloud.points.resize(n);
+  const bool has_rgb_split = fr && fg && fb;
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t* base = blob.data.data() + i * blob.point_step;
+    CloudPoint& p = cloud.points[i];
+    p.x = static_cast<float>(ReadScalar(base + fx->offset, fx->datatype));
+    p.y = static_cast<float>(ReadScalar(base + fy->offset, fy->datatype));
+    p.z = static_cast<float>(ReadScalar(base + fz->offset, fz->datatype));
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+    }
+    if (frgb && (frgb->datatype == pcl::PCLPointField::FLOAT32 ||
+                 frgb->datatype == pcl::PCLPointField::UINT32 ||
+                 frgb->datatype == pcl::PCLPointField::INT32)) {
+      uint32_t packed;
+      std::memcpy(&packed, base + frgb->offset, 4);
+      p.r = static_cast<uint8_t>((packed >> 16) & 0xff);
+      p.g = static_cast<uint8_t>((packed >> 8) & 0xff);
+      p.b = static_cast<uint8_t>(packed & 0xff);
+    } else if (has_rgb_split) {
+      p.r =
+          static_cast<uint8_t>(std::clamp(ReadScalar(base + fr->offset, fr->datatype), 0.0, 255.0));
+      p.g =
+          static_cast<uint8_t>(std::clamp(ReadScalar(base + fg->offset, fg->datatype), 0.0, 255.0));
+      p.b =
+          static_cast<uint8_t>(std::clamp(ReadScalar(base + fb->offset, fb->datatype), 0.0, 255.0));
+    } else {
+      p.r = p.g = p.b = 160;
+    }
+    if (flabel) {
+      const double l = ReadScalar(base + flabel->offset, flabel->datatype);
+      p.label = std::isfinite(l) && l > 0 ? static_cast<uint32_t>(l) : 0u;
+    }
+  }
+
+  bool millimetres = options.units == LengthUnits::kMillimetres;
+  if (options.units == LengthUnits::kAuto) {
+    const double median = MedianRange(cloud);
+    millimetres = std::isfinite(median) && median > options.auto_mm_threshold;
+  }
+  if (millimetres) ScaleCloud(cloud, 1e-3);
+  return cloud;
+}
+
+}  // namespace spatialcot::scenegraph
