@@ -971,7 +971,7 @@ Result<TabletopTask> GenerateTask(const GeneratorOptions& options) {
   const auto families = FamiliesAtLevel(options.level);
   std::string family = options.family;
   if (family.empty()) {
-    RandomGenerator pick = root.Fork(0x5eed);
+    RandomGenerator pick = root.Fork(0x5eed + static_cast<uint64_t>(options.level));
     family = families[static_cast<size_t>(pick.UniformInt(0, static_cast<int64_t>(families.size()) - 1))];
   }
   Status last;
