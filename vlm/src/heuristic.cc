@@ -1,0 +1,253 @@
+// The heuristic reasoner: turns the tabletop plan (heuristic_tabletop.cc) or the room priors
+// (heuristic_room_priors.cc) into a model-like answer in the fixed grammar, then parses that
+// answer with ParseAnswer like any other backend's.
+#include "spatialcot/vlm/heuristic.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <sstream>
+
+#include "spatialcot/core/coord_text.h"
+#include "spatialcot/vlm/heuristic_room_priors.h"
+#include "spatialcot/vlm/parse.h"
+
+namespace spatialcot::vlm {
+namespace {
+
+// "LivingRoom" -> "living room".
+std::string RoomWords(const std::string& type) {
+  std::string out;
+  for (size_t i = 0; i < type.size(); ++i) {
+    const char c = type[i];
+    if (c == '_') {
+      out.push_back(' ');
+      continue;
+    }
+    if (std::isupper(static_cast<unsigned char>(c)) && i > 0 && !out.empty() && out.back() != ' ') {
+      out.push_back(' ');
+    }
+    out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  }
+  return out;
+}
+
+std::string Percent(double p) {
+  std::ostringstream os;
+  os << static_cast<int>(std::lround(100.0 * p)) << "%";
+  return os.str();
+}
+
+class HeuristicReasoner final : public Reasoner {
+ public:
+  explicit HeuristicReasoner(const HeuristicOptions& options) : options_(options) {
+    options_.Validate();
+  }
+
+  std::string name() const override { return "heuristic"; }
+
+  Result<ReasonerOutput> Propose(const ReasonerInput& input) override {
+    switch (input.kind) {
+      case TaskKind::kTabletop:
+        return ProposeTabletop(input);
+      case TaskKind::kNavigation:
+        return ProposeNavigation(input);
+      case TaskKind::kAlignment:
+        break;
+    }
+    return FailedPreconditionError(
+        "the heuristic reasoner answers tabletop and navigation inputs, not alignment queries");
+  }
+
+ private:
+  Result<ReasonerOutput> ProposeTabletop(const ReasonerInput& input) const {
+    if (input.scene_graph == nullptr || input.camera == nullptr) {
+      return FailedPreconditionError(
+          "the heuristic reasoner needs ReasonerInput::scene_graph and ::camera for tabletop "
+          "tasks");
+    }
+    const SceneGraph& graph = *input.scene_graph;
+    const PinholeCamera& camera = *input.camera;
+    SPATIALCOT_ASSIGN_OR_RETURN(const HeuristicPlan plan,
+                                PlanTabletop(input.instruction, graph, options_));
+    const Isometry3& X_FS = graph.support.X_FS;
+    auto project = [&](const Vector3& p_S) -> Result<Vector2> {
+      auto xy = camera.ProjectToNormalized(X_FS * p_S);
+      if (!xy.ok()) {
+        return xy.status().WithContext("heuristic: a planned point is not in front of the camera");
+      }
+      return ClampToImage(*xy);
+    };
+    ReasonerOutput out;
+    if (plan.done) {
+      out.action = ActionKind::kDone;
+      out.thought = plan.intent + " Everything is already in place, so I am done.";
+    } else {
+      out.action = ActionKind::kMove;
+      for (const HeuristicMove& m : plan.moves) {
+        ImageMove im;
+        SPATIALCOT_ASSIGN_OR_RETURN(im.start_norm, project(m.start_S));
+        SPATIALCOT_ASSIGN_OR_RETURN(im.end_norm, project(m.end_S));
+        out.layout.push_back(im);
+      }
+      out.move = out.layout.front();
+      std::string thought = plan.intent + " " + plan.moves.front().reason;
+      if (plan.moves.size() > 1) {
+        std::vector<std::string> rest;
+        for (size_t k = 1; k < plan.moves.size(); ++k) {
+          rest.push_back(plan.moves[k].category.empty() ? "object" : plan.moves[k].category);
+        }
+        thought += " After that I still move the ";
+        for (size_t k = 0; k < rest.size(); ++k) {
+          thought += (k == 0 ? "" : (k + 1 == rest.size() ? " and the " : ", the ")) + rest[k];
+        }
+        thought += ".";
+      }
+      out.thought = thought;
+      // Relations name objects by where they are now: their top-face centres.
+      for (const HeuristicRelation& r : plan.relations) {
+        const SceneObject* a = graph.Find(r.subject);
+        const SceneObject* b = graph.Find(r.reference);
+        if (a == nullptr || b == nullptr) continue;
+        IntendedRelation ir;
+        ir.relation = r.relation;
+        ir.margin_m = r.margin_m;
+        ir.max_m = r.max_m;
+        SPATIALCOT_ASSIGN_OR_RETURN(
+            ir.subject_norm, project({a->footprint_pose_S.x, a->footprint_pose_S.y, a->height_m}));
+        SPATIALCOT_ASSIGN_OR_RETURN(
+            ir.reference_norm,
+            project({b->footprint_pose_S.x, b->footprint_pose_S.y, b->height_m}));
+        out.relations.push_back(ir);
+      }
+      if (!options_.emit_plan) {
+        out.layout.clear();
+        out.relations.clear();
+      }
+    }
+    return ParseOwn(out, input, TaskKind::kTabletop,
+                    [&] { return FormatManipulationAnswer(out, input.with_rationale); });
+  }
+
+  Result<ReasonerOutput> ProposeNavigation(const ReasonerInput& input) const {
+    if (input.navigation == nullptr) {
+      return FailedPreconditionError(
+          "the heuristic reasoner needs ReasonerInput::navigation (regions, visible objects, "
+          "target) for navigation");
+    }
+    const NavigationView& view = *input.navigation;
+    const std::string target = view.target_object;
+    if (target.empty()) {
+      return InvalidArgumentError("heuristic navigation: NavigationView::target_object is empty");
+    }
+    const RoomPriors& priors =
+        options_.room_priors != nullptr ? *options_.room_priors : RoomPriors::Embedded();
+    const std::string key = CanonicalTypeName(target);
+    Vector2 goal;
+    std::string thought;
+    bool found = false;
+    for (const auto& [type, p] : view.visible_objects) {
+      if (CanonicalTypeName(type) == key) {
+        goal = ClampToImage(p);
+        thought = "I can see the " + target + " at " + FormatPoint(goal) + ", so I go to it.";
+        found = true;
+        break;
+      }
+    }
+    if (!found) {
+      const auto ranking = priors.RankRooms(target);
+      const NavigationView::Region* best = nullptr;
+      double best_p = -1.0;
+      for (const auto& r : view.regions) {
+        if (!r.navigable) continue;
+        // An unlabelled region counts as the average room.
+        double p = 0.0;
+        if (r.room_type.empty()) {
+          for (const auto& [name, q] : ranking) p += q / static_cast<double>(ranking.size());
+        } else {
+          p = priors.Probability(target, r.room_type);
+        }
+        // Ties: the farther point (higher in the image) explores more.
+        if (p > best_p + 1e-12 ||
+            (std::abs(p - best_p) <= 1e-12 && best && r.point_norm.y() < best->point_norm.y())) {
+          best_p = p;
+          best = &r;
+        }
+      }
+      if (best == nullptr) {
+        return FailedPreconditionError("heuristic navigation: no navigable region in view");
+      }
+      goal = ClampToImage(best->point_norm);
+      std::string likely;
+      if (!ranking.empty() && priors.HasObjectType(target)) {
+        likely = "The " + target + " is most likely in the " + RoomWords(ranking[0].first) +
+                 " (it occurs in " + Percent(ranking[0].second) + " of " +
+                 RoomWords(ranking[0].first) + "s in the training houses";
+        if (ranking.size() > 1) {
+          likely += ", " + Percent(ranking[1].second) + " of " + RoomWords(ranking[1].first) + "s";
+        }
+        likely += ").";
+      } else {
+        likely = "I have no prior for where a " + target + " usually is, so I explore.";
+      }
+      const std::string where = best->room_type.empty() ? std::string("an unexplored area")
+                                                        : "the " + RoomWords(best->room_type);
+      const bool is_top = !ranking.empty() && !best->room_type.empty() &&
+                          CanonicalTypeName(best->room_type) == CanonicalTypeName(ranking[0].first);
+      thought =
+          likely + " " +
+          (is_top ? "The " + RoomWords(best->room_type) + " is in view at " + FormatPoint(goal) +
+                        " and the floor there is navigable, so I go there."
+                  : "Of the navigable places in view, " + where + " at " + FormatPoint(goal) +
+                        " is the most promising (" + Percent(best_p) +
+                        "), so I go there to find the " + target + ".");
+    }
+    return ParseOwn({}, input, TaskKind::kNavigation, [&] {
+      return FormatNavigationAnswer(input.with_rationale ? thought : "", goal, target);
+    });
+  }
+
+  // Writes the answer text and parses it back, as the planner does for a real model.
+  template <typename Format>
+  Result<ReasonerOutput> ParseOwn(const ReasonerOutput& mine, const ReasonerInput& input,
+                                  TaskKind kind, Format format) const {
+    std::string raw;
+    try {
+      raw = format();
+    } catch (const std::invalid_argument& e) {
+      return InternalError(std::string("heuristic: cannot write its answer: ") + e.what());
+    }
+    ParseOptions po;
+    po.format = CoordFormat::kNormalized;
+    po.kind = kind;
+    if (input.camera) {
+      po.image_width_px = input.camera->width_px();
+      po.image_height_px = input.camera->height_px();
+    }
+    auto parsed = ParseAnswer(raw, po);
+    if (!parsed.ok()) {
+      return InternalError("heuristic: its own answer does not parse (" +
+                           parsed.status().message() + "): " + raw);
+    }
+    ReasonerOutput out = std::move(parsed).value();
+    // The grammar carries no margins: keep the ones the heuristic meant.
+    for (size_t i = 0; i < out.relations.size() && i < mine.relations.size(); ++i) {
+      if (out.relations[i].relation == mine.relations[i].relation) {
+        out.relations[i].margin_m = mine.relations[i].margin_m;
+        out.relations[i].max_m = mine.relations[i].max_m;
+      }
+    }
+    out.raw_text = raw;
+    return out;
+  }
+
+  HeuristicOptions options_;
+};
+
+}  // namespace
+
+std::unique_ptr<Reasoner> MakeHeuristicReasoner(const HeuristicOptions& options) {
+  return std::make_unique<HeuristicReasoner>(options);
+}
+
+}  // namespace spatialcot::vlm
