@@ -4,6 +4,7 @@ add_executable(spatialcot
   spatialcot/main.cc
   spatialcot/cmd_sim.cc
   spatialcot/cmd_vlm.cc
+  spatialcot/cmd_vlm_priors.cc
   spatialcot/cmd_scenegraph.cc
   spatialcot/cmd_planner.cc
 )

@@ -1,5 +1,6 @@
 # spatialcot::vlm: prompts, answer parsing, reasoner backends. One source per line.
 spatialcot_add_module(vlm SOURCES
+  src/heuristic.cc src/heuristic_room_priors.cc src/heuristic_room_priors_data.cc src/heuristic_tabletop.cc
   src/noise.cc
   src/openai.cc
   src/parse.cc
@@ -9,3 +10,4 @@ spatialcot_add_module(vlm SOURCES
 target_link_libraries(spatialcot_vlm
   PUBLIC spatialcot::core
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(spatialcot_vlm PRIVATE ZLIB::ZLIB)  # heuristic room priors read .jsonl.gz
