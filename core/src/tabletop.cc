@@ -101,6 +101,7 @@ constexpr std::pair<Relation, const char*> kRelationNames[] = {
     {Relation::kNear, "near"},
     {Relation::kOn, "on"},
     {Relation::kInside, "inside"},
+    {Relation::kOutside, "outside"},
     {Relation::kAligned, "aligned"},
     {Relation::kWithinTable, "within_table"},
     {Relation::kNoOverlap, "no_overlap"},

@@ -87,3 +87,18 @@ TEST(TabletopTest, BadJsonNamesTheField) {
 
 }  // namespace
 }  // namespace spatialcot
+
+namespace spatialcot {
+namespace {
+TEST(TabletopTest, EveryRelationNameRoundTrips) {
+  for (int r = 0; r <= static_cast<int>(Relation::kNoOverlap); ++r) {
+    const auto rel = static_cast<Relation>(r);
+    const std::string name = RelationName(rel);
+    EXPECT_NE(name, "unknown");
+    const auto back = ParseRelation(name);
+    ASSERT_TRUE(back.ok()) << name;
+    EXPECT_EQ(*back, rel);
+  }
+}
+}  // namespace
+}  // namespace spatialcot
