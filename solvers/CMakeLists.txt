@@ -7,6 +7,7 @@ spatialcot_add_module(solvers SOURCES
   src/placement_ceres.cc
   src/placement_ipopt.cc
   src/placement_json.cc
+  src/sequencer.cc
   src/placement_generator.cc
 )
 target_link_libraries(spatialcot_solvers

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -29,6 +30,13 @@ std::vector<std::string> Split(const std::string& s) {
   std::string item;
   while (std::getline(ss, item, ',')) out.push_back(item);
   return out;
+}
+
+// CPU time of this thread, ms (the machine is shared: wall time would measure the load).
+double CpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 double Percentile(std::vector<double> v, double q) {
@@ -139,7 +147,7 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "| solver | objects | set | feasible problems | exactly feasible | infeasible problems | "
-      "reported infeasible | wrong | median ms | p90 ms | max ms |\n");
+      "reported infeasible | wrong | median CPU ms | p90 CPU ms | max CPU ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& solver : solvers) {
     RefineOptions options;
@@ -149,11 +157,9 @@ int main(int argc, char** argv) {
       for (int i = 0; i < count; ++i) {
         const auto g = MakeProblem(size, i, seed);
         Stats& s = by_set[i % 2];
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = CpuMs();
         const auto r = Refine(g.problem, options);
-        const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                .count();
+        const double ms = CpuMs() - t0;
         const bool claims = r.ok();
         const bool exact = claims && CheckPlacement(g.problem, r->poses).empty();
         if (claims && !exact) ++s.wrong;

@@ -321,6 +321,8 @@ double PairSeparation(const ObjInfo& a, const ObjInfo& b, const Vector2& d, Vect
   return best;
 }
 
+static std::vector<Term> static_terms_copy(const Model& m) { return m.static_terms; }
+
 Term Model::PairTerm(int i, int j) const {
   Term t;
   t.type = TermType::kSeparation;
@@ -563,6 +565,148 @@ Result<Model> BuildModel(const PlacementProblem& problem) {
     }
   }
   return m;
+}
+
+bool ProjectFeasible(const Model& model, std::vector<Vector2>* p, const RefineOptions& options,
+                     RandomGenerator& rng, int max_sweeps, SolveStats* stats) {
+  const double margin = 2.0 * options.solve_margin_m;
+  std::vector<Term> terms;
+  std::vector<Vector2> grad;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    if (sweep % 10 == 0) {
+      terms = static_terms_copy(model);
+      for (const auto& [i, j] : model.NearbyPairs(*p, 0.05)) terms.push_back(model.PairTerm(i, j));
+    }
+    std::vector<int> order(terms.size());
+    std::iota(order.begin(), order.end(), 0);
+    rng.Shuffle(order);
+    bool any = false;
+    for (int ti : order) {
+      const Term& t = terms[ti];
+      const double g = model.EvalTerm(t, *p, &grad);
+      if (g <= -0.5 * margin) continue;
+      double norm2 = 0.0;
+      for (size_t k = 0; k < t.objs.size(); ++k) {
+        if (model.objs[t.objs[k]].movable) norm2 += grad[k].squaredNorm();
+      }
+      if (norm2 < 1e-18) continue;
+      any = true;
+      // Over-relaxed step to g = -margin along the gradient.
+      const double step = 1.2 * (g + margin) / norm2;
+      for (size_t k = 0; k < t.objs.size(); ++k) {
+        if (model.objs[t.objs[k]].movable) (*p)[t.objs[k]] -= step * grad[k];
+      }
+    }
+    stats->iterations += 1;
+    if (!any) {
+      // Re-collect the pairs: the sweep is only conclusive with all nearby pairs present.
+      bool clean = true;
+      for (const auto& [i, j] : model.NearbyPairs(*p, 0.0)) {
+        if (model.EvalTerm(model.PairTerm(i, j), *p, nullptr) > -0.5 * margin) clean = false;
+      }
+      if (clean) {
+        stats->termination = "projection converged";
+        return true;
+      }
+      sweep = (sweep / 10) * 10 + 9;  // force a re-collection
+    }
+  }
+  stats->termination = "projection sweep limit";
+  return false;
+}
+
+bool GreedyConstruct(const Model& model, std::vector<Vector2>* p, const RefineOptions& options,
+                     RandomGenerator& rng, double shuffle, double step_m, SolveStats* stats) {
+  const double margin = 2.0 * options.solve_margin_m;
+  const int n = static_cast<int>(model.objs.size());
+  std::vector<int> order = model.movable;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return model.objs[a].footprint.Area() > model.objs[b].footprint.Area();
+  });
+  for (size_t i = 0; i + 1 < order.size(); ++i) {
+    if (rng.Bernoulli(shuffle)) std::swap(order[i], order[i + 1]);
+  }
+  const std::vector<Vector2> p_start = *p;
+  // An object that finds no spot moves to the front of the order and the layout is rebuilt.
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    *p = p_start;
+    std::vector<char> placed(n, 0);
+    for (int k = 0; k < n; ++k) placed[k] = model.objs[k].movable ? 0 : 1;
+    int failed = -1;
+    // Terms by object: static terms whose objects are all placed once k is.
+    const auto [lo, hi] = PolygonBounds(model.problem->region);
+    const int max_ring = static_cast<int>(std::ceil((hi - lo).norm() / step_m)) + 1;
+    std::vector<Vector2> grad;
+    for (int k : order) {
+      std::vector<const Term*> checks;
+      for (const Term& t : model.static_terms) {
+        if (std::find(t.objs.begin(), t.objs.end(), k) == t.objs.end()) continue;
+        bool ready = true;
+        for (int o : t.objs) ready = ready && (o == k || placed[o]);
+        if (ready) checks.push_back(&t);
+      }
+      std::vector<Term> pairs;
+      for (int o = 0; o < n; ++o) {
+        if (o != k && placed[o]) pairs.push_back(model.PairTerm(std::min(o, k), std::max(o, k)));
+      }
+      const Vector2 c = model.objs[k].candidate_p;
+      auto ok_at = [&](const Vector2& q) {
+        (*p)[k] = q;
+        for (const Term* t : checks) {
+          if (model.EvalTerm(*t, *p, nullptr) > -margin) return false;
+        }
+        for (const Term& t : pairs) {
+          const int other = t.objs[0] == k ? t.objs[1] : t.objs[0];
+          const double gap = ((*p)[other] - q).norm() - model.objs[other].bounding_radius -
+                             model.objs[k].bounding_radius;
+          if (gap > model.problem->clearance_m + margin) continue;
+          if (model.EvalTerm(t, *p, nullptr) > -margin) return false;
+        }
+        return true;
+      };
+      bool found = false;
+      for (int ring = 0; ring <= max_ring && !found; ++ring) {
+        // Points on the square ring at Chebyshev distance `ring`, nearest first by Euclidean norm.
+        std::vector<Vector2> pts;
+        if (ring == 0) {
+          pts.push_back(c);
+        } else {
+          for (int i = -ring; i <= ring; ++i) {
+            pts.push_back(c + step_m * Vector2(i, -ring));
+            pts.push_back(c + step_m * Vector2(i, ring));
+            if (i > -ring && i < ring) {
+              pts.push_back(c + step_m * Vector2(-ring, i));
+              pts.push_back(c + step_m * Vector2(ring, i));
+            }
+          }
+          std::sort(pts.begin(), pts.end(), [&](const Vector2& a, const Vector2& b) {
+            return (a - c).norm() < (b - c).norm();
+          });
+        }
+        for (const Vector2& q : pts) {
+          ++stats->iterations;
+          if (q.x() < lo.x() || q.y() < lo.y() || q.x() > hi.x() || q.y() > hi.y()) continue;
+          if (ok_at(q)) {
+            found = true;
+            break;
+          }
+        }
+      }
+      if (!found) {
+        stats->termination = "no free spot for " + model.objs[k].id;
+        failed = k;
+        break;
+      }
+      placed[k] = 1;
+    }
+    if (failed < 0) {
+      stats->termination = "constructed";
+      return true;
+    }
+    order.erase(std::find(order.begin(), order.end(), failed));
+    order.insert(order.begin(), failed);
+  }
+  return false;
 }
 
 }  // namespace internal
@@ -982,9 +1126,6 @@ std::string ObviousInfeasibility(const PlacementProblem& problem, const internal
   return "";
 }
 
-using SolverFn = std::vector<Vector2> (*)(const internal::Model&, const std::vector<Vector2>&,
-                                          const RefineOptions&, internal::SolveStats*);
-
 Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const RefineOptions& options,
                                     SolverKind kind) {
   options.Validate();
@@ -1007,40 +1148,65 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
       const double sigma = options.restart_sigma_m * start;
       for (int k : model.movable) p[k] += Vector2(rng.Normal(0, sigma), rng.Normal(0, sigma));
     }
-    std::vector<std::pair<std::string, SolverFn>> stages;
-    if (kind == SolverKind::kCeres || kind == SolverKind::kAuto) {
-      stages.emplace_back("ceres", &internal::SolveCeres);
-    }
-    if (kind == SolverKind::kIpopt || kind == SolverKind::kAuto) {
-      stages.emplace_back("ipopt", &internal::SolveIpopt);
-    }
-    for (const auto& [name, fn] : stages) {
-      internal::SolveStats stats;
-      p = fn(model, p, options, &stats);
-      sum.iterations += stats.iterations;
+    auto accept = [&](const std::vector<Vector2>& q, const std::string& name,
+                      const std::string& termination) {
       std::string worst;
-      const std::vector<Pose2> poses = model.Poses(p);
+      const std::vector<Pose2> poses = model.Poses(q);
       const double v =
           internal::MaxViolation(problem, poses, options.feasibility_tolerance_m, &worst);
       if (v < best_violation) {
         best_violation = v;
         best_worst = worst;
       }
-      if (v == 0.0) {
-        sol.poses = poses;
-        for (size_t k = 0; k < problem.objects.size(); ++k) {
-          if (!problem.objects[k].movable) sol.poses[k] = problem.objects[k].current_pose;
-        }
-        sum.feasible = true;
-        sum.max_violation_m = 0.0;
-        sum.restarts = start;
-        sum.solver_used = name;
-        sum.termination = stats.termination;
-        sum.time_ms = NowMs() - t0;
-        sum.message = "exact check passed";
-        return sol;
+      if (v > 0.0) return false;
+      sol.poses = poses;
+      for (size_t k = 0; k < problem.objects.size(); ++k) {
+        if (!problem.objects[k].movable) sol.poses[k] = problem.objects[k].current_pose;
       }
+      sum.feasible = true;
+      sum.max_violation_m = 0.0;
+      sum.restarts = start;
+      sum.solver_used = name;
+      sum.termination = termination;
+      sum.time_ms = NowMs() - t0;
+      sum.message = "exact check passed";
+      return true;
+    };
+    internal::SolveStats stats;
+    if (kind == SolverKind::kIpopt) {
+      p = internal::SolveIpopt(model, p, options, &stats);
+      sum.iterations += stats.iterations;
+      if (accept(p, "ipopt", stats.termination)) return sol;
+      continue;
     }
+    // auto restarts skip Ceres: a jammed layout is better rebuilt object by object.
+    if (kind == SolverKind::kCeres || start == 0) {
+      p = internal::SolveCeres(model, p, options, &stats);
+      sum.iterations += stats.iterations;
+      if (accept(p, "ceres", stats.termination)) return sol;
+      if (kind == SolverKind::kCeres) continue;
+    }
+    // auto: push the Ceres layout apart until every term holds, then let Ipopt move it back
+    // towards the candidates; linearized at a feasible layout its constraints stay feasible.
+    internal::SolveStats pstats;
+    bool have_feasible =
+        start == 0 && internal::ProjectFeasible(model, &p, options, rng, 200, &pstats);
+    if (!have_feasible) {
+      // Jammed: build a layout object by object near the candidates instead.
+      p = p0;
+      pstats = {};
+      have_feasible = internal::GreedyConstruct(model, &p, options, rng, start == 0 ? 0.0 : 0.3,
+                                                0.005, &pstats);
+    }
+    sum.iterations += pstats.iterations;
+    if (!have_feasible) continue;
+    RefineOptions polish = options;
+    polish.max_outer_rounds = std::min(options.max_outer_rounds, 3);
+    internal::SolveStats istats;
+    const std::vector<Vector2> q = internal::SolveIpopt(model, p, polish, &istats);
+    sum.iterations += istats.iterations;
+    if (accept(q, "ceres+ipopt", istats.termination)) return sol;
+    if (accept(p, "ceres+construction", pstats.termination)) return sol;
   }
   std::ostringstream os;
   os << "infeasible placement: no feasible layout found after " << options.max_restarts

@@ -93,10 +93,10 @@ std::vector<Vector2> SolveCeres(const Model& model, const std::vector<Vector2>& 
     x[2 * v + 1] = p[model.movable[v]].y();
   }
   const double margin = options.solve_margin_m;
-  const double weights[] = {1e2, 1e4, 1e6, 1e7};
+  const double weights[] = {1e3, 1e6};
   int rounds = 0;
   for (double w_rel : weights) {
-    for (int rep = 0; rep < 3 && rounds < options.max_outer_rounds; ++rep, ++rounds) {
+    for (int rep = 0; rep < 2 && rounds < options.max_outer_rounds; ++rep, ++rounds) {
       const std::vector<Vector2> cur = model.Positions(x.data());
       std::vector<Term> terms = model.static_terms;
       for (const auto& [i, j] : model.NearbyPairs(cur, 0.05)) terms.push_back(model.PairTerm(i, j));
@@ -120,8 +120,9 @@ std::vector<Vector2> SolveCeres(const Model& model, const std::vector<Vector2>& 
         problem.AddResidualBlock(new HingeCost(&t, &cur, is_var, sw, margin), nullptr, blocks);
       }
       ceres::Solver::Options so;
-      so.max_num_iterations = options.max_iterations;
-      so.linear_solver_type = nv <= 60 ? ceres::DENSE_QR : ceres::SPARSE_NORMAL_CHOLESKY;
+      so.max_num_iterations = std::min(options.max_iterations, 50);
+      so.linear_solver_type =
+          nv <= 100 ? ceres::DENSE_NORMAL_CHOLESKY : ceres::SPARSE_NORMAL_CHOLESKY;
       so.function_tolerance = 1e-12;
       so.gradient_tolerance = 1e-14;
       so.parameter_tolerance = 1e-12;

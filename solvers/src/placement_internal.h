@@ -82,6 +82,19 @@ std::vector<Vector2> SolveCeres(const Model& model, const std::vector<Vector2>& 
 std::vector<Vector2> SolveIpopt(const Model& model, const std::vector<Vector2>& p0,
                                 const RefineOptions& options, SolveStats* stats);
 
+/// Alternating projections onto the violated terms (push-apart): each sweep moves the movable
+/// objects of every violated term along its gradient until the term holds with the margin.
+/// Returns true when a sweep found no violated term.
+bool ProjectFeasible(const Model& model, std::vector<Vector2>* p, const RefineOptions& options,
+                     RandomGenerator& rng, int max_sweeps, SolveStats* stats);
+
+/// Constructive layout: objects placed one by one (largest first, `shuffle` > 0 swaps some of
+/// the order) at the free spot nearest their candidate found by a spiral search of step
+/// `step_m`, every term over already placed objects holding with the margin. False when an object
+/// finds no spot.
+bool GreedyConstruct(const Model& model, std::vector<Vector2>* p, const RefineOptions& options,
+                     RandomGenerator& rng, double shuffle, double step_m, SolveStats* stats);
+
 /// Largest violation (exact check) of the layout.
 double MaxViolation(const PlacementProblem& problem, const std::vector<Pose2>& poses,
                     double tolerance_m, std::string* worst = nullptr);

@@ -31,9 +31,10 @@ struct SequencerOptions {
   double clearance_m = 0.01;
   /// Upper bound on the plan length (error kInfeasible when exceeded).
   int max_moves = 60;
-  /// An object within these of its target pose (and on the target support) is not moved.
+  /// An object within this of its target position (and on the target support) is not moved.
+  /// Moves never rotate an object (the world keeps the yaw on a pick-and-place): `to.yaw_rad` is
+  /// the object's current yaw and target yaws are ignored.
   double position_tolerance_m = 0.005;
-  double yaw_tolerance_rad = 0.02;
   /// A stacked object must have its footprint centre over its support's footprint, shrunk by
   /// this margin (0 = anywhere over it).
   double support_margin_m = 0.0;
@@ -67,9 +68,10 @@ struct ImageMovePoints {
 };
 
 /// start = projection of the moved object's top-face centre (x, y, base + height) and end = the
-/// target footprint centre at the top height of its support (0 for the table). World point =
-/// (x, y, table height + z): the table frame T sits at the table top, the world frame W on the
-/// floor (z up), the same way the world casts rays. kOutOfRange when a point is behind the camera.
+/// target footprint centre at the top height of its support (base + height of the support, 0 for
+/// the table), both in the world frame W = table frame T (z = 0 on the table top), as the world
+/// casts rays. kOutOfRange when a point is behind the camera. Occlusion by other objects is not
+/// checked.
 Result<ImageMovePoints> MoveToImage(const PlannedMove& move, const TabletopScene& state_before,
                                     const PinholeCamera& camera);
 

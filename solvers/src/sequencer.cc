@@ -1,0 +1,360 @@
+#include "spatialcot/solvers/sequencer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "spatialcot/solvers/placement.h"
+
+namespace spatialcot::solvers {
+namespace {
+
+std::string SupportName(const std::optional<std::string>& on) { return on ? *on : "table"; }
+
+bool FootprintContains(const TableObject& o, const Vector2& p, double margin) {
+  const Vector2 q = o.pose.InverseTransform(p);
+  if (o.shape == ShapeType::kCylinder) return q.norm() <= 0.5 * o.size_m.x() - margin;
+  return std::abs(q.x()) <= 0.5 * o.size_m.x() - margin &&
+         std::abs(q.y()) <= 0.5 * o.size_m.y() - margin;
+}
+
+int Depth(const TabletopScene& s, const std::string& id) {
+  int d = 0;
+  const TableObject* o = s.Find(id);
+  while (o != nullptr && o->on && d <= static_cast<int>(s.objects.size())) {
+    o = s.Find(*o->on);
+    ++d;
+  }
+  return d;
+}
+
+// The objects on the same level as a placement that it would overlap (with clearance).
+std::vector<std::string> Blockers(const TabletopScene& state, const std::string& id,
+                                  const Pose2& pose, const std::optional<std::string>& on,
+                                  double clearance) {
+  const Footprint fp = state.Get(id).footprint();
+  std::vector<std::string> out;
+  for (const auto& other : state.objects) {
+    if (other.id == id || other.on != on) continue;
+    if (FootprintsOverlap(fp, pose, other.footprint(), other.pose, clearance))
+      out.push_back(other.id);
+  }
+  return out;
+}
+
+}  // namespace
+
+void SequencerOptions::Validate() const {
+  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) {
+    throw std::invalid_argument("SequencerOptions: clearance_m must be finite and >= 0");
+  }
+  if (max_moves < 1) throw std::invalid_argument("SequencerOptions: max_moves must be >= 1");
+  if (!(position_tolerance_m >= 0.0)) {
+    throw std::invalid_argument("SequencerOptions: position_tolerance_m must be >= 0");
+  }
+  if (!(support_margin_m >= 0.0))
+    throw std::invalid_argument("SequencerOptions: support_margin_m must be >= 0");
+}
+
+Status CheckMove(const TabletopScene& state, const PlannedMove& move, double clearance_m) {
+  const TableObject* obj = state.Find(move.object_id);
+  if (obj == nullptr) return FailedPreconditionError("move: no object '" + move.object_id + "'");
+  if (!state.ObjectsOn(move.object_id).empty()) {
+    return InfeasibleError("move " + move.object_id + ": " +
+                           state.ObjectsOn(move.object_id).front() +
+                           " stands on it (unstack first)");
+  }
+  const Pose2 pose{move.to.x, move.to.y, obj->pose.yaw_rad};
+  const double exc = FootprintExcursion(obj->footprint(), pose, state.table.polygon_T);
+  if (exc > 0.0) {
+    std::ostringstream os;
+    os << "move " << move.object_id << ": the footprint leaves the table by " << exc << " m";
+    return InfeasibleError(os.str());
+  }
+  if (move.to_on) {
+    if (*move.to_on == move.object_id)
+      return InfeasibleError("move " + move.object_id + ": onto itself");
+    const TableObject* s = state.Find(*move.to_on);
+    if (s == nullptr)
+      return InfeasibleError("move " + move.object_id + ": no support '" + *move.to_on + "'");
+    if (!FootprintContains(*s, pose.p(), 0.0)) {
+      return InfeasibleError("move " + move.object_id + ": the centre is off " + *move.to_on);
+    }
+  }
+  const auto blockers = Blockers(state, move.object_id, pose, move.to_on, clearance_m);
+  if (!blockers.empty()) {
+    return InfeasibleError("move " + move.object_id + " to " + SupportName(move.to_on) +
+                           ": within the clearance of " + blockers.front());
+  }
+  return Status::Ok();
+}
+
+Result<TabletopScene> ApplyMove(const TabletopScene& scene, const PlannedMove& move) {
+  TabletopScene out = scene;
+  TableObject* obj = out.Find(move.object_id);
+  if (obj == nullptr) return FailedPreconditionError("move: no object '" + move.object_id + "'");
+  if (!out.ObjectsOn(move.object_id).empty()) {
+    return FailedPreconditionError("move " + move.object_id + ": " +
+                                   out.ObjectsOn(move.object_id).front() + " stands on it");
+  }
+  if (move.to_on && (!out.Has(*move.to_on) || *move.to_on == move.object_id)) {
+    return FailedPreconditionError("move " + move.object_id + ": invalid support '" + *move.to_on +
+                                   "'");
+  }
+  obj->pose = Pose2{move.to.x, move.to.y, obj->pose.yaw_rad};
+  obj->on = move.to_on;
+  return out;
+}
+
+Result<std::vector<TabletopScene>> ApplyMoves(const TabletopScene& scene,
+                                              const std::vector<PlannedMove>& moves) {
+  std::vector<TabletopScene> out;
+  TabletopScene s = scene;
+  for (const auto& m : moves) {
+    SPATIALCOT_ASSIGN_OR_RETURN(s, ApplyMove(s, m));
+    out.push_back(s);
+  }
+  return out;
+}
+
+Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& current,
+                                                       const TabletopScene& target,
+                                                       const SequencerOptions& options) {
+  options.Validate();
+  SPATIALCOT_RETURN_IF_ERROR(current.Validate().WithContext("current scene"));
+  SPATIALCOT_RETURN_IF_ERROR(target.Validate().WithContext("target scene"));
+  if (current.objects.size() != target.objects.size()) {
+    return InvalidArgumentError("target scene has " + std::to_string(target.objects.size()) +
+                                " objects, the current scene " +
+                                std::to_string(current.objects.size()));
+  }
+  for (const auto& o : current.objects) {
+    if (!target.Has(o.id)) return InvalidArgumentError("target scene lacks object '" + o.id + "'");
+  }
+  const double c = options.clearance_m;
+  // The target itself must be a valid layout (poses with the current yaws, the world does not
+  // rotate objects).
+  TabletopScene goal = current;
+  for (auto& o : goal.objects) {
+    const TableObject& t = target.Get(o.id);
+    o.pose = Pose2{t.pose.x, t.pose.y, o.pose.yaw_rad};
+    o.on = t.on;
+  }
+  SPATIALCOT_RETURN_IF_ERROR(goal.Validate().WithContext("target scene"));
+  for (size_t i = 0; i < goal.objects.size(); ++i) {
+    const TableObject& a = goal.objects[i];
+    if (!a.on && FootprintExcursion(a.footprint(), a.pose, goal.table.polygon_T) > 1e-9) {
+      return InfeasibleError("target layout: " + a.id + " leaves the table");
+    }
+    if (a.on && !FootprintContains(goal.Get(*a.on), a.pose.p(), options.support_margin_m)) {
+      return InfeasibleError("target layout: the centre of " + a.id + " is off " + *a.on);
+    }
+    for (size_t j = i + 1; j < goal.objects.size(); ++j) {
+      const TableObject& b = goal.objects[j];
+      if (a.on != b.on) continue;
+      if (FootprintsOverlap(a.footprint(), a.pose, b.footprint(), b.pose, c - 1e-9)) {
+        return InfeasibleError("target layout: " + a.id + " and " + b.id +
+                               " overlap or are closer than the clearance");
+      }
+    }
+  }
+
+  TabletopScene state = current;
+  std::vector<PlannedMove> moves;
+  auto at_target = [&](const std::string& id) {
+    const TableObject& s = state.Get(id);
+    const TableObject& g = goal.Get(id);
+    return s.on == g.on && (s.pose.p() - g.pose.p()).norm() <= options.position_tolerance_m;
+  };
+  auto placeable = [&](const std::string& id, const Pose2& pose,
+                       const std::optional<std::string>& on) {
+    PlannedMove m;
+    m.object_id = id;
+    m.to = pose;
+    m.to_on = on;
+    if (!CheckMove(state, m, c).ok()) return false;
+    if (on && !FootprintContains(state.Get(*on), pose.p(), options.support_margin_m)) return false;
+    return true;
+  };
+  auto do_move = [&](const std::string& id, const Pose2& to, const std::optional<std::string>& on,
+                     std::string reason) -> Status {
+    if (static_cast<int>(moves.size()) >= options.max_moves) {
+      return InfeasibleError("rearrangement needs more than max_moves = " +
+                             std::to_string(options.max_moves) + " moves");
+    }
+    PlannedMove m;
+    m.object_id = id;
+    m.from = state.Get(id).pose;
+    m.from_on = state.Get(id).on;
+    m.to = Pose2{to.x, to.y, m.from.yaw_rad};
+    m.to_on = on;
+    m.reason = std::move(reason);
+    SPATIALCOT_RETURN_IF_ERROR(CheckMove(state, m, c));
+    SPATIALCOT_ASSIGN_OR_RETURN(state, ApplyMove(state, m));
+    moves.push_back(m);
+    return Status::Ok();
+  };
+  std::vector<std::string> pending_ids;
+  auto pending = [&] {
+    std::vector<std::string> p;
+    for (const auto& o : state.objects) {
+      if (!at_target(o.id)) p.push_back(o.id);
+    }
+    std::stable_sort(p.begin(), p.end(), [&](const std::string& a, const std::string& b) {
+      return Depth(goal, a) < Depth(goal, b);
+    });
+    return p;
+  };
+  // A table spot for `id` away from the other table-level objects and (when possible) from the
+  // targets of the objects still to be placed, nearest to `near`.
+  auto buffer_spot = [&](const std::string& id,
+                         const std::string& exclude_target_of) -> Result<Pose2> {
+    const TableObject& obj = state.Get(id);
+    for (int with_reservations = 1; with_reservations >= 0; --with_reservations) {
+      PlacementProblem pb;
+      pb.region = state.table.polygon_T;
+      pb.clearance_m = c + 1e-4;
+      PlacementObject me;
+      me.id = id;
+      me.footprint = obj.footprint();
+      me.current_pose = me.candidate_pose = obj.pose;
+      pb.objects.push_back(me);
+      for (const auto& o : state.objects) {
+        if (o.id == id || o.on) continue;
+        PlacementObject f;
+        f.id = o.id;
+        f.footprint = o.footprint();
+        f.current_pose = f.candidate_pose = o.pose;
+        f.movable = false;
+        pb.objects.push_back(f);
+      }
+      if (with_reservations) {
+        for (const auto& p : pending()) {
+          const TableObject& g = goal.Get(p);
+          if (p == id || g.on) continue;
+          PlacementObject f;
+          f.id = "target:" + p;
+          f.footprint = g.footprint();
+          f.current_pose = f.candidate_pose = g.pose;
+          f.movable = false;
+          pb.objects.push_back(f);
+        }
+      }
+      (void)exclude_target_of;
+      // Several starts over the table: the nearest free spot first, then a coarse grid.
+      std::vector<Vector2> starts = {obj.pose.p()};
+      const auto [lo, hi] = PolygonBounds(pb.region);
+      for (int gy = 0; gy < 4; ++gy) {
+        for (int gx = 0; gx < 5; ++gx) {
+          starts.emplace_back(lo.x() + (hi.x() - lo.x()) * (gx + 0.5) / 5,
+                              lo.y() + (hi.y() - lo.y()) * (gy + 0.5) / 4);
+        }
+      }
+      std::sort(starts.begin() + 1, starts.end(), [&](const Vector2& a, const Vector2& b) {
+        return (a - obj.pose.p()).norm() < (b - obj.pose.p()).norm();
+      });
+      RefineOptions ro;
+      ro.max_restarts = 1;
+      ro.seed = options.seed;
+      for (const Vector2& s : starts) {
+        pb.objects[0].candidate_pose.x = s.x();
+        pb.objects[0].candidate_pose.y = s.y();
+        const auto r = Refine(pb, ro);
+        if (r.ok()) return r->poses[0];
+      }
+    }
+    return InfeasibleError("no buffer spot on the table for " + id);
+  };
+  auto top_of = [&](std::string id) {
+    for (size_t guard = 0; guard <= state.objects.size(); ++guard) {
+      const auto above = state.ObjectsOn(id);
+      if (above.empty()) break;
+      id = above.front();
+    }
+    return id;
+  };
+  // Moves `id` (free) to its target when possible, else to a buffer spot on the table.
+  auto clear_away = [&](const std::string& id, const std::string& why) -> Status {
+    const TableObject& g = goal.Get(id);
+    const Pose2 tp{g.pose.x, g.pose.y, state.Get(id).pose.yaw_rad};
+    const bool support_ready = !g.on || (at_target(*g.on) && *g.on != id);
+    if (!at_target(id) && support_ready && placeable(id, tp, g.on)) {
+      return do_move(id, tp, g.on, "target (" + why + ")");
+    }
+    SPATIALCOT_ASSIGN_OR_RETURN(const Pose2 spot, buffer_spot(id, ""));
+    return do_move(id, spot, std::nullopt, "buffer (" + why + ")");
+  };
+
+  for (;;) {
+    const std::vector<std::string> todo = pending();
+    if (todo.empty()) break;
+    bool moved = false;
+    // 1. Anything that can go straight to its target, bottom-up.
+    for (const auto& id : todo) {
+      if (!state.ObjectsOn(id).empty()) continue;
+      const TableObject& g = goal.Get(id);
+      if (g.on && (!at_target(*g.on) || *g.on == id)) continue;
+      const Pose2 tp{g.pose.x, g.pose.y, state.Get(id).pose.yaw_rad};
+      if (placeable(id, tp, g.on)) {
+        SPATIALCOT_RETURN_IF_ERROR(do_move(id, tp, g.on, "target"));
+        moved = true;
+        break;
+      }
+    }
+    if (moved) continue;
+    // 2. Unstack: a pending object with something on it.
+    for (const auto& id : todo) {
+      if (state.ObjectsOn(id).empty()) continue;
+      SPATIALCOT_RETURN_IF_ERROR(clear_away(top_of(id), "unstack, frees " + id));
+      moved = true;
+      break;
+    }
+    if (moved) continue;
+    // 3. A target spot taken (or too close) by another object: move that one away.
+    for (const auto& id : todo) {
+      const TableObject& g = goal.Get(id);
+      if (g.on && !at_target(*g.on)) continue;  // its support comes first
+      const Pose2 tp{g.pose.x, g.pose.y, state.Get(id).pose.yaw_rad};
+      for (const auto& b : Blockers(state, id, tp, g.on, c)) {
+        if (at_target(b) && !state.ObjectsOn(b).empty()) continue;
+        SPATIALCOT_RETURN_IF_ERROR(clear_away(top_of(b), "blocks " + id));
+        moved = true;
+        break;
+      }
+      if (moved) break;
+    }
+    if (moved) continue;
+    // 4. A target support that is occupied by something else at its own target level.
+    std::ostringstream os;
+    os << "rearrangement: no move makes progress; pending:";
+    for (const auto& id : todo) os << " " << id;
+    return InfeasibleError(os.str());
+  }
+  return moves;
+}
+
+Result<ImageMovePoints> MoveToImage(const PlannedMove& move, const TabletopScene& state_before,
+                                    const PinholeCamera& camera) {
+  const TableObject* obj = state_before.Find(move.object_id);
+  if (obj == nullptr)
+    return FailedPreconditionError("MoveToImage: no object '" + move.object_id + "'");
+  const double z_top = state_before.BaseHeight(obj->id) + obj->height_m();
+  double z_end = 0.0;
+  if (move.to_on) {
+    const TableObject* s = state_before.Find(*move.to_on);
+    if (s == nullptr)
+      return FailedPreconditionError("MoveToImage: no support '" + *move.to_on + "'");
+    z_end = state_before.BaseHeight(s->id) + s->height_m();
+  }
+  ImageMovePoints out;
+  SPATIALCOT_ASSIGN_OR_RETURN(out.start_norm,
+                              camera.ProjectToNormalized(Vector3(obj->pose.x, obj->pose.y, z_top)));
+  SPATIALCOT_ASSIGN_OR_RETURN(out.end_norm,
+                              camera.ProjectToNormalized(Vector3(move.to.x, move.to.y, z_end)));
+  return out;
+}
+
+}  // namespace spatialcot::solvers
