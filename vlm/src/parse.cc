@@ -286,7 +286,15 @@ Result<std::vector<RawPoint>> ScanPoints(std::string_view text) {
     if (nested || e >= text.size()) continue;
     const std::string_view inner = text.substr(i + 1, e - i - 1);
     const auto parts = Split(inner, ',');
-    if (parts.size() < 2) continue;
+    if (parts.size() < 2) {
+      // "(0.5)" where a point was meant; "(1)" or "(s)" are prose.
+      const std::string only = Trim(parts[0]);
+      if (LooksNumeric(only) && only.find('.') != std::string::npos) {
+        return InvalidArgumentError("'" + std::string(text.substr(i, e + 1 - i)) +
+                                    "' has one number; expected a point (x, y)");
+      }
+      continue;
+    }
     bool numeric = true;
     for (const auto& p : parts) numeric = numeric && LooksNumeric(p);
     if (!numeric) continue;
@@ -643,14 +651,15 @@ Result<ReasonerOutput> ParseAction(const std::string& action, const std::vector<
       }
       const size_t detected = lower.find("detected ");
       if (!points.empty() ||
-          (detected != std::string::npos && lower.find("[]") != std::string::npos)) {
+          (detected != std::string::npos && Lower(stripped).find("[]") != std::string::npos)) {
         out.action = ActionKind::kPoints;
         out.points = points;
         if (detected != std::string::npos) {
           const size_t b = detected + 9;
           size_t e = lower.find(':', b);
           if (e == std::string::npos) e = lower.size();
-          std::string category = Trim(std::string_view(lower).substr(b, e - b));
+          const std::string original = StripDecoration(stripped);
+          std::string category = Trim(std::string_view(original).substr(b, e - b));
           if (category.size() > 3 && category.compare(category.size() - 3, 3, "(s)") == 0)
             category.resize(category.size() - 3);
           out.answer = StripDecoration(category);
@@ -783,6 +792,15 @@ Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& 
       joined += ' ';
     }
     SPATIALCOT_ASSIGN_OR_RETURN(format, DetectFormat(joined, copies, options));
+  }
+  if (format == CoordFormat::kMolmo) {
+    for (const auto& p : all) {
+      if (!p.molmo) {
+        return InvalidArgumentError(
+            "plain coordinates in an answer parsed as molmo (Molmo writes <point> tags); set "
+            "the format to normalized, qwen1000, pixels or auto");
+      }
+    }
   }
   if (format != CoordFormat::kMolmo && format != CoordFormat::kAuto) {
     for (const auto& p : all) {

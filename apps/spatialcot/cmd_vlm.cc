@@ -1,0 +1,150 @@
+// `spatialcot vlm ...`: answer parsing and the prompt catalogue (docs/vlm.md).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "command.h"
+#include "spatialcot/core/io.h"
+#include "spatialcot/vlm/parse.h"
+#include "spatialcot/vlm/prompts.h"
+
+namespace spatialcot::apps {
+namespace {
+
+struct ParseArgs {
+  std::string format = "normalized";
+  std::string image_size;
+  std::string kind = "tabletop";
+};
+
+Result<vlm::TaskKind> ParseKind(const std::string& name) {
+  if (name == "tabletop" || name == "manipulation") return vlm::TaskKind::kTabletop;
+  if (name == "navigation") return vlm::TaskKind::kNavigation;
+  if (name == "alignment") return vlm::TaskKind::kAlignment;
+  return InvalidArgumentError("unknown --kind '" + name +
+                              "' (known: tabletop, navigation, alignment)");
+}
+
+Status ParseImageSize(const std::string& text, int* width, int* height) {
+  const size_t x = text.find_first_of("xX");
+  auto positive = [](const std::string& s, int* out) {
+    if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    *out = std::stoi(s);
+    return *out > 0;
+  };
+  if (x == std::string::npos || !positive(text.substr(0, x), width) ||
+      !positive(text.substr(x + 1), height)) {
+    return InvalidArgumentError("--image-size '" + text + "': expected WxH, e.g. 640x480");
+  }
+  return Status::Ok();
+}
+
+/// Prints {"ok": false, "error": ...} and fails with exit code 2.
+[[noreturn]] void FailJson(const Status& status) {
+  Json j = {{"ok", false},
+            {"error", status.message()},
+            {"code", std::string(StatusCodeName(status.code()))}};
+  std::cout << j.dump() << "\n";
+  throw CommandFailed{2};
+}
+
+void RunParse(const ParseArgs& args) {
+  vlm::ParseOptions options;
+  auto format = vlm::ParseCoordFormat(args.format);
+  if (!format.ok()) FailJson(format.status());
+  options.format = *format;
+  auto kind = ParseKind(args.kind);
+  if (!kind.ok()) FailJson(kind.status());
+  options.kind = *kind;
+  if (!args.image_size.empty()) {
+    const Status s =
+        ParseImageSize(args.image_size, &options.image_width_px, &options.image_height_px);
+    if (!s.ok()) FailJson(s);
+  }
+  const std::string text((std::istreambuf_iterator<char>(std::cin)),
+                         std::istreambuf_iterator<char>());
+  auto parsed = vlm::ParseAnswer(text, options);
+  if (!parsed.ok()) FailJson(parsed.status());
+  Json j = {{"ok", true}};
+  j.update(vlm::OutputToJson(*parsed));
+  std::cout << j.dump() << "\n";
+}
+
+struct PromptArgs {
+  std::string id;
+  std::vector<std::string> slots;
+};
+
+void RunPrompt(const PromptArgs& args) {
+  std::map<std::string, std::string> slots;
+  for (const auto& kv : args.slots) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      Fail(InvalidArgumentError("--slot '" + kv + "': expected name=value"));
+    }
+    slots[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  std::cout << ValueOrFail(vlm::RenderPrompt(args.id, slots)) << "\n";
+}
+
+void RunPrompts(bool json) {
+  if (json) {
+    Json a = Json::array();
+    for (const auto& p : vlm::PromptCatalogue()) {
+      a.push_back({{"id", p.id},
+                   {"version", p.version},
+                   {"slots", p.slots},
+                   {"description", p.description},
+                   {"text", p.text}});
+    }
+    std::cout << a.dump(2) << "\n";
+    return;
+  }
+  for (const auto& p : vlm::PromptCatalogue()) {
+    std::string slots;
+    for (const auto& s : p.slots) slots += (slots.empty() ? "" : ",") + s;
+    std::cout << p.id << "\tv" << p.version << "\tslots: " << (slots.empty() ? "-" : slots) << "\t"
+              << p.description << "\n";
+  }
+}
+
+void RegisterVlmCommands(CLI::App& app) {
+  CLI::App* vlm = app.add_subcommand("vlm", "VLM answers and prompts: parse, prompt, prompts");
+  vlm->require_subcommand(1);
+
+  auto parse_args = std::make_shared<ParseArgs>();
+  CLI::App* parse = vlm->add_subcommand(
+      "parse",
+      "Parse a model answer read on stdin; print JSON {\"ok\", \"thought\", \"action\", "
+      "\"points\", ...} (points normalized). Exit code 2 on an unparsable answer.");
+  parse->add_option("--format", parse_args->format, "normalized|qwen1000|pixels|molmo|auto")
+      ->capture_default_str();
+  parse->add_option("--image-size", parse_args->image_size,
+                    "WxH of the image the model saw (pixels format, auto detection)");
+  parse->add_option("--kind", parse_args->kind, "tabletop|navigation|alignment")
+      ->capture_default_str();
+  parse->callback([parse_args] { RunParse(*parse_args); });
+
+  auto prompt_args = std::make_shared<PromptArgs>();
+  CLI::App* prompt = vlm->add_subcommand("prompt", "Print a rendered prompt of the catalogue");
+  prompt->add_option("id", prompt_args->id, "prompt id (see `spatialcot vlm prompts`)")->required();
+  prompt->add_option("--slot", prompt_args->slots, "slot value as name=value (repeatable)");
+  prompt->callback([prompt_args] { RunPrompt(*prompt_args); });
+
+  auto json = std::make_shared<bool>(false);
+  CLI::App* prompts = vlm->add_subcommand("prompts", "List the prompt catalogue");
+  prompts->add_flag("--json", *json, "print every prompt with its full text as JSON");
+  prompts->callback([json] { RunPrompts(*json); });
+}
+
+}  // namespace
+
+SPATIALCOT_REGISTER_COMMANDS(40, RegisterVlmCommands);
+
+}  // namespace spatialcot::apps

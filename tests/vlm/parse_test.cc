@@ -1,0 +1,128 @@
+#include "spatialcot/vlm/parse.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "spatialcot/core/tabletop.h"
+
+namespace spatialcot::vlm {
+namespace {
+
+ReasonerOutput MoveOutput() {
+  ReasonerOutput out;
+  out.thought = "The fork belongs left of the plate.\nThe left side is free.";
+  out.action = ActionKind::kMove;
+  out.move = ImageMove{{0.31, 0.62}, {0.55, 0.40}};
+  out.layout = {*out.move, ImageMove{{0.20, 0.30}, {0.25, 0.70}}};
+  IntendedRelation r1;
+  r1.relation = Relation::kLeftOf;
+  r1.subject_norm = {0.55, 0.40};
+  r1.reference_norm = {0.60, 0.45};
+  IntendedRelation r2;
+  r2.relation = Relation::kNear;
+  r2.subject_norm = {0.70, 0.52};
+  r2.reference_norm = {0.50, 0.55};
+  out.relations = {r1, r2};
+  return out;
+}
+
+TEST(FormatAnswer, WritesTheFixedGrammar) {
+  EXPECT_EQ(FormatMoveAction(ImageMove{{0.31, 0.62}, {0.55, 0.4}}),
+            "move (0.31, 0.62) to (0.55, 0.40)");
+  EXPECT_EQ(FormatManipulationAnswer(MoveOutput(), true),
+            "Thought: The fork belongs left of the plate.\nThe left side is free.\n"
+            "Action: move (0.31, 0.62) to (0.55, 0.40)\n"
+            "Plan: move (0.31, 0.62) to (0.55, 0.40); move (0.20, 0.30) to (0.25, 0.70)\n"
+            "Relations: (0.55, 0.40) left_of (0.60, 0.45); (0.70, 0.52) near (0.50, 0.55)");
+  ReasonerOutput simple;
+  simple.action = ActionKind::kMove;
+  simple.thought = "ignored without rationale";
+  simple.move = ImageMove{{0.1, 0.2}, {0.3, 0.4}};
+  EXPECT_EQ(FormatManipulationAnswer(simple, false), "Action: move (0.10, 0.20) to (0.30, 0.40)");
+  ReasonerOutput done;
+  done.action = ActionKind::kDone;
+  done.thought = "All set.";
+  EXPECT_EQ(FormatManipulationAnswer(done, true), "Thought: All set.\nAction: done");
+  EXPECT_EQ(FormatNavigationAnswer("Kitchen is left.", {0.3, 0.82}, "dishwasher"),
+            "Thought: Kitchen is left.\nAction: I should go to (0.30, 0.82) to find the "
+            "dishwasher.");
+}
+
+TEST(FormatAnswer, RejectsWhatTheGrammarCannotSay) {
+  ReasonerOutput goto_output;
+  goto_output.action = ActionKind::kGoTo;
+  EXPECT_THROW(FormatManipulationAnswer(goto_output, true), std::invalid_argument);
+  ReasonerOutput no_move;
+  no_move.action = ActionKind::kMove;
+  EXPECT_THROW(FormatManipulationAnswer(no_move, true), std::invalid_argument);
+  EXPECT_THROW(FormatMoveAction(ImageMove{{1.2, 0.5}, {0.1, 0.1}}), std::invalid_argument);
+}
+
+TEST(FormatAnswer, RoundTripsThroughParseAnswer) {
+  const ReasonerOutput original = MoveOutput();
+  const auto parsed = ParseAnswer(FormatManipulationAnswer(original, true));
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  EXPECT_EQ(parsed->thought, original.thought);
+  EXPECT_EQ(parsed->action, ActionKind::kMove);
+  EXPECT_TRUE(parsed->move->start_norm.isApprox(original.move->start_norm));
+  ASSERT_EQ(parsed->layout.size(), 2u);
+  EXPECT_TRUE(parsed->layout[1].end_norm.isApprox(original.layout[1].end_norm));
+  ASSERT_EQ(parsed->relations.size(), 2u);
+  EXPECT_EQ(parsed->relations[1].relation, Relation::kNear);
+  EXPECT_TRUE(parsed->relations[0].reference_norm.isApprox(Vector2(0.60, 0.45)));
+
+  ParseOptions nav;
+  nav.kind = TaskKind::kNavigation;
+  const auto goto_parsed =
+      ParseAnswer(FormatNavigationAnswer("Beds are in bedrooms.", {0.71, 0.88}, "bed"), nav);
+  ASSERT_TRUE(goto_parsed.ok()) << goto_parsed.status();
+  EXPECT_EQ(goto_parsed->action, ActionKind::kGoTo);
+  EXPECT_EQ(goto_parsed->thought, "Beds are in bedrooms.");
+  EXPECT_TRUE(goto_parsed->points.at(0).isApprox(Vector2(0.71, 0.88)));
+}
+
+TEST(ParseAnswer, FormatNamesRoundTrip) {
+  for (CoordFormat f : {CoordFormat::kNormalized, CoordFormat::kQwen1000, CoordFormat::kPixels,
+                        CoordFormat::kMolmo, CoordFormat::kAuto}) {
+    const auto parsed = ParseCoordFormat(CoordFormatName(f));
+    ASSERT_TRUE(parsed.ok());
+    EXPECT_EQ(*parsed, f);
+  }
+  const auto bad = ParseCoordFormat("percent");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("qwen1000"), std::string::npos);
+}
+
+TEST(ParseAnswer, ErrorsSayWhatWasExpected) {
+  const auto one = ParseAnswer("Thought: t\nAction: move (0.31, 0.62)");
+  ASSERT_FALSE(one.ok());
+  EXPECT_EQ(one.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(one.status().message().find("a move needs a start and an end point"),
+            std::string::npos);
+  const auto range = ParseAnswer("Action: move (0.31, 1.62) to (0.55, 0.40)");
+  ASSERT_FALSE(range.ok());
+  EXPECT_EQ(range.status().code(), StatusCode::kOutOfRange);
+  ParseOptions auto_options;
+  auto_options.format = CoordFormat::kAuto;
+  auto_options.image_width_px = 640;
+  auto_options.image_height_px = 480;
+  const auto ambiguous = ParseAnswer("Action: move (320, 240) to (480, 120)", auto_options);
+  ASSERT_FALSE(ambiguous.ok());
+  EXPECT_NE(ambiguous.status().message().find("set an explicit format"), std::string::npos);
+}
+
+TEST(ParseAnswer, JsonOfAnOutput) {
+  const auto parsed = ParseAnswer(FormatManipulationAnswer(MoveOutput(), true));
+  ASSERT_TRUE(parsed.ok());
+  const Json j = OutputToJson(*parsed);
+  EXPECT_EQ(j["action"], "move");
+  EXPECT_EQ(j["points"].size(), 2u);
+  EXPECT_DOUBLE_EQ(j["move"][1][0].get<double>(), 0.55);
+  EXPECT_EQ(j["plan"].size(), 2u);
+  EXPECT_EQ(j["relations"][0]["relation"], "left_of");
+  EXPECT_FALSE(j.contains("answer"));
+}
+
+}  // namespace
+}  // namespace spatialcot::vlm
