@@ -128,6 +128,7 @@ class Builder {
                                         const std::vector<uint8_t>& grow);
   std::vector<std::vector<int>> SegmentByLabels(const std::vector<uint8_t>& support);
   void SplitStacks(std::vector<std::vector<int>>* segments);
+  void MergeFragments(std::vector<std::vector<int>>* segments);
   bool TrySplit(const std::vector<int>& seg, std::vector<std::vector<int>>* parts);
   std::vector<std::vector<int>> Components(const std::vector<int>& members);
   Vector2 ToS2(const Vector3f& p) const {
@@ -161,10 +162,24 @@ void Builder::MakeWork() {
     const size_t m = size_t(w_.W) * w_.H;
     w_.q.resize(m);
     w_.valid.assign(m, 0);
-    w_.weight.assign(m, 1);
+    w_.weight.assign(m, st * st);  // input pixels per cell: thresholds stay in input points
     for (int v = 0; v < w_.H; ++v) {
       for (int u = 0; u < w_.W; ++u) {
-        const auto& p = cloud_.points[size_t(v) * st * cloud_.width + size_t(u) * st];
+        // The cell's top-left pixel, or its first valid pixel (row-major) when that one is
+        // invalid, so scattered NaNs do not empty cells.
+        const CloudPoint* pp = nullptr;
+        const auto& tl = cloud_.points[size_t(v) * st * cloud_.width + size_t(u) * st];
+        if (Finite(tl)) pp = &tl;
+        for (int dv = 0; dv < st && !pp; ++dv) {
+          for (int du = 0; du < st && !pp; ++du) {
+            const int uu = u * st + du, vv = v * st + dv;
+            if (uu >= cloud_.width || vv >= cloud_.height) continue;
+            const auto& c = cloud_.points[size_t(vv) * cloud_.width + uu];
+            if (Finite(c)) pp = &c;
+          }
+        }
+        const CloudPoint& p =
+            pp ? *pp : cloud_.points[size_t(v) * st * cloud_.width + size_t(u) * st];
         const size_t k = size_t(v) * w_.W + u;
         w_.q[k] = Vector3f(p.x, p.y, p.z);
         w_.valid[k] = Finite(p);
@@ -498,7 +513,9 @@ bool Builder::TrySplit(const std::vector<int>& seg, std::vector<std::vector<int>
   std::map<int, int> hist;
   for (int k : seg) {
     if (w_.h[k] < o_.min_stack_surface_height_m) continue;
-    if (w_.normal[k].dot(nf) > cos_h) hist[static_cast<int>(std::floor(w_.h[k] / kBin))] += 1;
+    if (w_.normal[k].dot(nf) > cos_h) {
+      hist[static_cast<int>(std::floor(w_.h[k] / kBin))] += w_.weight[k];
+    }
   }
   int seg_weight = 0;
   for (int k : seg) seg_weight += w_.weight[k];
@@ -576,6 +593,51 @@ bool Builder::TrySplit(const std::vector<int>& seg, std::vector<std::vector<int>
     return true;
   }
   return false;
+}
+
+// Small segments (handles cut off at a crease, sensor veils at depth edges) join the nearest
+// larger segment when it is within fragment_merge_distance_m, else stay as they are.
+void Builder::MergeFragments(std::vector<std::vector<int>>* segments) {
+  auto& segs = *segments;
+  const size_t n = segs.size();
+  std::vector<int> weight(n, 0);
+  std::vector<Eigen::AlignedBox3f> box(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (int k : segs[i]) {
+      weight[i] += w_.weight[k];
+      box[i].extend(w_.q[k]);
+    }
+  }
+  const float r = static_cast<float>(o_.fragment_merge_distance_m);
+  std::vector<int> target(n, -1);
+  for (size_t i = 0; i < n; ++i) {
+    if (weight[i] >= o_.fragment_max_points) continue;
+    float best = r * r;
+    for (size_t j = 0; j < n; ++j) {
+      if (j == i || weight[j] < o_.fragment_max_points) continue;
+      if (box[i].exteriorDistance(box[j]) > r) continue;
+      for (int a : segs[i]) {
+        for (int b : segs[j]) {
+          const float d2 = (w_.q[a] - w_.q[b]).squaredNorm();
+          if (d2 < best) {
+            best = d2;
+            target[i] = static_cast<int>(j);
+          }
+        }
+      }
+    }
+  }
+  std::vector<std::vector<int>> out;
+  for (size_t i = 0; i < n; ++i) {
+    if (target[i] >= 0) {
+      segs[target[i]].insert(segs[target[i]].end(), segs[i].begin(), segs[i].end());
+      segs[i].clear();
+    }
+  }
+  for (auto& sg : segs) {
+    if (!sg.empty()) out.push_back(std::move(sg));
+  }
+  segs = std::move(out);
 }
 
 void Builder::SplitStacks(std::vector<std::vector<int>>* segments) {
@@ -666,6 +728,7 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
   } else {
     MarkCreases(cand);
     segs = Segment(cand, low);
+    MergeFragments(&segs);
     SplitStacks(&segs);
   }
 

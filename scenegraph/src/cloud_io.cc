@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <vector>
 
@@ -136,8 +137,26 @@ Result<PointCloud> LoadPointCloud(const std::filesystem::path& path, const LoadO
   try {
     if (ext == ".pcd") {
       pcl::PCDReader reader;
+      // PCL's read() crashes on some malformed headers (no points): check the header first.
+      pcl::PCLPointCloud2 header;
+      Eigen::Vector4f origin;
+      Eigen::Quaternionf orientation;
+      int version = 0, data_type = 0;
+      unsigned int data_idx = 0;
+      if (reader.readHeader(path.string(), header, origin, orientation, version, data_type,
+                            data_idx) < 0 ||
+          header.fields.empty()) {
+        return InvalidArgumentError(path.string() +
+                                    " is not a valid PCD file (bad or empty header)");
+      }
       rc = reader.read(path.string(), blob);
     } else if (ext == ".ply") {
+      std::ifstream in(path);
+      std::string magic;
+      std::getline(in, magic);
+      if (magic.rfind("ply", 0) != 0) {
+        return InvalidArgumentError(path.string() + " is not a PLY file (no 'ply' magic line)");
+      }
       pcl::PLYReader reader;
       rc = reader.read(path.string(), blob);
     } else {

@@ -59,8 +59,12 @@ struct BuilderOptions {
   int normal_radius_px = 2;
   /// Voxel size for unorganized clouds (0 = none).
   double voxel_size_m = 0.004;
-  /// Segments with fewer points are merged into a touching object or dropped.
-  int min_object_points = 200;
+  /// Segments with fewer (input) points are grown into a touching object or dropped.
+  int min_object_points = 300;
+  /// Segments with fewer points than this join the nearest larger segment when within
+  /// fragment_merge_distance_m (handles cut off at a crease, veils at depth edges).
+  int fragment_max_points = 1200;
+  double fragment_merge_distance_m = 0.02;
   /// Stacked objects: split at a horizontal surface at least this high above the support with at
   /// least `min_stack_surface_points` points (< 0 disables stacking splits).
   double min_stack_surface_height_m = 0.03;

@@ -1,0 +1,557 @@
+// Tests of the scenegraph module: synthetic clouds (seeded) and the real clouds of ../shared/data.
+#include "spatialcot/scenegraph/scenegraph.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "spatialcot/core/camera.h"
+#include "spatialcot/core/io.h"
+#include "spatialcot/core/random.h"
+
+namespace spatialcot::scenegraph {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---------- A synthetic tabletop rendered by ray casting (table frame T: z up, top at z = 0) ----
+
+struct Box {
+  Vector3 lo, hi;
+  uint32_t label;
+  uint8_t r, g, b;
+};
+
+struct Synthetic {
+  PointCloud cloud_C;  // organized, camera frame
+  PinholeCamera camera;
+  std::vector<Box> boxes;
+};
+
+std::optional<double> HitBox(const Ray& ray, const Box& box) {
+  double t0 = 0, t1 = 1e9;
+  for (int a = 0; a < 3; ++a) {
+    const double d = ray.direction[a];
+    if (std::abs(d) < 1e-12) {
+      if (ray.origin[a] < box.lo[a] || ray.origin[a] > box.hi[a]) return std::nullopt;
+      continue;
+    }
+    double ta = (box.lo[a] - ray.origin[a]) / d, tb = (box.hi[a] - ray.origin[a]) / d;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return std::nullopt;
+  }
+  return t0;
+}
+
+// Two boxes side by side and a third stacked on the right one; a 1.2 x 0.8 m table top; 2 mm
+// depth noise; 640 x 480.
+Synthetic MakeScene(uint64_t seed, int width = 640, int height = 480) {
+  CameraIntrinsics K;
+  K.width_px = width;
+  K.height_px = height;
+  K.fx_px = K.fy_px = 525.0 * width / 640.0;
+  K.cx_px = width / 2.0;
+  K.cy_px = height / 2.0;
+  Synthetic s{
+      PointCloud{}, PinholeCamera::LookAt(K, Vector3(0, -0.9, 0.7), Vector3(0, 0.05, 0)), {}};
+  s.boxes = {{Vector3(-0.25, -0.05, 0), Vector3(-0.13, 0.07, 0.10), 20, 200, 40, 40},
+             {Vector3(0.08, -0.08, 0), Vector3(0.26, 0.10, 0.08), 30, 40, 200, 40},
+             {Vector3(0.12, -0.04, 0.08), Vector3(0.22, 0.06, 0.15), 40, 40, 40, 200}};
+  RandomGenerator rng(seed);
+  PointCloud& c = s.cloud_C;
+  c.width = width;
+  c.height = height;
+  c.points.resize(size_t(width) * height);
+  const Isometry3 X_CW = s.camera.X_WC().inverse();
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const Ray ray = s.camera.RayThroughPixel(Vector2(u + 0.5, v + 0.5));
+      double best = std::numeric_limits<double>::infinity();
+      const Box* hit = nullptr;
+      for (const auto& b : s.boxes) {
+        auto t = HitBox(ray, b);
+        if (t && *t < best) {
+          best = *t;
+          hit = &b;
+        }
+      }
+      bool table = false;
+      if (ray.direction.z() < -1e-9) {
+        const double t = -ray.origin.z() / ray.direction.z();
+        const Vector3 p = ray.origin + t * ray.direction;
+        if (t < best && std::abs(p.x()) < 0.6 && std::abs(p.y()) < 0.4) {
+          best = t;
+          hit = nullptr;
+          table = true;
+        }
+      }
+      if (!hit && !table) continue;  // NaN: nothing behind the table
+      const Vector3 p_W = ray.origin + (best + rng.Normal(0, 0.002)) * ray.direction;
+      const Vector3 p_C = X_CW * p_W;
+      CloudPoint& q = c.points[size_t(v) * width + u];
+      q.x = static_cast<float>(p_C.x());
+      q.y = static_cast<float>(p_C.y());
+      q.z = static_cast<float>(p_C.z());
+      if (hit) {
+        q.r = hit->r, q.g = hit->g, q.b = hit->b, q.label = hit->label;
+      } else {
+        q.r = q.g = q.b = 180;
+        q.label = 1;
+      }
+    }
+  }
+  return s;
+}
+
+PointCloud Transformed(const PointCloud& in, const Isometry3& X_NO) {
+  PointCloud out = in;
+  for (auto& p : out.points) {
+    if (!std::isfinite(p.x)) continue;
+    const Vector3 q = X_NO * Vector3(p.x, p.y, p.z);
+    p.x = static_cast<float>(q.x());
+    p.y = static_cast<float>(q.y());
+    p.z = static_cast<float>(q.z());
+  }
+  return out;
+}
+
+const SceneObject* ObjectNear(const SceneGraph& g, const Vector3& p_F, double tol) {
+  const SceneObject* best = nullptr;
+  double bd = tol;
+  for (const auto& o : g.objects) {
+    const double d = (o.centroid_F - p_F).norm();
+    if (d < bd) {
+      bd = d;
+      best = &o;
+    }
+  }
+  return best;
+}
+
+bool HasRelation(const SceneGraph& g, int a, const std::string& rel, int b) {
+  for (const auto& r : g.relations) {
+    if (r.subject == a && r.relation == rel && r.object == b) return true;
+  }
+  return false;
+}
+
+// ---------- Synthetic scenes ----------
+
+TEST(BuildSceneGraph, SyntheticCameraFrameSceneHasObjectsStackAndRelations) {
+  const Synthetic s = MakeScene(7);
+  if (const char* dump = std::getenv("SCENEGRAPH_TEST_DUMP")) (void)WritePcd(dump, s.cloud_C);
+  BuilderOptions options;
+  BuildSummary summary;
+  auto g = BuildSceneGraph(s.cloud_C, options, &summary);
+  ASSERT_TRUE(g.ok()) << g.status();
+  EXPECT_EQ(summary.n_objects, 3) << summary.BriefReport();
+  ASSERT_EQ(g->objects.size(), 3u);
+  // The support normal points towards the camera (at the origin of C) and is the table's up.
+  const Vector3 up_C = s.camera.X_WC().inverse().linear() * Vector3::UnitZ();
+  EXPECT_GT(g->support.normal.dot(up_C), 0.999);
+  std::vector<const SceneObject*> found;
+  for (const auto& b : s.boxes) {
+    // The object near the centroid of the box's visible (labelled) points.
+    Vector3 c = Vector3::Zero();
+    int n = 0;
+    for (const auto& p : s.cloud_C.points) {
+      if (p.label == b.label) {
+        c += Vector3(p.x, p.y, p.z);
+        ++n;
+      }
+    }
+    ASSERT_GT(n, 500);
+    const SceneObject* o = ObjectNear(*g, c / n, 0.01);
+    ASSERT_NE(o, nullptr) << "box with label " << b.label;
+    found.push_back(o);
+    EXPECT_NEAR(o->height_m, b.hi.z(), 0.01);
+    EXPECT_NEAR(o->bottom_m, b.lo.z(), 0.02);
+    EXPECT_EQ(o->label, b.label);
+  }
+  // Stacked box 2 on box 1; 0 and 1 on the support.
+  ASSERT_TRUE(found[2]->on.has_value());
+  EXPECT_EQ(*found[2]->on, found[1]->id);
+  EXPECT_FALSE(found[0]->on.has_value());
+  EXPECT_FALSE(found[1]->on.has_value());
+  EXPECT_TRUE(HasRelation(*g, found[2]->id, "on", found[1]->id));
+  EXPECT_TRUE(HasRelation(*g, found[1]->id, "supports", found[2]->id));
+  EXPECT_TRUE(HasRelation(*g, found[0]->id, "on", -1));
+  // Box 0 is at T's -x: left of box 1 seen from the camera (which looks along +y).
+  EXPECT_TRUE(HasRelation(*g, found[0]->id, "left_of", found[1]->id));
+  EXPECT_TRUE(HasRelation(*g, found[1]->id, "right_of", found[0]->id));
+  EXPECT_FALSE(HasRelation(*g, found[0]->id, "right_of", found[1]->id));
+  // Footprint sizes of the visible boxes (the hidden back faces do not shrink the footprint much
+  // for boxes seen from above).
+  EXPECT_NEAR(std::max(found[1]->footprint_size_m.x(), found[1]->footprint_size_m.y()), 0.18, 0.02);
+  // Per-pixel assignment agrees with the labels.
+  auto score = ScoreAgainstLabels(*g, s.cloud_C, ScoreOptions{10, 500, 0.5});
+  ASSERT_TRUE(score.ok()) << score.status();
+  EXPECT_EQ(score->n_segments, 3);
+  EXPECT_DOUBLE_EQ(score->precision, 1.0);
+  EXPECT_DOUBLE_EQ(score->recall, 1.0);
+  EXPECT_LT(score->median_centroid_error_m, 0.005);
+}
+
+TEST(BuildSceneGraph, CloudInTableFrameGivesSupportFrameEqualToTableFrame) {
+  const Synthetic s = MakeScene(8);
+  const PointCloud cloud_T = Transformed(s.cloud_C, s.camera.X_WC());
+  BuilderOptions options;
+  options.viewpoint_F = s.camera.X_WC().translation();
+  auto g = BuildSceneGraph(cloud_T, options);
+  ASSERT_TRUE(g.ok()) << g.status();
+  const Isometry3& X = g->support.X_FS;
+  EXPECT_LT((X.linear() - Eigen::Matrix3d::Identity()).norm(), 0.01);
+  EXPECT_LT(X.translation().norm(), 0.005);
+  EXPECT_NEAR(g->support.normal.z(), 1.0, 1e-3);
+  ASSERT_EQ(g->objects.size(), 3u);
+  // Footprints in S are then in T: the lone box's footprint centre and size.
+  const SceneObject* o = ObjectNear(*g, Vector3(-0.19, 0.01, 0.05), 0.06);
+  ASSERT_NE(o, nullptr);
+  EXPECT_NEAR(o->footprint_pose_S.x, -0.19, 0.015);
+  EXPECT_NEAR(o->footprint_pose_S.y, 0.01, 0.015);
+  EXPECT_NEAR(o->footprint_size_m.x(), 0.12, 0.02);
+  EXPECT_NEAR(o->footprint_size_m.y(), 0.12, 0.02);
+  for (const auto& p : o->footprint_S) {
+    EXPECT_GT(p.x(), -0.26);
+    EXPECT_LT(p.x(), -0.12);
+  }
+}
+
+TEST(BuildSceneGraph, RobustToNaNs) {
+  Synthetic s = MakeScene(9);
+  RandomGenerator rng(99);
+  for (auto& p : s.cloud_C.points) {
+    if (rng.Bernoulli(0.3)) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+  }
+  auto g = BuildSceneGraph(s.cloud_C, BuilderOptions{});
+  ASSERT_TRUE(g.ok()) << g.status();
+  EXPECT_EQ(g->objects.size(), 3u);
+}
+
+TEST(BuildSceneGraph, EmptyAndAllInvalidCloudsAreErrors) {
+  PointCloud empty;
+  auto g = BuildSceneGraph(empty, BuilderOptions{});
+  ASSERT_FALSE(g.ok());
+  EXPECT_EQ(g.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(g.status().message().find("empty"), std::string::npos);
+  PointCloud nans;
+  nans.width = 10;
+  nans.height = 10;
+  nans.points.resize(100);
+  g = BuildSceneGraph(nans, BuilderOptions{});
+  ASSERT_FALSE(g.ok());
+  EXPECT_NE(g.status().message().find("valid"), std::string::npos);
+}
+
+TEST(BuildSceneGraph, NoPlaneIsNotFound) {
+  // Points on a sphere of radius 0.5 m: any 2 cm slab holds at most 2% of them.
+  PointCloud ball;
+  RandomGenerator rng(5);
+  for (int i = 0; i < 20000; ++i) {
+    Vector3 p(rng.Normal(), rng.Normal(), rng.Normal());
+    p = p.normalized() * 0.5 + Vector3(0, 0, 2);
+    CloudPoint q;
+    q.x = static_cast<float>(p.x());
+    q.y = static_cast<float>(p.y());
+    q.z = static_cast<float>(p.z());
+    ball.points.push_back(q);
+  }
+  ball.width = static_cast<int>(ball.points.size());
+  auto g = BuildSceneGraph(ball, BuilderOptions{});
+  ASSERT_FALSE(g.ok());
+  EXPECT_EQ(g.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(g.status().message().find("no support plane"), std::string::npos);
+}
+
+TEST(BuildSceneGraph, MillimetreCloudsAreRejectedOrConverted) {
+  const Synthetic s = MakeScene(10);
+  PointCloud mm = s.cloud_C;
+  ScaleCloud(mm, 1000.0);
+  auto g = BuildSceneGraph(mm, BuilderOptions{});
+  ASSERT_FALSE(g.ok());
+  EXPECT_NE(g.status().message().find("millimetres"), std::string::npos);
+  // Through a file: auto converts, explicit mm converts, explicit m keeps (and the builder
+  // rejects).
+  const fs::path dir = fs::temp_directory_path() / ("sg_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "mm.pcd";
+  ASSERT_TRUE(WritePcd(file, mm).ok());
+  for (LengthUnits units : {LengthUnits::kAuto, LengthUnits::kMillimetres}) {
+    LoadOptions lo;
+    lo.units = units;
+    auto cloud = LoadPointCloud(file, lo);
+    ASSERT_TRUE(cloud.ok()) << cloud.status();
+    EXPECT_EQ(cloud->width, 640);
+    EXPECT_EQ(cloud->height, 480);
+    EXPECT_LT(MedianRange(*cloud), 3.0);
+    auto g2 = BuildSceneGraph(*cloud, BuilderOptions{});
+    ASSERT_TRUE(g2.ok()) << g2.status();
+    EXPECT_EQ(g2->objects.size(), 3u);
+  }
+  LoadOptions metres;
+  metres.units = LengthUnits::kMetres;
+  auto raw = LoadPointCloud(file, metres);
+  ASSERT_TRUE(raw.ok());
+  EXPECT_GT(MedianRange(*raw), 100.0);
+  // Labels survive the round trip.
+  size_t labelled = 0;
+  for (const auto& p : raw->points) labelled += p.label >= 20;
+  EXPECT_GT(labelled, 1000u);
+  fs::remove_all(dir);
+}
+
+TEST(BuildSceneGraph, UnorganizedCloudGivesTheSameObjects) {
+  const Synthetic s = MakeScene(11);
+  PointCloud flat;
+  for (const auto& p : s.cloud_C.points) {
+    if (std::isfinite(p.x)) flat.points.push_back(p);
+  }
+  flat.width = static_cast<int>(flat.points.size());
+  BuilderOptions options;
+  options.assign_points_unorganized = true;
+  auto g = BuildSceneGraph(flat, options);
+  ASSERT_TRUE(g.ok()) << g.status();
+  EXPECT_EQ(g->objects.size(), 3u);
+  auto score = ScoreAgainstLabels(*g, flat, ScoreOptions{10, 500, 0.5});
+  ASSERT_TRUE(score.ok()) << score.status();
+  EXPECT_GE(score->recall, 1.0);
+  EXPECT_GE(score->precision, 1.0);
+}
+
+TEST(BuildSceneGraph, SegmentByLabelsUsesInstanceLabelsAndCategories) {
+  const Synthetic s = MakeScene(12, 320, 240);
+  BuilderOptions options;
+  options.segment_by_labels = true;
+  options.label_categories = {{20, "cup"}, {30, "box"}, {40, "book"}};
+  auto g = BuildSceneGraph(s.cloud_C, options);
+  ASSERT_TRUE(g.ok()) << g.status();
+  ASSERT_EQ(g->objects.size(), 3u);
+  EXPECT_EQ(ObjectsOfCategory(*g, "box").size(), 1u);
+  EXPECT_EQ(ObjectsOfCategory(*g, "BOOK").size(), 1u);
+  EXPECT_TRUE(ObjectsOfCategory(*g, "plate").empty());
+  const SceneObject* book = ObjectsOfCategory(*g, "book")[0];
+  const SceneObject* box = ObjectsOfCategory(*g, "box")[0];
+  ASSERT_TRUE(book->on.has_value());
+  EXPECT_EQ(*book->on, box->id);
+  const auto rels = RelationsBetween(*g, book->id, box->id);
+  EXPECT_NE(std::find(rels.begin(), rels.end(), "on"), rels.end());
+}
+
+TEST(BuildSceneGraph, OptionsValidate) {
+  BuilderOptions o;
+  EXPECT_NO_THROW(o.Validate());
+  o.plane_distance_threshold_m = 0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o = BuilderOptions{};
+  o.up_hint_F = Vector3::Zero();
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  EXPECT_THROW((void)BuildSceneGraph(PointCloud{}, o), std::invalid_argument);
+}
+
+// ---------- Queries ----------
+
+TEST(Queries, ObjectAtPixelObjectAtAndFreeRadius) {
+  const Synthetic s = MakeScene(13);
+  auto g = BuildSceneGraph(s.cloud_C, BuilderOptions{});
+  ASSERT_TRUE(g.ok()) << g.status();
+  // Camera in F (= C): the identity pose with the same intrinsics.
+  const PinholeCamera cam_F(s.camera.intrinsics(), Isometry3::Identity());
+  const Isometry3 X_CW = s.camera.X_WC().inverse();
+  for (const auto& b : s.boxes) {
+    // The centre of the front face (facing the camera at -y).
+    const Vector3 front_W(0.5 * (b.lo.x() + b.hi.x()), b.lo.y(), 0.5 * (b.lo.z() + b.hi.z()));
+    auto xy = s.camera.ProjectToNormalized(front_W);
+    ASSERT_TRUE(xy.ok());
+    const SceneObject* a = ObjectAtPixel(*g, *xy);
+    ASSERT_NE(a, nullptr);
+    EXPECT_EQ(a->label, b.label);
+    const SceneObject* c = ObjectAt(*g, cam_F, *xy);
+    ASSERT_NE(c, nullptr);
+    EXPECT_EQ(c->id, a->id);
+    (void)X_CW;
+  }
+  // A table pixel far from everything: no object within the radius.
+  auto table_xy = s.camera.ProjectToNormalized(Vector3(-0.45, -0.2, 0));
+  ASSERT_TRUE(table_xy.ok());
+  EXPECT_EQ(ObjectAtPixel(*g, *table_xy), nullptr);
+  // Free radius: 0 inside a footprint, positive on the free table, smaller near objects.
+  const SceneObject& o0 = g->objects[0];
+  EXPECT_EQ(FreeRadiusAt(*g, o0.footprint_pose_S.p()), 0.0);
+  const Isometry3 X_SF = g->support.X_FS.inverse();
+  const Vector3 free_S = X_SF * (X_CW * Vector3(-0.45, -0.2, 0));
+  const Vector3 near_S = X_SF * (X_CW * Vector3(-0.05, 0.0, 0));
+  const double r_free = FreeRadiusAt(*g, free_S.head<2>());
+  const double r_near = FreeRadiusAt(*g, near_S.head<2>());
+  EXPECT_GT(r_free, 0.05);
+  EXPECT_GT(r_near, 0.0);
+  EXPECT_LT(r_near, 0.1);
+  // Outside the table: no free area.
+  const Vector3 off_S = X_SF * (X_CW * Vector3(0.0, -1.0, 0));
+  EXPECT_EQ(FreeRadiusAt(*g, off_S.head<2>()), 0.0);
+}
+
+// ---------- Real data ----------
+
+fs::path Data(const std::string& rel) {
+  return fs::path(SPATIALCOT_TEST_DATA_DIR) / "pointclouds" / rel;
+}
+
+TEST(RealData, MugSceneHasTheTableAndExactlyTheMug) {
+  auto cloud = LoadPointCloud(Data("pcl/table_scene_mug_stereo_textured.pcd"));
+  ASSERT_TRUE(cloud.ok()) << cloud.status();
+  EXPECT_EQ(cloud->width, 640);
+  EXPECT_EQ(cloud->height, 480);
+  auto g = BuildSceneGraph(*cloud, BuilderOptions{});
+  ASSERT_TRUE(g.ok()) << g.status();
+  EXPECT_GT(g->support.n_inliers, 50000);
+  // The normal points towards the sensor at the origin.
+  EXPECT_LT(g->support.offset, 0.0 + 1e9);
+  EXPECT_GT(g->support.offset, 0.0);  // n.(0) + offset > 0: the origin is above the plane
+  ASSERT_EQ(g->objects.size(), 1u);
+  const SceneObject& mug = g->objects[0];
+  EXPECT_FALSE(mug.on.has_value());
+  // A mug: about 8-12 cm tall, 7-13 cm wide, standing on the table.
+  EXPECT_GT(mug.height_m, 0.08);
+  EXPECT_LT(mug.height_m, 0.13);
+  EXPECT_LT(mug.bottom_m, 0.02);
+  EXPECT_GT(mug.footprint_size_m.maxCoeff(), 0.07);
+  EXPECT_LT(mug.footprint_size_m.maxCoeff(), 0.16);
+  EXPECT_GT(mug.n_points, 5000);
+}
+
+class MosdTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MosdTest, PrecisionRecallAndCentroidError) {
+  auto cloud = LoadPointCloud(Data("mosd/" + GetParam() + ".pcd"));
+  ASSERT_TRUE(cloud.ok()) << cloud.status();
+  BuilderOptions options;  // the geometric pipeline: labels are not used
+  auto g = BuildSceneGraph(*cloud, options);
+  ASSERT_TRUE(g.ok()) << g.status();
+  auto score = ScoreAgainstLabels(*g, *cloud);
+  ASSERT_TRUE(score.ok()) << score.status();
+  SCOPED_TRACE(score->Report());
+  EXPECT_GE(score->n_segments, 2);
+  EXPECT_GE(score->precision, 0.9);
+  EXPECT_GE(score->recall, 0.9);
+  EXPECT_LE(score->median_centroid_error_m, 0.01);
+  // The oracle mode reproduces the labels exactly.
+  options.segment_by_labels = true;
+  auto gl = BuildSceneGraph(*cloud, options);
+  ASSERT_TRUE(gl.ok()) << gl.status();
+  auto sl = ScoreAgainstLabels(*gl, *cloud);
+  ASSERT_TRUE(sl.ok());
+  EXPECT_DOUBLE_EQ(sl->recall, 1.0);
+  EXPECT_LT(sl->median_centroid_error_m, 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, MosdTest,
+                         ::testing::Values("test0", "test16", "test31", "test55"));
+
+TEST(RealData, Test16StackedBoxesSeparateWithOnRelation) {
+  auto cloud = LoadPointCloud(Data("mosd/test16.pcd"));
+  ASSERT_TRUE(cloud.ok()) << cloud.status();
+  auto g = BuildSceneGraph(*cloud, BuilderOptions{});
+  ASSERT_TRUE(g.ok()) << g.status();
+  int stacked = 0;
+  for (const auto& o : g->objects) {
+    if (!o.on) continue;
+    ++stacked;
+    const SceneObject& below = g->Get(*o.on);
+    // Different ground-truth objects (label / 10), the upper one higher.
+    EXPECT_NE(o.label / 10, below.label / 10);
+    EXPECT_GT(o.bottom_m, 0.03);
+    EXPECT_NEAR(o.bottom_m, below.height_m, 0.03);
+    EXPECT_TRUE(HasRelation(*g, o.id, "on", below.id));
+    EXPECT_TRUE(HasRelation(*g, below.id, "supports", o.id));
+  }
+  EXPECT_GE(stacked, 1);
+}
+
+TEST(LoadPointCloud, ErrorsAreClear) {
+  auto missing = LoadPointCloud("/nonexistent/cloud.pcd");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
+  const fs::path dir = fs::temp_directory_path() / ("sg_load_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "cloud.xyz") << "1 2 3\n";
+    std::ofstream(dir / "bad.pcd") << "this is not a PCD file\n";
+  }
+  auto ext = LoadPointCloud(dir / "cloud.xyz");
+  ASSERT_FALSE(ext.ok());
+  EXPECT_NE(ext.status().message().find(".pcd or .ply"), std::string::npos);
+  auto bad = LoadPointCloud(dir / "bad.pcd");
+  EXPECT_FALSE(bad.ok());
+  fs::remove_all(dir);
+  EXPECT_FALSE(ParseLengthUnits("inch").ok());
+  EXPECT_EQ(*ParseLengthUnits("mm"), LengthUnits::kMillimetres);
+}
+
+TEST(LoadPointCloud, KeepsMosdLabelsAndOrganization) {
+  auto cloud = LoadPointCloud(Data("mosd/test0.pcd"));
+  ASSERT_TRUE(cloud.ok()) << cloud.status();
+  EXPECT_TRUE(cloud->organized());
+  size_t table = 0, object = 0;
+  for (const auto& p : cloud->points) {
+    table += p.label >= 1 && p.label <= 9;
+    object += p.label >= 10;
+  }
+  EXPECT_GT(table, 50000u);
+  EXPECT_GT(object, 5000u);
+}
+
+// ---------- Command line ----------
+
+TEST(Cli, JsonHasTheDocumentedFieldsAndBadFilesFail) {
+  const std::string bin = SPATIALCOT_BIN_DIR "/spatialcot";
+  if (!fs::exists(bin)) GTEST_SKIP() << "spatialcot binary not built: " << bin;
+  const fs::path dir = fs::temp_directory_path() / ("sg_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cmd = bin + " scenegraph " + Data("mosd/test16.pcd").string() + " --json " +
+                          (dir / "g.json").string() + " --png " + (dir / "g.png").string() +
+                          " --score > " + (dir / "out.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  auto j = ReadJsonFile(dir / "g.json");
+  ASSERT_TRUE(j.ok()) << j.status();
+  ASSERT_TRUE(j->contains("support"));
+  EXPECT_EQ((*j)["support"]["normal"].size(), 3u);
+  EXPECT_TRUE((*j)["support"].contains("offset"));
+  EXPECT_GT((*j)["support"]["n_inliers"].get<int>(), 1000);
+  ASSERT_GE((*j)["objects"].size(), 2u);
+  bool any_on_object = false;
+  for (const auto& o : (*j)["objects"]) {
+    for (const char* k : {"id", "centroid", "bbox_min", "bbox_max", "n_points", "on"}) {
+      EXPECT_TRUE(o.contains(k)) << k;
+    }
+    EXPECT_EQ(o["centroid"].size(), 3u);
+    any_on_object |= o["on"].is_number();
+  }
+  EXPECT_TRUE(any_on_object);
+  ASSERT_GE((*j)["relations"].size(), 1u);
+  EXPECT_TRUE((*j)["relations"][0].contains("relation"));
+  EXPECT_GT(fs::file_size(dir / "g.png"), 1000u);
+  auto out = ReadTextFile(dir / "out.txt");
+  ASSERT_TRUE(out.ok());
+  EXPECT_NE(out->find("precision"), std::string::npos);
+  // Bad input: non-zero exit, a message, the earlier JSON untouched.
+  std::ofstream(dir / "bad.pcd") << "garbage\n";
+  const std::string bad = bin + " scenegraph " + (dir / "bad.pcd").string() + " --json " +
+                          (dir / "g.json").string() + " > " + (dir / "err.txt").string() + " 2>&1";
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  auto err = ReadTextFile(dir / "err.txt");
+  ASSERT_TRUE(err.ok());
+  EXPECT_NE(err->find("error"), std::string::npos);
+  EXPECT_TRUE(ReadJsonFile(dir / "g.json").ok());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace spatialcot::scenegraph
