@@ -14,21 +14,23 @@
 namespace spatialcot::sim {
 namespace {
 
-constexpr double kClearanceM = 0.02;     // free space between generated objects
+constexpr double kClearanceM = 0.02;      // free space between generated objects
 constexpr double kEdgeClearanceM = 0.01;  // free space to the table edge
-constexpr double kLayoutGapM = 0.025;    // gaps in constructed goal layouts (> every margin)
+constexpr double kLayoutGapM = 0.025;     // gaps in constructed goal layouts (> every margin)
 
 const char* const kNumberWords[] = {"zero", "one", "two", "three", "four"};
 
-double Round(double v, double step) { return std::round(v / step) * step; }
+// Rounds to a decimal step (0.01, 0.001, 1e-4) so that JSON shows short decimals.
+double Round(double v, double step) {
+  const double inv = std::round(1.0 / step);
+  return std::round(v * inv) / inv;
+}
 
 double Area(const TableObject& o) { return o.footprint().Area(); }
 
 struct Box2 {
   Vector2 lo, hi;
-  Polygon2 Polygon() const {
-    return {lo, Vector2(hi.x(), lo.y()), hi, Vector2(lo.x(), hi.y())};
-  }
+  Polygon2 Polygon() const { return {lo, Vector2(hi.x(), lo.y()), hi, Vector2(lo.x(), hi.y())}; }
 };
 
 // One generation attempt.
@@ -44,8 +46,8 @@ class Attempt {
   void MakeTable(TabletopScene* scene) {
     const double w = Round(rng_.Uniform(opt_.min_table_width_m, opt_.max_table_width_m), 0.01);
     const double d = Round(rng_.Uniform(opt_.min_table_depth_m, opt_.max_table_depth_m), 0.01);
-    scene->table.polygon_T = {Vector2(-w / 2, -d / 2), Vector2(w / 2, -d / 2), Vector2(w / 2, d / 2),
-                              Vector2(-w / 2, d / 2)};
+    scene->table.polygon_T = {Vector2(-w / 2, -d / 2), Vector2(w / 2, -d / 2),
+                              Vector2(w / 2, d / 2), Vector2(-w / 2, d / 2)};
     scene->table.height_m = 0.75;
     table_ = {Vector2(-w / 2, -d / 2), Vector2(w / 2, d / 2)};
   }
@@ -71,10 +73,14 @@ class Attempt {
 
   int CountObjects() {
     switch (level_) {
-      case 1: return static_cast<int>(rng_.UniformInt(1, 3));
-      case 2: return static_cast<int>(rng_.UniformInt(4, 5));
-      case 3: return static_cast<int>(rng_.UniformInt(6, 8));
-      default: return static_cast<int>(rng_.UniformInt(9, std::max(9, opt_.max_objects_level4)));
+      case 1:
+        return static_cast<int>(rng_.UniformInt(1, 3));
+      case 2:
+        return static_cast<int>(rng_.UniformInt(4, 5));
+      case 3:
+        return static_cast<int>(rng_.UniformInt(6, 8));
+      default:
+        return static_cast<int>(rng_.UniformInt(9, std::max(9, opt_.max_objects_level4)));
     }
   }
   bool Unique() const { return level_ <= 2; }
@@ -118,8 +124,8 @@ class Attempt {
     return FootprintExcursion(o.footprint(), o.pose, scene_table_) <= -edge;
   }
 
-  bool FreeAt(const TabletopScene& scene, const TableObject& o, const std::optional<std::string>& on,
-              double clearance = kClearanceM) const {
+  bool FreeAt(const TabletopScene& scene, const TableObject& o,
+              const std::optional<std::string>& on, double clearance = kClearanceM) const {
     for (const auto& other : scene.objects) {
       if (other.id == o.id || other.on != on) continue;
       if (FootprintsOverlap(o.footprint(), o.pose, other.footprint(), other.pose, clearance))
@@ -176,13 +182,13 @@ class Attempt {
   // Whether `child` may stand on `parent` in a generated scene.
   static bool CanStack(const TableObject& child, const TableObject& parent) {
     const CategoryInfo* pc = FindCategory(parent.category);
-    return pc && pc->can_support && child.id != parent.id &&
-           Area(child) <= 0.85 * Area(parent);
+    return pc && pc->can_support && child.id != parent.id && Area(child) <= 0.85 * Area(parent);
   }
 
   // Lays out `scene` (objects already inserted) at random: the pairs child -> parent stacked, the
   // rest on the table. `region` optional restriction for table objects.
-  bool RandomLayout(TabletopScene* scene, const std::vector<std::pair<std::string, std::string>>& stacks) {
+  bool RandomLayout(TabletopScene* scene,
+                    const std::vector<std::pair<std::string, std::string>>& stacks) {
     std::set<std::string> children;
     for (const auto& [c, p] : stacks) children.insert(c);
     // Place biggest first: rejection sampling works best that way.
@@ -229,10 +235,18 @@ class Attempt {
     }
   }
 
-  Box2 LeftZone() const { return {table_.lo, Vector2(0.5 * (table_.lo.x() + table_.hi.x()), table_.hi.y())}; }
-  Box2 RightZone() const { return {Vector2(0.5 * (table_.lo.x() + table_.hi.x()), table_.lo.y()), table_.hi}; }
-  Box2 FrontZone() const { return {table_.lo, Vector2(table_.hi.x(), 0.5 * (table_.lo.y() + table_.hi.y()))}; }
-  Box2 BackZone() const { return {Vector2(table_.lo.x(), 0.5 * (table_.lo.y() + table_.hi.y())), table_.hi}; }
+  Box2 LeftZone() const {
+    return {table_.lo, Vector2(0.5 * (table_.lo.x() + table_.hi.x()), table_.hi.y())};
+  }
+  Box2 RightZone() const {
+    return {Vector2(0.5 * (table_.lo.x() + table_.hi.x()), table_.lo.y()), table_.hi};
+  }
+  Box2 FrontZone() const {
+    return {table_.lo, Vector2(table_.hi.x(), 0.5 * (table_.lo.y() + table_.hi.y()))};
+  }
+  Box2 BackZone() const {
+    return {Vector2(table_.lo.x(), 0.5 * (table_.lo.y() + table_.hi.y())), table_.hi};
+  }
 
   // Adds objects of the given categories to the scene; returns their ids.
   std::vector<std::string> Add(TabletopScene* scene, const std::vector<std::string>& cats,
@@ -325,9 +339,9 @@ bool Attempt::Dining(TabletopTask* t) {
       drinks.push_back(Add(&s, {cat})[0]);
     }
   }
-  t->instruction = people == 1 ? std::string("Set up a dining table for me.")
-                               : std::string("Set up a dining table for ") +
-                                     kNumberWords[people] + " people.";
+  t->instruction =
+      people == 1 ? std::string("Set up a dining table for me.")
+                  : std::string("Set up a dining table for ") + kNumberWords[people] + " people.";
   // Goal.
   std::vector<Predicate> g;
   auto rel = [&](Relation r, const std::vector<std::string>& subj,
@@ -398,11 +412,11 @@ bool Attempt::Dining(TabletopTask* t) {
     const double kx = r + kLayoutGapM + half(knives[p]).x();
     st.items.emplace_back(knives[p], Vector2(kx, 0));
     if (p < static_cast<int>(spoons.size()))
-      st.items.emplace_back(spoons[p], Vector2(kx + half(knives[p]).x() + kLayoutGapM +
-                                                   half(spoons[p]).x(), 0));
+      st.items.emplace_back(
+          spoons[p], Vector2(kx + half(knives[p]).x() + kLayoutGapM + half(spoons[p]).x(), 0));
     if (p < static_cast<int>(napkins.size()))
-      st.items.emplace_back(napkins[p], Vector2(fx - half(forks[p]).x() - kLayoutGapM -
-                                                    half(napkins[p]).x(), 0));
+      st.items.emplace_back(
+          napkins[p], Vector2(fx - half(forks[p]).x() - kLayoutGapM - half(napkins[p]).x(), 0));
     if (p < static_cast<int>(drinks.size()))
       st.items.emplace_back(drinks[p], Vector2(0.5 * r, r + kLayoutGapM + half(drinks[p]).y()));
     st.x_lo = st.y_lo = 1e9;
@@ -464,7 +478,8 @@ bool Attempt::TidyDesk(TabletopTask* t) {
   if (static_cast<int>(others_cats.size()) != n - na) return false;
   std::vector<std::string> others = Add(&s, others_cats);
   const CategoryInfo& ca = GetCategory(a);
-  t->instruction = "Tidy the desk: stack the " + ca.plural + " and move everything else to the back.";
+  t->instruction =
+      "Tidy the desk: stack the " + ca.plural + " and move everything else to the back.";
   std::vector<std::string> sorted = as;
   std::sort(sorted.begin(), sorted.end(), [&](const std::string& x, const std::string& y) {
     return Area(s.Get(x)) > Area(s.Get(y));
@@ -476,7 +491,8 @@ bool Attempt::TidyDesk(TabletopTask* t) {
   auto stacks = RandomStacks(s, 1);
   if (!RandomLayout(&s, stacks)) return false;
   TabletopScene ref = s;
-  for (const auto& id : as) ref.Get(id).pose.x = 1e3 + 10 * ref.Get(id).pose.y, ref.Get(id).on.reset();
+  for (const auto& id : as)
+    ref.Get(id).pose.x = 1e3 + 10 * ref.Get(id).pose.y, ref.Get(id).on.reset();
   if (!Relocate(&ref, others, BackZone())) return false;
   if (!Relocate(&ref, {sorted[0]}, FrontZone())) return false;
   for (size_t k = 1; k < sorted.size(); ++k) {
@@ -498,8 +514,12 @@ bool Attempt::Sort(TabletopTask* t) {
     std::vector<std::string> groups = {"dining", "desk", "kitchen"};
     rng_.Shuffle(groups);
     const std::string gl = groups[0], gr = groups[1];
-    auto pool_l = AllCategoryNames([&](const CategoryInfo& c) { return c.group == gl && c.name != "cutting board" && c.name != "laptop"; });
-    auto pool_r = AllCategoryNames([&](const CategoryInfo& c) { return c.group == gr && c.name != "cutting board" && c.name != "laptop"; });
+    auto pool_l = AllCategoryNames([&](const CategoryInfo& c) {
+      return c.group == gl && c.name != "cutting board" && c.name != "laptop";
+    });
+    auto pool_r = AllCategoryNames([&](const CategoryInfo& c) {
+      return c.group == gr && c.name != "cutting board" && c.name != "laptop";
+    });
     const int nl = static_cast<int>(rng_.UniformInt(1, n - 1));
     auto cl = DrawCategories(nl, pool_l, &used, Unique());
     auto cr = DrawCategories(n - nl, pool_r, &used, Unique());
@@ -512,10 +532,11 @@ bool Attempt::Sort(TabletopTask* t) {
     }
     left = Add(&s, cl);
     right = Add(&s, cr);
-    t->instruction = "Sort the objects by group: " + gl + " things on the left, " + gr +
-                     " things on the right.";
+    t->instruction =
+        "Sort the objects by group: " + gl + " things on the left, " + gr + " things on the right.";
   } else {
-    auto pool = AllCategoryNames([](const CategoryInfo& c) { return c.name != "cutting board" && c.name != "laptop"; });
+    auto pool = AllCategoryNames(
+        [](const CategoryInfo& c) { return c.name != "cutting board" && c.name != "laptop"; });
     auto ab = DrawCategories(2, pool, &used, true);
     int na = 1, nb = 1;
     if (!Unique()) {
@@ -530,7 +551,9 @@ bool Attempt::Sort(TabletopTask* t) {
       std::vector<std::string> dpool = pool;
       if (NeedsStack()) {
         // A supporter among the distractors makes an initial stack possible.
-        dpool = AllCategoryNames([&](const CategoryInfo& c) { return c.can_support && c.name != "cutting board" && c.name != "laptop"; });
+        dpool = AllCategoryNames([&](const CategoryInfo& c) {
+          return c.can_support && c.name != "cutting board" && c.name != "laptop";
+        });
       }
       auto first = DrawCategories(1, dpool, &used, true);
       auto rest = DrawCategories(nd - 1, pool, &used, Unique());
@@ -538,8 +561,8 @@ bool Attempt::Sort(TabletopTask* t) {
       Add(&s, first);
       Add(&s, rest);
     }
-    t->instruction = "Sort the objects: put the " + GetCategory(ab[0]).plural + " on the left and the " +
-                     GetCategory(ab[1]).plural + " on the right.";
+    t->instruction = "Sort the objects: put the " + GetCategory(ab[0]).plural +
+                     " on the left and the " + GetCategory(ab[1]).plural + " on the right.";
   }
   std::vector<Predicate> g = {MakeInside(left, LeftZone().Polygon()),
                               MakeInside(right, RightZone().Polygon())};
@@ -566,9 +589,8 @@ bool Attempt::Sort(TabletopTask* t) {
 bool Attempt::LineUp(TabletopTask* t) {
   TabletopScene& s = t->scene;
   const int n = std::max(2, CountObjects());
-  auto small = AllCategoryNames([](const CategoryInfo& c) {
-    return c.max_size_m.x() <= 0.1 && c.name != "napkin";
-  });
+  auto small = AllCategoryNames(
+      [](const CategoryInfo& c) { return c.max_size_m.x() <= 0.1 && c.name != "napkin"; });
   std::set<std::string> used;
   std::vector<std::string> cats;
   if (NeedsStack()) {
@@ -617,7 +639,8 @@ bool Attempt::LineUp(TabletopTask* t) {
   double x = table_.lo.x() + 0.03 + rng_.Uniform(0, usable - total);
   double ymax = 0;
   for (const auto& id : sorted) ymax = std::max(ymax, FootprintHalfExtentsT(ref.Get(id)).y());
-  const double y = Round(rng_.Uniform(table_.lo.y() + ymax + 0.03, table_.hi.y() - ymax - 0.03), 1e-4);
+  const double y =
+      Round(rng_.Uniform(table_.lo.y() + ymax + 0.03, table_.hi.y() - ymax - 0.03), 1e-4);
   for (const auto& id : sorted) {
     TableObject& o = ref.Get(id);
     const double hx = FootprintHalfExtentsT(o).x();
@@ -633,11 +656,14 @@ bool Attempt::LineUp(TabletopTask* t) {
 bool Attempt::Stack(TabletopTask* t) {
   TabletopScene& s = t->scene;
   const int n = CountObjects();
-  const std::string a = Pick({"book", "notebook", "plate", "bowl", "saucer", "box", "cutting board"});
+  const std::string a =
+      Pick({"book", "notebook", "plate", "bowl", "saucer", "box", "cutting board"});
   const int na = static_cast<int>(rng_.UniformInt(2, level_ >= 4 ? 4 : 3));
   std::vector<std::string> as = Add(&s, std::vector<std::string>(na, a));
   std::set<std::string> used = {a};
-  auto pool = AllCategoryNames([&](const CategoryInfo& c) { return c.name != a && c.name != "cutting board" && c.name != "laptop"; });
+  auto pool = AllCategoryNames([&](const CategoryInfo& c) {
+    return c.name != a && c.name != "cutting board" && c.name != "laptop";
+  });
   auto dc = DrawCategories(n - na, pool, &used, false);
   if (static_cast<int>(dc.size()) != n - na) return false;
   Add(&s, dc);
@@ -666,7 +692,8 @@ bool Attempt::Stack(TabletopTask* t) {
       if (std::find(as.begin(), as.end(), d) == as.end()) move.push_back(d);
   if (!Relocate(&ref, move, table_)) return false;
   if (ref.Get(sorted[0]).on && !Relocate(&ref, {sorted[0]}, table_)) return false;
-  for (size_t k = 1; k < sorted.size(); ++k) ref.Get(sorted[k]).pose.x = 1e3 + k, ref.Get(sorted[k]).on.reset();
+  for (size_t k = 1; k < sorted.size(); ++k)
+    ref.Get(sorted[k]).pose.x = 1e3 + k, ref.Get(sorted[k]).on.reset();
   for (size_t k = 1; k < sorted.size(); ++k)
     if (!PlaceOnObject(&ref, sorted[k], sorted[k - 1], true)) return false;
   t->reference_layout = ref;
@@ -678,8 +705,9 @@ bool Attempt::Unstack(TabletopTask* t) {
   const int n = CountObjects();
   std::set<std::string> used;
   auto supp = AllCategoryNames([](const CategoryInfo& c) { return c.can_support; });
-  const int nstacks = level_ == 2 ? 1 : level_ == 3 ? static_cast<int>(rng_.UniformInt(1, 2))
-                                                    : static_cast<int>(rng_.UniformInt(2, 3));
+  const int nstacks = level_ == 2   ? 1
+                      : level_ == 3 ? static_cast<int>(rng_.UniformInt(1, 2))
+                                    : static_cast<int>(rng_.UniformInt(2, 3));
   auto sc = DrawCategories(nstacks, supp, &used, Unique());
   auto pool = AllCategoryNames([](const CategoryInfo&) { return true; });
   auto rc = DrawCategories(n - nstacks, pool, &used, Unique());
@@ -760,7 +788,9 @@ bool Attempt::MakeRoom(TabletopTask* t) {
   auto pool = AllCategoryNames([&](const CategoryInfo& c) { return c.name != a; });
   std::vector<std::string> cats;
   if (NeedsStack()) {
-    cats = DrawCategories(1, AllCategoryNames([&](const CategoryInfo& c) { return c.can_support && c.name != a; }), &used, true);
+    cats = DrawCategories(
+        1, AllCategoryNames([&](const CategoryInfo& c) { return c.can_support && c.name != a; }),
+        &used, true);
   }
   auto rc = DrawCategories(n - static_cast<int>(cats.size()), pool, &used, Unique());
   cats.insert(cats.end(), rc.begin(), rc.end());
@@ -838,7 +868,8 @@ bool Attempt::SingleRelation(TabletopTask* t) {
   auto ab = DrawCategories(2, pool, &used, true);
   std::vector<std::string> cats;
   if (NeedsStack() && n > 2) {
-    cats = DrawCategories(1, AllCategoryNames([](const CategoryInfo& c) { return c.can_support; }), &used, true);
+    cats = DrawCategories(1, AllCategoryNames([](const CategoryInfo& c) { return c.can_support; }),
+                          &used, true);
   }
   if (NeedsStack() && cats.empty()) return false;
   auto rc = DrawCategories(n - 2 - static_cast<int>(cats.size()), pool, &used, Unique());
@@ -854,8 +885,8 @@ bool Attempt::SingleRelation(TabletopTask* t) {
   const std::string& a = abid[0];
   const std::string& b = abid[1];
   const int kind = static_cast<int>(rng_.UniformInt(0, 4));
-  static const char* const kWords[] = {"to the left of", "to the right of", "in front of",
-                                       "behind", "next to"};
+  static const char* const kWords[] = {"to the left of", "to the right of", "in front of", "behind",
+                                       "next to"};
   static const Relation kRel[] = {Relation::kLeftOf, Relation::kRightOf, Relation::kInFrontOf,
                                   Relation::kBehind, Relation::kNear};
   t->instruction = kind == 4 ? "Put the " + ab[0] + " next to the " + ab[1] + "."
@@ -896,15 +927,24 @@ Result<TabletopTask> Attempt::Run(const std::string& family) {
   MakeTable(&t.scene);
   scene_table_ = t.scene.table.polygon_T;
   bool ok = false;
-  if (family == "dining") ok = Dining(&t);
-  else if (family == "tidy_desk") ok = TidyDesk(&t);
-  else if (family == "sort") ok = Sort(&t);
-  else if (family == "line_up") ok = LineUp(&t);
-  else if (family == "stack") ok = Stack(&t);
-  else if (family == "unstack") ok = Unstack(&t);
-  else if (family == "put_on") ok = PutOn(&t);
-  else if (family == "make_room") ok = MakeRoom(&t);
-  else if (family == "single_relation") ok = SingleRelation(&t);
+  if (family == "dining")
+    ok = Dining(&t);
+  else if (family == "tidy_desk")
+    ok = TidyDesk(&t);
+  else if (family == "sort")
+    ok = Sort(&t);
+  else if (family == "line_up")
+    ok = LineUp(&t);
+  else if (family == "stack")
+    ok = Stack(&t);
+  else if (family == "unstack")
+    ok = Unstack(&t);
+  else if (family == "put_on")
+    ok = PutOn(&t);
+  else if (family == "make_room")
+    ok = MakeRoom(&t);
+  else if (family == "single_relation")
+    ok = SingleRelation(&t);
   if (!ok) return InfeasibleError("attempt failed");
   Finish(&t);
   t.step_limit = 2 * static_cast<int>(t.scene.objects.size()) + 6;
@@ -915,7 +955,8 @@ Result<TabletopTask> Attempt::Run(const std::string& family) {
   if (!CheckGoal(t.goal, *t.reference_layout).holds)
     return InternalError("reference layout fails its goal:\n" +
                          CheckGoal(t.goal, *t.reference_layout).Summary());
-  if (CheckGoal(t.goal, t.scene).holds) return InfeasibleError("initial scene already solves the goal");
+  if (CheckGoal(t.goal, t.scene).holds)
+    return InfeasibleError("initial scene already solves the goal");
   return t;
 }
 
@@ -928,9 +969,9 @@ bool FamilyAtLevel(const std::string& family, int level) {
 }  // namespace
 
 const std::vector<std::string>& TaskFamilies() {
-  static const std::vector<std::string> families = {
-      "dining", "tidy_desk", "sort", "line_up", "stack", "unstack", "put_on", "make_room",
-      "single_relation"};
+  static const std::vector<std::string> families = {"dining",  "tidy_desk", "sort",
+                                                    "line_up", "stack",     "unstack",
+                                                    "put_on",  "make_room", "single_relation"};
   return families;
 }
 
@@ -943,23 +984,27 @@ std::vector<std::string> FamiliesAtLevel(int level) {
 
 void GeneratorOptions::Validate() const {
   if (level < 1 || level > 4)
-    throw std::invalid_argument("GeneratorOptions: level must be 1..4, got " + std::to_string(level));
+    throw std::invalid_argument("GeneratorOptions: level must be 1..4, got " +
+                                std::to_string(level));
   if (!family.empty()) {
     const auto& all = TaskFamilies();
     if (std::find(all.begin(), all.end(), family) == all.end()) {
       std::string known;
       for (const auto& f : all) known += (known.empty() ? "" : ", ") + f;
-      throw std::invalid_argument("GeneratorOptions: unknown family '" + family + "' (known: " + known + ")");
+      throw std::invalid_argument("GeneratorOptions: unknown family '" + family +
+                                  "' (known: " + known + ")");
     }
     if (!FamilyAtLevel(family, level))
-      throw std::invalid_argument("GeneratorOptions: family '" + family + "' is not possible at level " +
-                                  std::to_string(level) + " (stack/tidy_desk need level >= 3, "
+      throw std::invalid_argument("GeneratorOptions: family '" + family +
+                                  "' is not possible at level " + std::to_string(level) +
+                                  " (stack/tidy_desk need level >= 3, "
                                   "unstack/put_on level >= 2)");
   }
   if (!(min_table_width_m >= 0.6) || !(max_table_width_m >= min_table_width_m) ||
       !(min_table_depth_m >= 0.5) || !(max_table_depth_m >= min_table_depth_m) ||
       !std::isfinite(max_table_width_m) || !std::isfinite(max_table_depth_m))
-    throw std::invalid_argument("GeneratorOptions: table size ranges must be finite, min >= 0.6 x 0.5 m, max >= min");
+    throw std::invalid_argument(
+        "GeneratorOptions: table size ranges must be finite, min >= 0.6 x 0.5 m, max >= min");
   if (max_objects_level4 < 9)
     throw std::invalid_argument("GeneratorOptions: max_objects_level4 must be >= 9");
   if (max_attempts < 1) throw std::invalid_argument("GeneratorOptions: max_attempts must be >= 1");
@@ -972,7 +1017,8 @@ Result<TabletopTask> GenerateTask(const GeneratorOptions& options) {
   std::string family = options.family;
   if (family.empty()) {
     RandomGenerator pick = root.Fork(0x5eed + static_cast<uint64_t>(options.level));
-    family = families[static_cast<size_t>(pick.UniformInt(0, static_cast<int64_t>(families.size()) - 1))];
+    family = families[static_cast<size_t>(
+        pick.UniformInt(0, static_cast<int64_t>(families.size()) - 1))];
   }
   Status last;
   for (int a = 0; a < options.max_attempts; ++a) {
@@ -983,8 +1029,8 @@ Result<TabletopTask> GenerateTask(const GeneratorOptions& options) {
     if (last.code() == StatusCode::kInternal) return last;
   }
   return InfeasibleError("no " + family + " task at level " + std::to_string(options.level) +
-                         " found in " + std::to_string(options.max_attempts) +
-                         " attempts (seed " + std::to_string(options.seed) + "); last: " + last.message());
+                         " found in " + std::to_string(options.max_attempts) + " attempts (seed " +
+                         std::to_string(options.seed) + "); last: " + last.message());
 }
 
 Status CheckPhysicalScene(const TabletopScene& scene) {
@@ -992,14 +1038,17 @@ Status CheckPhysicalScene(const TabletopScene& scene) {
   for (const auto& o : scene.objects) {
     const double e = FootprintExcursion(o.footprint(), o.pose, scene.table.polygon_T);
     if (e > 0.0)
-      return FailedPreconditionError("object '" + o.id + "' sticks out of the table by " + std::to_string(e) + " m");
+      return FailedPreconditionError("object '" + o.id + "' sticks out of the table by " +
+                                     std::to_string(e) + " m");
     if (o.on) {
       const TableObject& s = scene.Get(*o.on);
       const CategoryInfo* c = FindCategory(s.category);
       if (c == nullptr || !c->can_support)
-        return FailedPreconditionError("object '" + o.id + "' stands on '" + s.id + "', which cannot support");
+        return FailedPreconditionError("object '" + o.id + "' stands on '" + s.id +
+                                       "', which cannot support");
       if (!FootprintContainsPoint(s, o.pose.p()))
-        return FailedPreconditionError("object '" + o.id + "' has its centre off its supporter '" + s.id + "'");
+        return FailedPreconditionError("object '" + o.id + "' has its centre off its supporter '" +
+                                       s.id + "'");
     }
   }
   for (size_t i = 0; i < scene.objects.size(); ++i)
@@ -1019,7 +1068,8 @@ Status CheckLevelRules(const TabletopTask& t) {
   if (t.level < 1 || t.level > 4) return FailedPreconditionError("level must be 1..4");
   if (n < lo[t.level] || n > hi[t.level])
     return FailedPreconditionError("level " + std::to_string(t.level) + " needs " +
-                                   std::to_string(lo[t.level]) + ".." + (t.level == 4 ? std::string("") : std::to_string(hi[t.level])) +
+                                   std::to_string(lo[t.level]) + ".." +
+                                   (t.level == 4 ? std::string("") : std::to_string(hi[t.level])) +
                                    " objects, has " + std::to_string(n));
   std::set<std::string> cats;
   for (const auto& o : t.scene.objects) cats.insert(o.category);
@@ -1033,7 +1083,8 @@ Status CheckLevelRules(const TabletopTask& t) {
   };
   const bool any = stacked(t.scene) || (t.reference_layout && stacked(*t.reference_layout));
   if (t.level == 1 && any) return FailedPreconditionError("level 1 allows no stacking");
-  if (t.level >= 2 && !any) return FailedPreconditionError("levels 2-4 need a stack in the initial scene or the goal");
+  if (t.level >= 2 && !any)
+    return FailedPreconditionError("levels 2-4 need a stack in the initial scene or the goal");
   return Status::Ok();
 }
 

@@ -43,8 +43,7 @@ Overlay::Overlay(const ImageRgb8& base) : impl_(std::make_unique<Impl>()) {
   }
   cairo_surface_mark_dirty(impl_->surface);
   impl_->cr = cairo_create(impl_->surface);
-  cairo_select_font_face(impl_->cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         CAIRO_FONT_WEIGHT_BOLD);
+  cairo_select_font_face(impl_->cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
 }
 
 Overlay::~Overlay() {
@@ -64,7 +63,8 @@ void Overlay::Point(const Vector2& xy, std::array<uint8_t, 3> rgb, const std::st
   cairo_set_line_width(cr, 1.5 * s);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_stroke(cr);
-  if (!label.empty()) Text(Vector2(xy.x() + 8.0 * s / impl_->width, xy.y() - 6.0 * s / impl_->height), label, rgb);
+  if (!label.empty())
+    Text(Vector2(xy.x() + 8.0 * s / impl_->width, xy.y() - 6.0 * s / impl_->height), label, rgb);
 }
 
 void Overlay::Arrow(const Vector2& from, const Vector2& to, std::array<uint8_t, 3> rgb) {

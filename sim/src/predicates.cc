@@ -77,8 +77,7 @@ PairResult CheckPair(const Predicate& p, const TableObject& s, const TableObject
 bool MatchAll(const std::vector<std::vector<bool>>& ok, size_t n_refs,
               std::vector<int>* assignment) {
   std::vector<int> ref_owner(n_refs, -1);
-  std::function<bool(size_t, std::vector<bool>&)> augment = [&](size_t i,
-                                                                 std::vector<bool>& seen) {
+  std::function<bool(size_t, std::vector<bool>&)> augment = [&](size_t i, std::vector<bool>& seen) {
     for (size_t j = 0; j < n_refs; ++j) {
       if (!ok[i][j] || seen[j]) continue;
       seen[j] = true;
@@ -114,8 +113,7 @@ bool IsConvex(const Polygon2& poly) {
   return true;
 }
 
-bool SegmentsCrossProperly(const Vector2& a, const Vector2& b, const Vector2& c,
-                           const Vector2& d) {
+bool SegmentsCrossProperly(const Vector2& a, const Vector2& b, const Vector2& c, const Vector2& d) {
   auto orient = [](const Vector2& p, const Vector2& q, const Vector2& r) {
     return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
   };
@@ -278,11 +276,13 @@ PredicateCheck CheckPredicate(const Predicate& p, const TabletopScene& scene) {
       out.holds = subjects.size() <= refs.size() && MatchAll(ok, refs.size(), &assignment);
       if (out.holds) {
         for (size_t i = 0; i < subjects.size(); ++i) {
-          out.detail += (out.detail.empty() ? "" : "; ") +
-                        CheckPair(p, *subjects[i], *refs[static_cast<size_t>(assignment[i])]).detail;
+          out.detail +=
+              (out.detail.empty() ? "" : "; ") +
+              CheckPair(p, *subjects[i], *refs[static_cast<size_t>(assignment[i])]).detail;
         }
       } else {
-        for (double b : best) out.violation_m = std::max(out.violation_m, std::isfinite(b) ? b : 1.0);
+        for (double b : best)
+          out.violation_m = std::max(out.violation_m, std::isfinite(b) ? b : 1.0);
         if (out.violation_m <= 0.0) out.violation_m = 1e-3;  // each fits, but not one-to-one
         out.detail = Join(p.subjects) + " " + name + " distinct ones of {" + Join(p.references) +
                      "}: no one-to-one matching";

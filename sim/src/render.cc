@@ -24,20 +24,6 @@ struct LocalHit {
   bool top = false;
 };
 
-// Ray in the object's local frame: origin at the footprint centre on its base, z up.
-void ToLocal(const TableObject& o, double base_z, const Ray& ray, Vector3* o_L, Vector3* d_L) {
-  const double c = std::cos(o.pose.yaw_rad), s = std::sin(o.pose.yaw_rad);
-  const Vector3 q = ray.origin - Vector3(o.pose.x, o.pose.y, base_z);
-  *o_L = Vector3(c * q.x() + s * q.y(), -s * q.x() + c * q.y(), q.z());
-  *d_L = Vector3(c * ray.direction.x() + s * ray.direction.y(),
-                 -s * ray.direction.x() + c * ray.direction.y(), ray.direction.z());
-}
-
-Vector3 ToWorldNormal(const TableObject& o, const Vector3& n_L) {
-  const double c = std::cos(o.pose.yaw_rad), s = std::sin(o.pose.yaw_rad);
-  return Vector3(c * n_L.x() - s * n_L.y(), s * n_L.x() + c * n_L.y(), n_L.z());
-}
-
 LocalHit HitBox(const Vector3& o, const Vector3& d, const Vector3& lo, const Vector3& hi) {
   LocalHit hit;
   double t_enter = -std::numeric_limits<double>::infinity();
@@ -176,7 +162,51 @@ void RenderOptions::Validate() const {
 }
 
 namespace {
-std::optional<SceneHit> CastRayImpl(const TabletopScene& scene, const std::vector<double>& bases,
+// Per-object data prepared once per scene (trigonometry, base height, bounding sphere).
+struct Prepared {
+  double c = 1.0, s = 0.0;
+  Vector3 base_W = Vector3::Zero();
+  Vector3 sphere_W = Vector3::Zero();
+  double sphere_r2 = 0.0;
+};
+
+// Even-odd crossing test (the boundary has measure zero for rendering).
+bool InsidePolygon(const Polygon2& poly, const Vector2& p) {
+  bool inside = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vector2& a = poly[i];
+    const Vector2& b = poly[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+      inside = !inside;
+  }
+  return inside;
+}
+
+struct PreparedScene {
+  std::vector<Prepared> objects;
+  double table_area_sign = 1.0;
+  const Prepared& operator[](size_t i) const { return objects[i]; }
+};
+
+PreparedScene Prepare(const TabletopScene& scene) {
+  PreparedScene ps;
+  ps.table_area_sign = SignedArea(scene.table.polygon_T) >= 0 ? 1.0 : -1.0;
+  std::vector<Prepared>& out = ps.objects;
+  for (const auto& o : scene.objects) {
+    Prepared p;
+    p.c = std::cos(o.pose.yaw_rad);
+    p.s = std::sin(o.pose.yaw_rad);
+    p.base_W = Vector3(o.pose.x, o.pose.y, scene.BaseHeight(o.id));
+    p.sphere_W = p.base_W + Vector3(0, 0, 0.5 * o.size_m.z());
+    const double r = o.BoundingRadius();
+    p.sphere_r2 = r * r + 0.25 * o.size_m.z() * o.size_m.z() + 1e-12;
+    out.push_back(p);
+  }
+  return ps;
+}
+
+std::optional<SceneHit> CastRayImpl(const TabletopScene& scene, const PreparedScene& prep,
                                     const Ray& ray, int ignore_object, bool floor) {
   std::optional<SceneHit> best;
   auto consider = [&](const SceneHit& h) {
@@ -185,9 +215,15 @@ std::optional<SceneHit> CastRayImpl(const TabletopScene& scene, const std::vecto
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     if (static_cast<int>(i) == ignore_object) continue;
     const TableObject& o = scene.objects[i];
-    const double base = bases[i];
-    Vector3 o_L, d_L;
-    ToLocal(o, base, ray, &o_L, &d_L);
+    const Prepared& pr = prep[i];
+    // Bounding-sphere rejection.
+    const Vector3 oc = pr.sphere_W - ray.origin;
+    const double tc = oc.dot(ray.direction);
+    if (oc.squaredNorm() - tc * tc > pr.sphere_r2) continue;
+    const Vector3 q = ray.origin - pr.base_W;
+    const Vector3 o_L(pr.c * q.x() + pr.s * q.y(), -pr.s * q.x() + pr.c * q.y(), q.z());
+    const Vector3 d_L(pr.c * ray.direction.x() + pr.s * ray.direction.y(),
+                      -pr.s * ray.direction.x() + pr.c * ray.direction.y(), ray.direction.z());
     LocalHit lh;
     if (o.shape == ShapeType::kBox) {
       const Vector3 half(0.5 * o.size_m.x(), 0.5 * o.size_m.y(), 0.0);
@@ -201,10 +237,11 @@ std::optional<SceneHit> CastRayImpl(const TabletopScene& scene, const std::vecto
     h.kind = SceneHit::Kind::kObject;
     h.t = lh.t;
     h.p_W = ray.origin + lh.t * ray.direction;
-    h.normal_W = ToWorldNormal(o, lh.normal_L);
+    h.normal_W = Vector3(pr.c * lh.normal_L.x() - pr.s * lh.normal_L.y(),
+                         pr.s * lh.normal_L.x() + pr.c * lh.normal_L.y(), lh.normal_L.z());
     h.object_index = static_cast<int>(i);
     h.top_surface = lh.top;
-    if (lh.top) h.p_W.z() = base + o.size_m.z();  // exact top height
+    if (lh.top) h.p_W.z() = pr.base_W.z() + o.size_m.z();  // exact top height
     consider(h);
   }
   // Table top and its edge band.
@@ -213,7 +250,7 @@ std::optional<SceneHit> CastRayImpl(const TabletopScene& scene, const std::vecto
     const double t = -ray.origin.z() / ray.direction.z();
     if (t > kEps && (!best || t < best->t)) {
       Vector3 p = ray.origin + t * ray.direction;
-      if (PolygonContains(poly, p.head<2>())) {
+      if (InsidePolygon(poly, p.head<2>())) {
         SceneHit h;
         h.kind = SceneHit::Kind::kTable;
         h.t = t;
@@ -225,7 +262,7 @@ std::optional<SceneHit> CastRayImpl(const TabletopScene& scene, const std::vecto
       }
     }
   }
-  const double area_sign = SignedArea(poly) >= 0 ? 1.0 : -1.0;
+  const double area_sign = prep.table_area_sign;
   for (size_t i = 0; i < poly.size(); ++i) {
     const Vector2 a = poly[i], b = poly[(i + 1) % poly.size()];
     const Vector2 e = b - a;
@@ -260,16 +297,11 @@ std::optional<SceneHit> CastRayImpl(const TabletopScene& scene, const std::vecto
   return best;
 }
 
-std::vector<double> BaseHeights(const TabletopScene& scene) {
-  std::vector<double> bases;
-  for (const auto& o : scene.objects) bases.push_back(scene.BaseHeight(o.id));
-  return bases;
-}
 }  // namespace
 
 std::optional<SceneHit> CastRay(const TabletopScene& scene, const Ray& ray, int ignore_object,
                                 bool floor) {
-  return CastRayImpl(scene, BaseHeights(scene), ray, ignore_object, floor);
+  return CastRayImpl(scene, Prepare(scene), ray, ignore_object, floor);
 }
 
 Observation Render(const TabletopScene& scene, const PinholeCamera& camera,
@@ -295,7 +327,7 @@ Observation Render(const TabletopScene& scene, const PinholeCamera& camera,
     colours.push_back(c ? c->rgb : kUnknownRgb);
   }
   // Base heights once (BaseHeight walks the support chain).
-  const std::vector<double> bases = BaseHeights(scene);
+  const PreparedScene prep = Prepare(scene);
   const Isometry3& X_WC = camera.X_WC();
   const Vector3 z_W = X_WC.linear().col(2);
   const CameraIntrinsics& K = camera.intrinsics();
@@ -304,7 +336,7 @@ Observation Render(const TabletopScene& scene, const PinholeCamera& camera,
     for (int u = 0; u < W; ++u) {
       const size_t idx = size_t(v) * W + u;
       const Ray ray = camera.RayThroughPixel(Vector2(u + 0.5, v + 0.5));
-      const auto hit = CastRayImpl(scene, bases, ray, -1, options.draw_floor);
+      const auto hit = CastRayImpl(scene, prep, ray, -1, options.draw_floor);
       uint8_t* px = obs.rgb.at(u, v);
       std::array<uint8_t, 3> rgb = kBackgroundRgb;
       const double noise = options.depth_noise ? rng.Normal() : 0.0;
@@ -368,12 +400,24 @@ ImageRgb8 LabelImage(const Observation& obs) {
       const double q = 1 - f;
       double r = 0, g = 0, b = 0;
       switch (i % 6) {
-        case 0: r = 1, g = f, b = 0; break;
-        case 1: r = q, g = 1, b = 0; break;
-        case 2: r = 0, g = 1, b = f; break;
-        case 3: r = 0, g = q, b = 1; break;
-        case 4: r = f, g = 0, b = 1; break;
-        default: r = 1, g = 0, b = q; break;
+        case 0:
+          r = 1, g = f, b = 0;
+          break;
+        case 1:
+          r = q, g = 1, b = 0;
+          break;
+        case 2:
+          r = 0, g = 1, b = f;
+          break;
+        case 3:
+          r = 0, g = q, b = 1;
+          break;
+        case 4:
+          r = f, g = 0, b = 1;
+          break;
+        default:
+          r = 1, g = 0, b = q;
+          break;
       }
       px[0] = static_cast<uint8_t>(55 + 200 * r);
       px[1] = static_cast<uint8_t>(55 + 200 * g);

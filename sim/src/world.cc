@@ -32,12 +32,18 @@ void WorldOptions::Validate() const {
 
 std::string MoveStatusName(MoveStatus status) {
   switch (status) {
-    case MoveStatus::kOk: return "ok";
-    case MoveStatus::kCollision: return "collision";
-    case MoveStatus::kOffTable: return "off_table";
-    case MoveStatus::kInvalidStart: return "invalid_start";
-    case MoveStatus::kStepLimit: return "step_limit";
-    case MoveStatus::kFinished: return "finished";
+    case MoveStatus::kOk:
+      return "ok";
+    case MoveStatus::kCollision:
+      return "collision";
+    case MoveStatus::kOffTable:
+      return "off_table";
+    case MoveStatus::kInvalidStart:
+      return "invalid_start";
+    case MoveStatus::kStepLimit:
+      return "step_limit";
+    case MoveStatus::kFinished:
+      return "finished";
   }
   return "unknown";
 }
@@ -61,7 +67,7 @@ MoveOutcome TabletopWorld::Move(const Vector2& start_norm, const Vector2& end_no
   MoveOutcome out;
   if (finished_) {
     out.status = step_limit_reached_ && !collided_ && !outcome_ ? MoveStatus::kStepLimit
-                                                                  : MoveStatus::kFinished;
+                                                                : MoveStatus::kFinished;
     out.message = "the episode has ended (" + end_message_ + "); move ignored";
     return out;
   }
@@ -161,8 +167,7 @@ MoveOutcome TabletopWorld::Move(const Vector2& start_norm, const Vector2& end_no
     if (other.id == picked || other.on != support) continue;
     if (FootprintsOverlap(fp, out.placed_pose, other.footprint(), other.pose)) {
       const double d = FootprintSignedDistance(fp, out.placed_pose, other.footprint(), other.pose);
-      return fail(MoveStatus::kCollision,
-                  "overlaps " + other.id + " by " + Fmt(-d) + " m");
+      return fail(MoveStatus::kCollision, "overlaps " + other.id + " by " + Fmt(-d) + " m");
     }
   }
   obj.pose = out.placed_pose;

@@ -50,10 +50,10 @@ TEST_F(CliTest, GenerateRenderCheck) {
   ASSERT_TRUE(task.ok()) << task.status();
   EXPECT_EQ(task->level, 3);
   ASSERT_EQ(RunCli("tabletop render " + P("t.json") + " --out " + P("o.png") + " --depth " +
-                P("d.png") + " --cloud " + P("c.pcd") + " --seed 3 --labels"),
+                   P("d.png") + " --cloud " + P("c.pcd") + " --seed 3 --labels"),
             0);
   ASSERT_EQ(RunCli("tabletop render " + P("t.json") + " --out " + P("o2.png") + " --depth " +
-                P("d2.png") + " --cloud " + P("c2.pcd") + " --seed 3 --labels"),
+                   P("d2.png") + " --cloud " + P("c2.pcd") + " --seed 3 --labels"),
             0);
   EXPECT_EQ(Bytes(P("o.png")), Bytes(P("o2.png")));
   EXPECT_EQ(Bytes(P("d.png")), Bytes(P("d2.png")));

@@ -41,8 +41,8 @@ bool MatchesTemplate(const std::string& family, const std::string& text) {
           return true;
     for (const std::string g1 : {"dining", "desk", "kitchen"})
       for (const std::string g2 : {"dining", "desk", "kitchen"})
-        if (g1 != g2 && text == "Sort the objects by group: " + g1 + " things on the left, " +
-                                    g2 + " things on the right.")
+        if (g1 != g2 && text == "Sort the objects by group: " + g1 + " things on the left, " + g2 +
+                                    " things on the right.")
           return true;
     return false;
   }
@@ -55,12 +55,12 @@ bool MatchesTemplate(const std::string& family, const std::string& text) {
       if (any(singular, "Put the " + a + " on the ", ".")) return true;
     return false;
   }
-  if (family == "make_room") return any(singular, "Make room for a ", " in the middle of the table.");
+  if (family == "make_room")
+    return any(singular, "Make room for a ", " in the middle of the table.");
   if (family == "single_relation") {
     for (const auto& a : singular)
-      for (const std::string rel :
-           {" to the left of the ", " to the right of the ", " in front of the ", " behind the ",
-            " next to the "})
+      for (const std::string rel : {" to the left of the ", " to the right of the ",
+                                    " in front of the ", " behind the ", " next to the "})
         if (any(singular, "Put the " + a + rel, ".")) return true;
     return false;
   }

@@ -48,9 +48,9 @@ TEST(PredicateTest, LeftRightFrontBehindAtTheMargin) {
     Vector2 dir;  // where the subject must be
     bool along_x;
   };
-  for (const Case& c : {Case{Relation::kLeftOf, {-1, 0}, true}, Case{Relation::kRightOf, {1, 0}, true},
-                       Case{Relation::kInFrontOf, {0, -1}, false},
-                       Case{Relation::kBehind, {0, 1}, false}}) {
+  for (const Case& c :
+       {Case{Relation::kLeftOf, {-1, 0}, true}, Case{Relation::kRightOf, {1, 0}, true},
+        Case{Relation::kInFrontOf, {0, -1}, false}, Case{Relation::kBehind, {0, 1}, false}}) {
     SCOPED_TRACE(RelationName(c.relation));
     const double half = c.along_x ? 0.05 : 0.1;
     for (const double delta : {+kTiny, -kTiny}) {
@@ -67,24 +67,28 @@ TEST(PredicateTest, LeftRightFrontBehindAtTheMargin) {
       }
     }
     // The opposite side fails clearly.
-    const TabletopScene s = Scene({Box("s", -0.4 * c.dir.x(), -0.4 * c.dir.y(), 0.1, 0.2),
-                                   Disc("r", 0, 0, 0.2)});
+    const TabletopScene s =
+        Scene({Box("s", -0.4 * c.dir.x(), -0.4 * c.dir.y(), 0.1, 0.2), Disc("r", 0, 0, 0.2)});
     EXPECT_FALSE(CheckPredicate(MakeBinary(c.relation, "s", "r"), s).holds);
   }
 }
 
 TEST(PredicateTest, BinaryRelationsUseRotatedExtents) {
   // A 0.02 x 0.2 box rotated by 90 degrees spans 0.1 m in x on each side.
-  const TabletopScene s = Scene({Box("fork", -0.2, 0, 0.02, 0.2, M_PI / 2), Box("plate", 0, 0, 0.1, 0.1)});
+  const TabletopScene s =
+      Scene({Box("fork", -0.2, 0, 0.02, 0.2, M_PI / 2), Box("plate", 0, 0, 0.1, 0.1)});
   // Gap: (0 - 0.05) - (-0.2 + 0.1) = 0.05.
   auto c = CheckPredicate(MakeBinary(Relation::kLeftOf, "fork", "plate", 0.05 - kTiny), s);
   EXPECT_TRUE(c.holds) << c.detail;
   c = CheckPredicate(MakeBinary(Relation::kLeftOf, "fork", "plate", 0.05 + kTiny), s);
   EXPECT_FALSE(c.holds) << c.detail;
   // At yaw 0 the same box is narrow: the gap is 0.14.
-  const TabletopScene s0 = Scene({Box("fork", -0.2, 0, 0.02, 0.2, 0.0), Box("plate", 0, 0, 0.1, 0.1)});
-  EXPECT_TRUE(CheckPredicate(MakeBinary(Relation::kLeftOf, "fork", "plate", 0.14 - kTiny), s0).holds);
-  EXPECT_FALSE(CheckPredicate(MakeBinary(Relation::kLeftOf, "fork", "plate", 0.14 + kTiny), s0).holds);
+  const TabletopScene s0 =
+      Scene({Box("fork", -0.2, 0, 0.02, 0.2, 0.0), Box("plate", 0, 0, 0.1, 0.1)});
+  EXPECT_TRUE(
+      CheckPredicate(MakeBinary(Relation::kLeftOf, "fork", "plate", 0.14 - kTiny), s0).holds);
+  EXPECT_FALSE(
+      CheckPredicate(MakeBinary(Relation::kLeftOf, "fork", "plate", 0.14 + kTiny), s0).holds);
 }
 
 TEST(PredicateTest, NearBounds) {
@@ -100,7 +104,8 @@ TEST(PredicateTest, NearBounds) {
 TEST(PredicateTest, OnObjectAndOnTable) {
   TableObject cup = Disc("cup", 0.1, 0.1, 0.08);
   cup.on = "saucer";
-  const TabletopScene s = Scene({Disc("saucer", 0.1, 0.1, 0.15), cup, Disc("plate", -0.3, 0, 0.26)});
+  const TabletopScene s =
+      Scene({Disc("saucer", 0.1, 0.1, 0.15), cup, Disc("plate", -0.3, 0, 0.26)});
   EXPECT_TRUE(CheckPredicate(MakeOn("cup", "saucer"), s).holds);
   EXPECT_FALSE(CheckPredicate(MakeOn("cup", "plate"), s).holds);
   EXPECT_FALSE(CheckPredicate(MakeOn("cup", "table"), s).holds);
@@ -117,11 +122,16 @@ TEST(PredicateTest, InsideAndOutsideRegions) {
   const Polygon2 left = Rect(-0.7, -0.45, 0.0, 0.45);
   // Disc of radius 0.05 touching the zone border from inside, and a hair beyond.
   EXPECT_TRUE(CheckPredicate(MakeInside({"a"}, left), Scene({Disc("a", -0.05, 0, 0.1)})).holds);
-  EXPECT_FALSE(CheckPredicate(MakeInside({"a"}, left), Scene({Disc("a", -0.05 + kTiny, 0, 0.1)})).holds);
+  EXPECT_FALSE(
+      CheckPredicate(MakeInside({"a"}, left), Scene({Disc("a", -0.05 + kTiny, 0, 0.1)})).holds);
   // Rotated box: 45 degrees, 0.1 x 0.1, half diagonal 0.0707.
   const double hd = 0.05 * std::sqrt(2.0);
-  EXPECT_TRUE(CheckPredicate(MakeInside({"b"}, left), Scene({Box("b", -hd - kTiny, 0, 0.1, 0.1, M_PI / 4)})).holds);
-  EXPECT_FALSE(CheckPredicate(MakeInside({"b"}, left), Scene({Box("b", -hd + kTiny, 0, 0.1, 0.1, M_PI / 4)})).holds);
+  EXPECT_TRUE(
+      CheckPredicate(MakeInside({"b"}, left), Scene({Box("b", -hd - kTiny, 0, 0.1, 0.1, M_PI / 4)}))
+          .holds);
+  EXPECT_FALSE(
+      CheckPredicate(MakeInside({"b"}, left), Scene({Box("b", -hd + kTiny, 0, 0.1, 0.1, M_PI / 4)}))
+          .holds);
 
   const Polygon2 middle = Rect(-0.2, -0.15, 0.2, 0.15);
   auto outside = [&](const TableObject& o) {
@@ -145,26 +155,29 @@ TEST(PredicateTest, InsideAndOutsideRegions) {
 }
 
 TEST(PredicateTest, AlignedRows) {
-  const TabletopScene s = Scene({Disc("a", -0.4, 0.0, 0.05), Disc("b", 0.0, 0.06, 0.05),
-                                 Disc("c", 0.4, 0.03, 0.05)});
+  const TabletopScene s =
+      Scene({Disc("a", -0.4, 0.0, 0.05), Disc("b", 0.0, 0.06, 0.05), Disc("c", 0.4, 0.03, 0.05)});
   // Half-width of the y spread: 0.03.
   EXPECT_TRUE(CheckPredicate(MakeAligned({"a", "b", "c"}, "x", 0.03 + kTiny), s).holds);
   EXPECT_FALSE(CheckPredicate(MakeAligned({"a", "b", "c"}, "x", 0.03 - kTiny), s).holds);
   EXPECT_FALSE(CheckPredicate(MakeAligned({"a", "b", "c"}, "y", 0.03), s).holds);
   // A diagonal line is aligned along "any" only.
-  const TabletopScene d = Scene({Disc("a", -0.3, -0.3, 0.05), Disc("b", 0.0, 0.0, 0.05),
-                                 Disc("c", 0.3, 0.3, 0.05)});
+  const TabletopScene d =
+      Scene({Disc("a", -0.3, -0.3, 0.05), Disc("b", 0.0, 0.0, 0.05), Disc("c", 0.3, 0.3, 0.05)});
   EXPECT_TRUE(CheckPredicate(MakeAligned({"a", "b", "c"}, "any", 1e-9), d).holds);
   EXPECT_FALSE(CheckPredicate(MakeAligned({"a", "b", "c"}, "x", 0.03), d).holds);
 }
 
 TEST(PredicateTest, WithinTableAndNoOverlap) {
   // Table half-width 0.7: a 0.1 box at x = 0.65 touches the edge.
-  EXPECT_TRUE(CheckPredicate(MakeWithinTable(), Scene({Box("a", 0.65 - kTiny, 0, 0.1, 0.1)})).holds);
-  EXPECT_FALSE(CheckPredicate(MakeWithinTable(), Scene({Box("a", 0.65 + kTiny, 0, 0.1, 0.1)})).holds);
+  EXPECT_TRUE(
+      CheckPredicate(MakeWithinTable(), Scene({Box("a", 0.65 - kTiny, 0, 0.1, 0.1)})).holds);
+  EXPECT_FALSE(
+      CheckPredicate(MakeWithinTable(), Scene({Box("a", 0.65 + kTiny, 0, 0.1, 0.1)})).holds);
   EXPECT_FALSE(CheckPredicate(MakeWithinTable(), Scene({Box("a", 0.64, 0, 0.1, 0.1, 0.5)})).holds);
   // Discs touching do not overlap; a hair closer they do.
-  EXPECT_TRUE(CheckPredicate(MakeNoOverlap(), Scene({Disc("a", 0, 0, 0.1), Disc("b", 0.1, 0, 0.1)})).holds);
+  EXPECT_TRUE(
+      CheckPredicate(MakeNoOverlap(), Scene({Disc("a", 0, 0, 0.1), Disc("b", 0.1, 0, 0.1)})).holds);
   const auto c = CheckPredicate(MakeNoOverlap(),
                                 Scene({Disc("a", 0, 0, 0.1), Disc("b", 0.1 - kTiny, 0, 0.1)}));
   EXPECT_FALSE(c.holds);
@@ -180,20 +193,24 @@ TEST(PredicateTest, WithinTableAndNoOverlap) {
 
 TEST(PredicateTest, OneToOneMatchingAgainstReferences) {
   // Two plates, two forks both left of plate p2 only: no one-to-one matching.
-  const TabletopScene bad = Scene({Disc("p1", -0.3, 0, 0.2), Disc("p2", 0.3, 0, 0.2),
-                                   Box("f1", 0.1, 0.1, 0.02, 0.18), Box("f2", 0.1, -0.15, 0.02, 0.18)});
+  const TabletopScene bad =
+      Scene({Disc("p1", -0.3, 0, 0.2), Disc("p2", 0.3, 0, 0.2), Box("f1", 0.1, 0.1, 0.02, 0.18),
+             Box("f2", 0.1, -0.15, 0.02, 0.18)});
   const Predicate left = MakeMatched(Relation::kLeftOf, {"f1", "f2"}, {"p1", "p2"});
   EXPECT_FALSE(CheckPredicate(left, bad).holds);
   // One fork left of each plate: a matching exists (f1 -> p1 needs x < -0.41).
-  const TabletopScene good = Scene({Disc("p1", -0.3, 0, 0.2), Disc("p2", 0.3, 0, 0.2),
-                                    Box("f1", -0.5, 0.1, 0.02, 0.18), Box("f2", 0.1, -0.1, 0.02, 0.18)});
+  const TabletopScene good =
+      Scene({Disc("p1", -0.3, 0, 0.2), Disc("p2", 0.3, 0, 0.2), Box("f1", -0.5, 0.1, 0.02, 0.18),
+             Box("f2", 0.1, -0.1, 0.02, 0.18)});
   const auto c = CheckPredicate(left, good);
   EXPECT_TRUE(c.holds) << c.detail;
   // The matching must be one-to-one even when greedy choice would fail: f_a fits both plates,
   // f_b only p2.
-  const TabletopScene tricky = Scene({Disc("p1", 0.0, 0, 0.2), Disc("p2", 0.5, 0, 0.2),
-                                      Box("fa", -0.3, 0.1, 0.02, 0.18), Box("fb", 0.2, -0.2, 0.02, 0.18)});
-  EXPECT_TRUE(CheckPredicate(MakeMatched(Relation::kLeftOf, {"fa", "fb"}, {"p1", "p2"}), tricky).holds);
+  const TabletopScene tricky =
+      Scene({Disc("p1", 0.0, 0, 0.2), Disc("p2", 0.5, 0, 0.2), Box("fa", -0.3, 0.1, 0.02, 0.18),
+             Box("fb", 0.2, -0.2, 0.02, 0.18)});
+  EXPECT_TRUE(
+      CheckPredicate(MakeMatched(Relation::kLeftOf, {"fa", "fb"}, {"p1", "p2"}), tricky).holds);
   // More subjects than references never match.
   EXPECT_FALSE(CheckPredicate(MakeMatched(Relation::kLeftOf, {"fa", "fb"}, {"p2"}), tricky).holds);
   // Near with matching.

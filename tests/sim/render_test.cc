@@ -31,8 +31,8 @@ std::string ReadBytes(const std::filesystem::path& p) {
 }
 
 std::filesystem::path TempDir() {
-  auto d = std::filesystem::temp_directory_path() /
-           ("sim_render_test_" + std::to_string(::getpid()));
+  auto d =
+      std::filesystem::temp_directory_path() / ("sim_render_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);
   return d;
 }
@@ -227,7 +227,8 @@ TEST(RenderTest, LabelImageColoursEveryInstance) {
   const TabletopTask t = Generated(2, 4);
   RenderOptions ro;
   ro.depth_noise = false;
-  const Observation obs = Render(t.scene, TabletopCamera(t.scene, CameraView::kOblique, 160, 120), ro);
+  const Observation obs =
+      Render(t.scene, TabletopCamera(t.scene, CameraView::kOblique, 160, 120), ro);
   const ImageRgb8 labels = LabelImage(obs);
   EXPECT_EQ(labels.width, 160);
   for (size_t i = 0; i < obs.label_image.size(); ++i) {

@@ -27,7 +27,8 @@ TableObject Make(const std::string& id, const std::string& category, double x, d
 TabletopTask Task(std::vector<TableObject> objects, Goal goal = {}, double half_w = 0.7,
                   double half_d = 0.45) {
   TabletopTask t;
-  t.scene.table.polygon_T = {{-half_w, -half_d}, {half_w, -half_d}, {half_w, half_d}, {-half_w, half_d}};
+  t.scene.table.polygon_T = {
+      {-half_w, -half_d}, {half_w, -half_d}, {half_w, half_d}, {-half_w, half_d}};
   t.scene.objects = std::move(objects);
   t.goal = std::move(goal);
   t.step_limit = 10;
@@ -76,8 +77,8 @@ TEST(WorldTest, PicksTheTopObjectOfAStack) {
   book2.on = "book_1";
   TableObject cupb = Make("mug_1", "mug", -0.4, 0.0);
   cupb.on = "book_2";
-  TabletopWorld w(Task({Make("saucer_1", "saucer", 0.0, 0.0), cup, Make("book_1", "book", -0.4, 0.0),
-                        book2, cupb}),
+  TabletopWorld w(Task({Make("saucer_1", "saucer", 0.0, 0.0), cup,
+                        Make("book_1", "book", -0.4, 0.0), book2, cupb}),
                   Exact());
   // Aim at the saucer's visible rim (front edge, nearer the camera): the cup on it is picked.
   const TableObject& saucer = w.scene().Get("saucer_1");
@@ -100,8 +101,8 @@ TEST(WorldTest, PlacesOnASupporterAtTheProjectedCentreWithinAMillimetre) {
   on.subjects = {"cup_1"};
   on.reference = "plate_1";
   goal.any_of = {{on}};
-  TabletopWorld w(Task({Make("plate_1", "plate", -0.2, 0.1), Make("cup_1", "cup", 0.3, -0.1)}, goal),
-                  Exact());
+  TabletopWorld w(
+      Task({Make("plate_1", "plate", -0.2, 0.1), Make("cup_1", "cup", 0.3, -0.1)}, goal), Exact());
   const double top = w.scene().Get("plate_1").height_m();
   const Vector2 target(-0.18, 0.12);
   const MoveOutcome m = w.Move(TopOf(w, "cup_1"), Project(w, target.x(), target.y(), top));
@@ -122,7 +123,8 @@ TEST(WorldTest, PlacesOnASupporterAtTheProjectedCentreWithinAMillimetre) {
 TEST(WorldTest, NonSupportingTopGoesToTheTablePlane) {
   // The end ray hits the top of a cup (cannot support): the target is the table point below the
   // ray, which lies under/behind the cup: a collision.
-  TabletopWorld w(Task({Make("cup_1", "cup", 0.0, 0.0), Make("apple_1", "apple", 0.4, -0.2)}), Exact());
+  TabletopWorld w(Task({Make("cup_1", "cup", 0.0, 0.0), Make("apple_1", "apple", 0.4, -0.2)}),
+                  Exact());
   const MoveOutcome m = w.Move(TopOf(w, "apple_1"), TopOf(w, "cup_1"));
   EXPECT_EQ(m.status, MoveStatus::kCollision) << m.message;
   EXPECT_FALSE(m.placed_on.has_value());
@@ -148,7 +150,8 @@ TEST(WorldTest, OffTableEndsTheEpisode) {
 }
 
 TEST(WorldTest, CentreOffTheSupporterIsACollision) {
-  TabletopWorld w(Task({Make("book_1", "book", 0.0, 0.0), Make("pen_1", "pen", 0.4, 0.0)}), Exact());
+  TabletopWorld w(Task({Make("book_1", "book", 0.0, 0.0), Make("pen_1", "pen", 0.4, 0.0)}),
+                  Exact());
   const TableObject& b = w.scene().Get("book_1");
   // A point on the book's top, just inside its edge: ok.
   const double top = b.height_m();
@@ -230,7 +233,8 @@ TEST(WorldTest, CollisionsAreExactForAllShapePairsAtAnyYaw) {
       for (int i = 0; i < 80; ++i) {
         const double mid = 0.5 * (lo + hi);
         const TableObject m = at(mid);
-        (FootprintSignedDistance(m.footprint(), m.pose, fixed.footprint(), fixed.pose) < 0 ? lo : hi) =
+        (FootprintSignedDistance(m.footprint(), m.pose, fixed.footprint(), fixed.pose) < 0 ? lo
+                                                                                           : hi) =
             mid;
       }
       for (const double delta : {+5e-4, -5e-4}) {
@@ -296,7 +300,8 @@ TEST(WorldTest, ProjectedMovesLandWithinAMillimetreAndReplayTheReference) {
           const auto seen = CastRay(w.scene(), w.camera().RayThroughNormalized(TopOf(w, id)));
           if (!seen || seen->object_index < 0 || w.scene().objects[seen->object_index].id != id)
             continue;
-          const double z = goal.on ? w.scene().BaseHeight(*goal.on) + w.scene().Get(*goal.on).height_m() : 0.0;
+          const double z =
+              goal.on ? w.scene().BaseHeight(*goal.on) + w.scene().Get(*goal.on).height_m() : 0.0;
           const MoveOutcome m = w.Move(TopOf(w, id), Project(w, goal.pose.x, goal.pose.y, z));
           ASSERT_EQ(m.status, MoveStatus::kOk) << t.id << " " << id << ": " << m.message;
           ASSERT_EQ(m.object_id, id);
@@ -324,7 +329,8 @@ TEST(WorldTest, ObserveIsRenderedOncePerState) {
   EXPECT_EQ(a, &w.Observe());
   EXPECT_EQ(a->rgb.width, 640);
   EXPECT_EQ(a->labels.size(), 1u);
-  EXPECT_THROW(TabletopWorld(Task({Make("a", "cup", 0, 0), Make("a", "cup", 0.3, 0)})), std::invalid_argument);
+  EXPECT_THROW(TabletopWorld(Task({Make("a", "cup", 0, 0), Make("a", "cup", 0.3, 0)})),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -40,7 +40,8 @@ std::vector<std::string> FamiliesAtLevel(int level);
 Result<TabletopTask> GenerateTask(const GeneratorOptions& options);
 
 /// Checks the level rules of docs/tasks.md on a task (object count, unique/repeated categories,
-/// stacking in the initial scene or the reference layout). OK or kFailedPrecondition naming the rule.
+/// stacking in the initial scene or the reference layout). OK or kFailedPrecondition naming the
+/// rule.
 Status CheckLevelRules(const TabletopTask& task);
 
 /// Checks that a scene is a valid world state: Validate(), every footprint within the table,

@@ -21,8 +21,8 @@ struct WorldOptions {
 
 enum class MoveStatus {
   kOk,
-  kCollision,     // overlaps an object at the same level (or centre off its supporter): episode fails
-  kOffTable,      // the footprint leaves the table: a collision, episode fails
+  kCollision,  // overlaps an object at the same level (or centre off its supporter): episode fails
+  kOffTable,   // the footprint leaves the table: a collision, episode fails
   kInvalidStart,  // no object at start: an invalid action, the episode goes on
   kStepLimit,     // the step limit had been reached: nothing done
   kFinished,      // the episode had ended (done or collision): nothing done
