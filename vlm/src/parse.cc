@@ -104,34 +104,38 @@ bool IsWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || 
 /// Finds the section labels. At a line start (after markdown "#", "-", "*", ">") a label is
 /// matched case-insensitively and may be a heading without colon; inside a line only the
 /// capitalized or upper-case label followed by a colon counts ("... Action: move ...").
+bool EqualsIgnoreCase(std::string_view text, const char* word) {
+  for (size_t k = 0; k < text.size(); ++k) {
+    if (word[k] == '\0' ||
+        std::tolower(static_cast<unsigned char>(text[k])) != static_cast<unsigned char>(word[k]))
+      return false;
+  }
+  return word[text.size()] == '\0';
+}
+
+bool IsLineMarkup(char c) {
+  return IsSpace(c) || c == '#' || c == '-' || c == '*' || c == '>' || c == '_';
+}
+
 std::vector<Section> FindSections(const std::string& t) {
   std::vector<Section> sections;
-  size_t line_start = 0;
+  // True while only white space and markdown markup precede `i` on its line.
+  bool at_line_start = true;
   for (size_t i = 0; i < t.size(); ++i) {
     if (t[i] == '\n') {
-      line_start = i + 1;
+      at_line_start = true;
       continue;
     }
+    const bool was_at_line_start = at_line_start;
+    if (!IsLineMarkup(t[i])) at_line_start = false;
     if (i > 0 && IsWordChar(t[i - 1])) continue;
     if (!std::isalpha(static_cast<unsigned char>(t[i]))) continue;
-    bool at_line_start = true;
-    for (size_t k = line_start; k < i; ++k) {
-      const char c = t[k];
-      if (!(IsSpace(c) || c == '#' || c == '-' || c == '*' || c == '>' || c == '_')) {
-        at_line_start = false;
-        break;
-      }
-    }
+    if (!was_at_line_start && !std::isupper(static_cast<unsigned char>(t[i]))) continue;
     for (const auto& def : kLabels) {
       const size_t n = std::char_traits<char>::length(def.word);
       if (i + n > t.size()) continue;
-      const std::string candidate = t.substr(i, n);
-      if (Lower(candidate) != def.word) continue;
+      if (!EqualsIgnoreCase(std::string_view(t).substr(i, n), def.word)) continue;
       if (i + n < t.size() && IsWordChar(t[i + n])) continue;
-      if (!at_line_start) {
-        const bool capitalized = std::isupper(static_cast<unsigned char>(candidate[0]));
-        if (!capitalized) continue;
-      }
       size_t j = i + n;
       while (j < t.size() && (t[j] == ' ' || t[j] == '\t' || t[j] == '*' || t[j] == '_')) ++j;
       if (j < t.size() && t[j] == ':') {
@@ -140,7 +144,7 @@ std::vector<Section> FindSections(const std::string& t) {
         break;
       }
       // A heading ("### Action") alone on its line.
-      if (at_line_start && (j >= t.size() || t[j] == '\n')) {
+      if (was_at_line_start && (j >= t.size() || t[j] == '\n')) {
         sections.push_back({def.kind, i, j});
         i = j > i ? j - 1 : i;
         break;
