@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <string>
 
 #include "spatialcot/core/io.h"
+#include "spatialcot/core/random.h"
 #include "spatialcot/core/tabletop.h"
 #include "spatialcot/vlm/parse.h"
 
@@ -102,12 +104,16 @@ void CheckEntry(const Json& e) {
     ExpectPoint(x["relations"][i]["subject"], out.relations[i].subject_norm, "subject");
     ExpectPoint(x["relations"][i]["reference"], out.relations[i].reference_norm, "reference");
   }
-  if (x.contains("answer")) EXPECT_EQ(out.answer, x["answer"].get<std::string>());
+  if (x.contains("answer")) {
+    EXPECT_EQ(out.answer, x["answer"].get<std::string>());
+  }
   if (x.contains("thought_contains")) {
     EXPECT_NE(out.thought.find(x["thought_contains"].get<std::string>()), std::string::npos)
         << "thought: " << out.thought;
   }
-  if (x.value("thought_empty", false)) EXPECT_TRUE(out.thought.empty()) << out.thought;
+  if (x.value("thought_empty", false)) {
+    EXPECT_TRUE(out.thought.empty()) << out.thought;
+  }
 }
 
 TEST(ParseCorpus, EveryAnswerGivesItsExpectedResult) {
@@ -153,6 +159,70 @@ TEST(ParseCorpus, FormattedAnswersOfTheCorpusRoundTrip) {
     ++round_trips;
   }
   EXPECT_GT(round_trips, 50);
+}
+
+// Mutated corpus answers (characters deleted, duplicated, replaced by ones that matter to the
+// grammar) never crash the parser; what parses has finite coordinates in [0, 1].
+TEST(ParseCorpus, MutatedAnswersNeverCrashOrLeaveTheImage) {
+  const std::string alphabet = "()[],.;:0123456789- \n<>\"=xyActionThoughtPlan_e";
+  RandomGenerator rng(2026);
+  int parsed = 0, rejected = 0;
+  auto in_image = [](const Vector2& p) {
+    return std::isfinite(p.x()) && std::isfinite(p.y()) && p.x() >= 0 && p.x() <= 1 && p.y() >= 0 &&
+           p.y() <= 1;
+  };
+  for (const auto& e : LoadCorpus()) {
+    ParseOptions options;
+    options.format = *ParseCoordFormat(e.at("format").get<std::string>());
+    const std::string kind = e.at("kind");
+    options.kind = kind == "navigation"  ? TaskKind::kNavigation
+                   : kind == "alignment" ? TaskKind::kAlignment
+                                         : TaskKind::kTabletop;
+    if (e.contains("image_size")) {
+      options.image_width_px = e["image_size"][0];
+      options.image_height_px = e["image_size"][1];
+    }
+    const std::string original = e.at("text");
+    for (int trial = 0; trial < 40; ++trial) {
+      std::string text = original;
+      const int edits = static_cast<int>(rng.UniformInt(1, 4));
+      for (int k = 0; k < edits && !text.empty(); ++k) {
+        const auto at =
+            static_cast<size_t>(rng.UniformInt(0, static_cast<int64_t>(text.size()) - 1));
+        const char c = alphabet[static_cast<size_t>(
+            rng.UniformInt(0, static_cast<int64_t>(alphabet.size()) - 1))];
+        switch (rng.UniformInt(0, 2)) {
+          case 0:
+            text.erase(at, 1);
+            break;
+          case 1:
+            text.insert(text.begin() + static_cast<std::ptrdiff_t>(at), c);
+            break;
+          default:
+            text[at] = c;
+        }
+      }
+      const auto result = ParseAnswer(text, options);
+      if (!result.ok()) {
+        ++rejected;
+        EXPECT_FALSE(result.status().message().empty());
+        continue;
+      }
+      ++parsed;
+      if (result->move) {
+        EXPECT_TRUE(in_image(result->move->start_norm)) << text;
+        EXPECT_TRUE(in_image(result->move->end_norm)) << text;
+      }
+      for (const auto& p : result->points) EXPECT_TRUE(in_image(p)) << text;
+      for (const auto& m : result->layout)
+        EXPECT_TRUE(in_image(m.start_norm) && in_image(m.end_norm));
+      for (const auto& r : result->relations)
+        EXPECT_TRUE(in_image(r.subject_norm) && in_image(r.reference_norm));
+    }
+  }
+  // Both outcomes occur (the mutations are neither all harmless nor all fatal).
+  EXPECT_GT(parsed, 1000);
+  EXPECT_GT(rejected, 500);
 }
 
 }  // namespace
