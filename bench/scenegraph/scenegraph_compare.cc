@@ -1,9 +1,12 @@
 // The C++ side of the Open3D comparison (bench/scenegraph/compare_open3d.py): for each cloud,
 // the median build time over --repeat runs and the mOSD-style score, as one JSON line per file.
-//   scenegraph_compare [--repeat N] [--unorganized] [--no-stack] [--no-crease] [--verbose] CLOUD...
+//   scenegraph_compare [--repeat N] [--dump-labels DIR] [--unorganized] [--no-stack] [--no-crease]
+//   [--verbose] CLOUD...
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <string>
@@ -19,6 +22,7 @@ int main(int argc, char** argv) {
   int radius = -1;
   bool unorganized = false, verbose = false, no_stack = false, no_crease = false;
   std::vector<std::string> files;
+  std::string dump_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeat" && i + 1 < argc) {
@@ -29,6 +33,8 @@ int main(int argc, char** argv) {
       concave = std::stod(argv[++i]);
     } else if (a == "--radius" && i + 1 < argc) {
       radius = std::stoi(argv[++i]);
+    } else if (a == "--dump-labels" && i + 1 < argc) {
+      dump_dir = argv[++i];
     } else if (a == "--no-stack") {
       no_stack = true;
     } else if (a == "--no-crease") {
@@ -48,6 +54,16 @@ int main(int argc, char** argv) {
       continue;
     }
     spatialcot::PointCloud cloud = std::move(loaded).value();
+    if (!dump_dir.empty()) {
+      // The per-point labels as raw little-endian uint32, for compare_open3d.py.
+      std::string bytes(cloud.points.size() * 4, '\0');
+      for (size_t k = 0; k < cloud.points.size(); ++k) {
+        std::memcpy(&bytes[4 * k], &cloud.points[k].label, 4);
+      }
+      const auto out =
+          std::filesystem::path(dump_dir) / (std::filesystem::path(f).stem().string() + ".labels");
+      if (!spatialcot::WriteFileAtomic(out, bytes).ok()) rc = 1;
+    }
     if (unorganized) {
       // Drop the organization (and the invalid points), keeping labels: the unorganized path.
       std::vector<spatialcot::CloudPoint> pts;

@@ -79,7 +79,8 @@ class Builder {
   Builder(const PointCloud& cloud, const BuilderOptions& o)
       : cloud_(cloud),
         o_(o),
-        cos_concave_(static_cast<float>(std::cos(o.concave_angle_deg * kDegToRad))) {}
+        cos_concave_(static_cast<float>(std::cos(o.concave_angle_deg * kDegToRad))),
+        vp_(o.viewpoint_F) {}
   Result<SceneGraph> Run(BuildSummary* s);
 
  private:
@@ -101,7 +102,7 @@ class Builder {
   bool Close(int a, int b) const {
     const Vector3f& pa = w_.q[a];
     const Vector3f& pb = w_.q[b];
-    const double range = (pa.cast<double>() - o_.viewpoint_F).norm();
+    const double range = (pa.cast<double>() - vp_).norm();
     const double thr = o_.cluster_distance_m + o_.cluster_distance_per_m * range +
                        (w_.organized ? 0.0 : 1.5 * o_.voxel_size_m);
     const double thr_s = w_.organized ? thr * (0.5 + 0.5 * w_.stride) : thr;
@@ -109,7 +110,7 @@ class Builder {
   }
   bool CloseTo(const Vector3f& pa, int b) const {
     const Vector3f& pb = w_.q[b];
-    const double range = (pb.cast<double>() - o_.viewpoint_F).norm();
+    const double range = (pb.cast<double>() - vp_).norm();
     const double thr = o_.cluster_distance_m + o_.cluster_distance_per_m * range +
                        (w_.organized ? 0.0 : 1.5 * o_.voxel_size_m);
     return (pa - pb).squaredNorm() < thr * thr;
@@ -145,6 +146,7 @@ class Builder {
   int n_valid_ = 0;       // input points
   int n_work_valid_ = 0;  // working points
   int n_inliers_ = 0;
+  Vector3 vp_;  // the viewpoint in F (see FindPlane)
   Isometry3 X_FS_ = Isometry3::Identity();
   Isometry3 X_SF_ = Isometry3::Identity();
   Polygon2 hull_S_;
@@ -311,10 +313,21 @@ Status Builder::FindPlane() {
   Vector3 c = Vector3::Zero();
   for (int k : inl) c += w_.q[k].cast<double>();
   c /= static_cast<double>(inl.size());
-  const Vector3 toward = o_.up_hint_F ? o_.up_hint_F->normalized() : Vector3(o_.viewpoint_F - c);
+  const Vector3 toward = o_.up_hint_F ? o_.up_hint_F->normalized() : Vector3(vp_ - c);
   if (n_.dot(toward) < 0) {
     n_ = -n_;
     d_ = -d_;
+  }
+  // A viewpoint on the support plane is no sensor position (e.g. the default origin for a cloud
+  // already in a table frame): then F's z (or the up hint) orients the normal, and a viewer
+  // 1 m above the support's centre stands in for the sensor.
+  if (std::abs(n_.dot(vp_) + d_) < 0.02) {
+    const Vector3 up = o_.up_hint_F ? o_.up_hint_F->normalized() : Vector3::UnitZ();
+    if (n_.dot(up) < 0) {
+      n_ = -n_;
+      d_ = -d_;
+    }
+    vp_ = c + n_;
   }
   // Support frame S.
   Vector3 origin, x_axis;
@@ -323,7 +336,7 @@ Status Builder::FindPlane() {
     x_axis = Vector3::UnitX() - n_.x() * n_;
   } else {
     origin = c - (n_.dot(c) + d_) * n_;
-    x_axis = (c - o_.viewpoint_F).cross(n_);
+    x_axis = (c - vp_).cross(n_);
     if (x_axis.norm() < 1e-9) x_axis = n_.unitOrthogonal();
   }
   x_axis.normalize();
@@ -348,7 +361,7 @@ Status Builder::FindPlane() {
 
 void Builder::ComputeNormals(const std::vector<uint8_t>& need) {
   w_.normal.assign(w_.q.size(), Vector3f::Zero());
-  const Vector3f vp = o_.viewpoint_F.cast<float>();
+  const Vector3f vp = vp_.cast<float>();
   if (w_.organized) {
     const int W = w_.W, H = w_.H;
     for (int v = 0; v < H; ++v) {
@@ -855,7 +868,7 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
   }
   // Relations.
   Vector3 view_c = X_FS_.translation();
-  Vector3 right = (view_c - o_.viewpoint_F).cross(n_);
+  Vector3 right = (view_c - vp_).cross(n_);
   if (right.norm() < 1e-9) right = X_FS_.linear().col(0);
   right.normalize();
   const Vector3 fwd = n_.cross(right);  // away from the viewer

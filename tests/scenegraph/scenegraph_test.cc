@@ -225,6 +225,20 @@ TEST(BuildSceneGraph, CloudInTableFrameGivesSupportFrameEqualToTableFrame) {
   }
 }
 
+TEST(BuildSceneGraph, TableFrameCloudWithoutViewpointUsesZUp) {
+  // The default viewpoint (F's origin) lies on the table: F's z orients the support.
+  const Synthetic s = MakeScene(14);
+  const PointCloud cloud_T = Transformed(s.cloud_C, s.camera.X_WC());
+  auto g = BuildSceneGraph(cloud_T, BuilderOptions{});
+  ASSERT_TRUE(g.ok()) << g.status();
+  EXPECT_LT((g->support.X_FS.linear() - Eigen::Matrix3d::Identity()).norm(), 0.01);
+  EXPECT_LT(g->support.X_FS.translation().norm(), 0.005);
+  ASSERT_EQ(g->objects.size(), 3u);
+  int stacked = 0;
+  for (const auto& o : g->objects) stacked += o.on.has_value();
+  EXPECT_EQ(stacked, 1);
+}
+
 TEST(BuildSceneGraph, RobustToNaNs) {
   Synthetic s = MakeScene(9);
   RandomGenerator rng(99);
