@@ -28,6 +28,12 @@ double Round(double v, double step) {
 
 double Area(const TableObject& o) { return o.footprint().Area(); }
 
+// True when [base_a, base_a + h_a] and [base_b, base_b + h_b] overlap by more than 1e-9 m
+// (stacked objects touch: base of one == top of the other).
+bool VerticalOverlap(double base_a, double h_a, double base_b, double h_b) {
+  return base_a < base_b + h_b - 1e-9 && base_b < base_a + h_a - 1e-9;
+}
+
 struct Box2 {
   Vector2 lo, hi;
   Polygon2 Polygon() const { return {lo, Vector2(hi.x(), lo.y()), hi, Vector2(lo.x(), hi.y())}; }
@@ -124,11 +130,22 @@ class Attempt {
     return FootprintExcursion(o.footprint(), o.pose, scene_table_) <= -edge;
   }
 
+  // Free space for `o` (standing on `on`): no footprint overlap (with clearance) at the same
+  // level, and no interpenetration with any object whose vertical extent overlaps o's (an object
+  // on a low supporter may overhang it, but not into a taller neighbour).
   bool FreeAt(const TabletopScene& scene, const TableObject& o,
               const std::optional<std::string>& on, double clearance = kClearanceM) const {
+    const double base = scene.BaseHeight(o.id);
     for (const auto& other : scene.objects) {
-      if (other.id == o.id || other.on != on) continue;
-      if (FootprintsOverlap(o.footprint(), o.pose, other.footprint(), other.pose, clearance))
+      if (other.id == o.id) continue;
+      if (other.on == on) {
+        if (FootprintsOverlap(o.footprint(), o.pose, other.footprint(), other.pose, clearance))
+          return false;
+        continue;
+      }
+      const double ob = scene.BaseHeight(other.id);
+      if (VerticalOverlap(base, o.height_m(), ob, other.height_m()) &&
+          FootprintsOverlap(o.footprint(), o.pose, other.footprint(), other.pose, 0.005))
         return false;
     }
     return true;
@@ -1057,6 +1074,12 @@ Status CheckPhysicalScene(const TabletopScene& scene) {
       const auto& b = scene.objects[j];
       if (a.on == b.on && FootprintsOverlap(a.footprint(), a.pose, b.footprint(), b.pose))
         return FailedPreconditionError("objects '" + a.id + "' and '" + b.id + "' overlap");
+      if (a.on != b.on &&
+          VerticalOverlap(scene.BaseHeight(a.id), a.height_m(), scene.BaseHeight(b.id),
+                          b.height_m()) &&
+          FootprintsOverlap(a.footprint(), a.pose, b.footprint(), b.pose))
+        return FailedPreconditionError("objects '" + a.id + "' and '" + b.id +
+                                       "' interpenetrate (different levels, overlapping heights)");
     }
   return Status::Ok();
 }

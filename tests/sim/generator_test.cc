@@ -244,3 +244,45 @@ TEST(CategoriesTest, DocumentedCategoriesWithRealSizes) {
 
 }  // namespace
 }  // namespace spatialcot::sim
+
+namespace spatialcot::sim {
+namespace {
+
+TEST(PhysicalSceneTest, OverhangIntoATallerNeighbourIsRejected) {
+  auto make = [](const std::string& id, const std::string& cat, double x, double y) {
+    const CategoryInfo& c = GetCategory(cat);
+    TableObject o;
+    o.id = id;
+    o.category = c.name;
+    o.shape = c.shape;
+    o.size_m = c.max_size_m;
+    o.pose = {x, y, 0.0};
+    return o;
+  };
+  TabletopScene s;
+  s.table.polygon_T = {{-0.7, -0.45}, {0.7, -0.45}, {0.7, 0.45}, {-0.7, 0.45}};
+  // A book (0.2 wide) on a saucer (0.16), overhanging 0.02 m to the right.
+  TableObject book = make("book_1", "book", 0.0, 0.0);
+  book.on = "saucer_1";
+  s.objects = {make("saucer_1", "saucer", 0.0, 0.0), book};
+  EXPECT_TRUE(CheckPhysicalScene(s).ok()) << CheckPhysicalScene(s);
+  // A flat napkin under the overhang: below the book's base, fine.
+  s.objects.push_back(make("napkin_1", "napkin", 0.19, 0.0));
+  EXPECT_TRUE(CheckPhysicalScene(s).ok()) << CheckPhysicalScene(s);
+  // A bottle under the overhang reaches into the book.
+  s.objects.back() = make("bottle_1", "bottle", 0.13, 0.0);
+  EXPECT_FALSE(CheckPhysicalScene(s).ok());
+  // Centre off the supporter, supporter that cannot support, off the table.
+  s.objects.pop_back();
+  s.objects[1].pose.x = 0.09;
+  EXPECT_FALSE(CheckPhysicalScene(s).ok());
+  s.objects[1].pose.x = 0.0;
+  s.objects[0].category = "cup";
+  EXPECT_FALSE(CheckPhysicalScene(s).ok());
+  s.objects[0].category = "saucer";
+  s.objects[0].pose.x = s.objects[1].pose.x = 0.65;
+  EXPECT_FALSE(CheckPhysicalScene(s).ok());
+}
+
+}  // namespace
+}  // namespace spatialcot::sim

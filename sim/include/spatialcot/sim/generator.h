@@ -44,8 +44,10 @@ Result<TabletopTask> GenerateTask(const GeneratorOptions& options);
 /// rule.
 Status CheckLevelRules(const TabletopTask& task);
 
-/// Checks that a scene is a valid world state: Validate(), every footprint within the table,
-/// no overlap at the same level, supported centres on their supporter, supporters can support.
+/// Checks that a scene is a valid, physically plausible state: Validate(), every footprint within
+/// the table, no overlap at the same level, supported centres on their supporter, supporters can
+/// support, and no two objects at different levels whose height ranges overlap have overlapping
+/// footprints (no 3D interpenetration). Generated scenes and reference layouts satisfy it.
 Status CheckPhysicalScene(const TabletopScene& scene);
 
 }  // namespace spatialcot::sim
