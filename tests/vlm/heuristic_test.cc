@@ -595,3 +595,168 @@ TEST(HeuristicTabletop, ErrorsForMissingInputs) {
 
 }  // namespace
 }  // namespace spatialcot::vlm
+
+namespace spatialcot::vlm {
+namespace {
+
+// ---- random scenes: every family on many seeded layouts ---------------------------------------
+
+struct RandomScene {
+  SceneGraph graph;
+  std::string instruction;
+};
+
+// Objects dropped at random free spots of a random table (some stacked), and an instruction of
+// `family` that names categories present in the scene the way docs/tasks.md's generator does.
+std::optional<RandomScene> MakeRandomScene(const std::string& family, uint64_t seed) {
+  RandomGenerator rng(seed);
+  const double width = rng.Uniform(1.0, 1.4), depth = rng.Uniform(0.7, 0.9);
+  SceneBuilder b(width, depth);
+  std::vector<std::string> cats;
+  std::string instruction;
+  auto pick = [&](const std::vector<std::string>& v) {
+    return v[static_cast<size_t>(rng.UniformInt(0, static_cast<int64_t>(v.size()) - 1))];
+  };
+  const std::vector<std::string> small = {"apple",  "orange", "mug", "pen",  "phone",
+                                          "banana", "bottle", "cup", "mouse"};
+  const std::vector<std::string> stackable = {"book", "plate", "box", "notebook", "saucer"};
+  if (family == "dining") {
+    const int people = static_cast<int>(rng.UniformInt(1, 3));
+    for (int k = 0; k < people; ++k) {
+      for (const char* c : {"plate", "fork", "knife"}) cats.push_back(c);
+      if (rng.Bernoulli(0.6)) cats.push_back("spoon");
+      if (rng.Bernoulli(0.6)) cats.push_back(k == 0 ? "glass" : "cup");
+      if (rng.Bernoulli(0.4)) cats.push_back("napkin");
+    }
+    instruction = people == 1 ? "Set up a dining table for me."
+                              : std::string("Set up a dining table for ") +
+                                    (people == 2 ? "two" : "three") + " people.";
+  } else if (family == "tidy_desk" || family == "stack") {
+    const std::string s = pick(stackable);
+    const int n = static_cast<int>(rng.UniformInt(2, 3));
+    for (int k = 0; k < n; ++k) cats.push_back(s);
+    const int others = static_cast<int>(rng.UniformInt(1, 3));
+    for (int k = 0; k < others; ++k) cats.push_back(pick(small));
+    const std::string plural = s == "box" ? "boxes" : s + "s";
+    instruction = family == "stack" ? "Stack the " + plural + " with the largest at the bottom."
+                                    : "Tidy the desk: stack the " + plural +
+                                          " and move everything else to the back.";
+  } else if (family == "sort") {
+    for (int k = 0; k < 2; ++k) cats.push_back("apple");
+    for (int k = 0; k < 2; ++k) cats.push_back("banana");
+    cats.push_back(pick(small));
+    instruction = "Sort the objects: put the apples on the left and the bananas on the right.";
+  } else if (family == "line_up") {
+    const int n = static_cast<int>(rng.UniformInt(3, 5));
+    for (int k = 0; k < n; ++k) cats.push_back(pick(small));
+    instruction = "Line up the objects in a row from smallest to largest, left to right.";
+  } else if (family == "unstack") {
+    cats = {pick(stackable), pick(small), pick(stackable), pick(small)};
+    instruction = "Unstack everything and put all objects on the table.";
+  } else if (family == "put_on") {
+    cats = {"saucer", "cup", "book", "apple"};
+    instruction = "Put the cup on the saucer.";
+  } else if (family == "make_room") {
+    for (int k = 0; k < 4; ++k) cats.push_back(pick(small));
+    cats.push_back("book");
+    instruction = "Make room for a laptop in the middle of the table.";
+  } else {
+    cats = {"laptop", "phone", "mug", "apple"};
+    instruction = "Put the phone " +
+                  pick({"to the left of", "to the right of", "in front of", "behind", "next to"}) +
+                  " the laptop.";
+  }
+  // Clutter that the instruction does not name (levels 3-4 have 6-9+ objects).
+  const int clutter = static_cast<int>(rng.UniformInt(0, 3));
+  const std::vector<std::string> neutral = {"mouse", "phone", "pen", "bottle", "orange"};
+  for (int k = 0; k < clutter && family != "line_up" && family != "sort"; ++k) {
+    cats.push_back(pick(neutral));
+  }
+  std::vector<int> placed;
+  for (const std::string& c : cats) {
+    const double scale = rng.Uniform(0.85, 1.1);
+    // Stack a stackable (or small) object on an earlier stackable sometimes.
+    if (!placed.empty() && family != "dining" && rng.Bernoulli(0.3)) {
+      const int on = placed[static_cast<size_t>(rng.UniformInt(0, placed.size() - 1))];
+      const SceneObject& s = b.graph().Get(on);
+      bool top_free = true;
+      for (const auto& o : b.graph().objects)
+        if (o.on && *o.on == on) top_free = false;
+      if (top_free && Specs().at(c).size.prod() * scale * scale <= s.footprint_size_m.prod() &&
+          (s.category == "book" || s.category == "box" || s.category == "plate" ||
+           s.category == "notebook" || s.category == "saucer")) {
+        placed.push_back(b.Add(c, s.footprint_pose_S.x, s.footprint_pose_S.y, on, scale));
+        continue;
+      }
+    }
+    bool ok = false;
+    for (int attempt = 0; attempt < 200 && !ok; ++attempt) {
+      const Spec& sp = Specs().at(c);
+      const Footprint fp{sp.shape, sp.size * scale};
+      // Cutlery lies roughly along y (a knife across the table cannot be next to its plate
+      // without turning it, and a move does not turn); other boxes may lie either way.
+      const bool cutlery = c == "fork" || c == "knife" || c == "spoon";
+      const double yaw = sp.shape != ShapeType::kBox ? 0.0
+                         : cutlery                   ? rng.Uniform(-0.3, 0.3)
+                         : rng.Bernoulli(0.3)        ? M_PI / 2
+                                                     : 0.0;
+      const Pose2 pose{rng.Uniform(-width / 2, width / 2), rng.Uniform(-depth / 2, depth / 2), yaw};
+      if (FootprintExcursion(fp, pose, b.graph().support.hull_S) > -0.01) continue;
+      bool clear = true;
+      for (const auto& o : b.graph().objects) {
+        if (o.on) continue;
+        if (FootprintsOverlap(fp, pose, FootprintOf(o), o.footprint_pose_S, 0.02)) clear = false;
+      }
+      if (!clear) continue;
+      placed.push_back(b.Add(c, pose.x, pose.y, std::nullopt, scale, yaw));
+      ok = true;
+    }
+    if (!ok) return std::nullopt;
+  }
+  return RandomScene{b.graph(), instruction};
+}
+
+TEST(HeuristicTabletop, RandomScenesOfEveryFamilyReachTheirGoal) {
+  const std::vector<std::string> families = {"dining",  "tidy_desk", "sort",
+                                             "line_up", "stack",     "unstack",
+                                             "put_on",  "make_room", "single_relation"};
+  const int per_family = 20;
+  int total = 0, reached = 0;
+  for (const auto& family : families) {
+    int fam_total = 0, fam_reached = 0;
+    for (int seed = 0; seed < per_family; ++seed) {
+      const auto scene = MakeRandomScene(family, 1000 * (&family - &families[0]) + seed);
+      if (!scene) continue;
+      ++fam_total;
+      auto plan = PlanTabletop(scene->instruction, scene->graph);
+      if (!plan.ok()) {
+        std::cout << family << " seed " << seed << ": " << plan.status() << "\n";
+        continue;
+      }
+      const SceneGraph after = ApplyHeuristicMoves(scene->graph, plan->moves);
+      auto again = PlanTabletop(scene->instruction, after);
+      const bool ok = plan->unmet_after.empty() && again.ok() && again->done;
+      if (ok) {
+        ++fam_reached;
+        ExpectValidLayout(after);
+      } else {
+        std::cout << family << " seed " << seed << ": "
+                  << (plan->unmet_after.empty() ? std::string("not done")
+                                                : plan->unmet_after.front())
+                  << "\n";
+      }
+      // The answer text always parses.
+      const ReasonerOutput out = ProposeOk(scene->instruction, scene->graph);
+      EXPECT_EQ(out.action, plan->done ? ActionKind::kDone : ActionKind::kMove);
+    }
+    std::cout << family << ": " << fam_reached << " / " << fam_total << "\n";
+    total += fam_total;
+    reached += fam_reached;
+  }
+  std::cout << "all families: " << reached << " / " << total << "\n";
+  ASSERT_GT(total, 100);
+  EXPECT_GE(static_cast<double>(reached) / total, 0.9);
+}
+
+}  // namespace
+}  // namespace spatialcot::vlm

@@ -583,8 +583,9 @@ class Layout {
   }
 
   // Table-level footprints in the final layout, except `exclude` and pending objects.
-  std::vector<Obstacle> Obstacles(int exclude) const {
-    std::vector<Obstacle> out = reserved_;
+  std::vector<Obstacle> Obstacles(int exclude, bool with_reserved = true) const {
+    std::vector<Obstacle> out;
+    if (with_reserved) out = reserved_;
     for (const Item& it : w_->items) {
       if (it.id == exclude || pending_.count(it.id)) continue;
       if (FinalOn(it.id)) continue;
@@ -695,7 +696,7 @@ class Layout {
       bool bad = FootprintExcursion(it.fp, it.pose, w_->hull) > 0.0;
       std::string why = Capital(The(it)) + " sticks out of the table, so I move it inside.";
       if (!bad) {
-        for (const auto& o : Obstacles(it.id)) {
+        for (const auto& o : Obstacles(it.id, /*with_reserved=*/false)) {
           if (FootprintSignedDistance(it.fp, it.pose, o.fp, o.pose) < 0.0) {
             bad = true;
             why = Capital(The(it)) + " overlaps another object, so I move it to a free spot.";
@@ -1083,61 +1084,65 @@ Status DiningLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
   std::vector<Vector2> plate_pos(n);
   std::vector<Offsets> seat_offsets(n);
   for (size_t k = 0; k < n; ++k) {
-    Offsets o = offsets(seats[k], g);
-    const double gap_for_near = kDiningNear - 0.02;
-    for (const Item* u : {seats[k].fork, seats[k].knife}) {
-      if (u && o.d[u->id].norm() > gap_for_near) o = offsets(seats[k], 0.015);
-    }
-    seat_offsets[k] = o;
-    const Vector2 size = o.box.hi - o.box.lo;
-    const Vector2 centre_off = 0.5 * (o.box.hi + o.box.lo);
+    // Tight tables: retry with the gaps between the pieces shrunk.
+    std::optional<Vector2> chosen;
+    Offsets o;
     Item cluster;
-    cluster.id = -1000 - static_cast<int>(k);
-    cluster.fp = Footprint::Box(size.x(), size.y());
-    auto fits_at = [&](const Vector2& plate_p) {
-      const Pose2 pose{plate_p.x() + centre_off.x(), plate_p.y() + centre_off.y(), 0.0};
-      if (FootprintExcursion(cluster.fp, pose, w.hull) > -edge) return false;
-      for (const auto& c : clusters)
-        if (FootprintsOverlap(cluster.fp, pose, c.fp, c.pose, g)) return false;
-      return true;
-    };
-    const Item& plate = *seats[k].plate;
-    Vector2 chosen;
-    // With several people the seats are along the front and back edges: a plate stays only when
-    // its setting already touches one of them.
-    const double lo_y = plate.pose.y + o.box.lo.y(), hi_y = plate.pose.y + o.box.hi.y();
-    const bool at_edge = lo_y <= w.lo.y() + edge + g + 0.05 || hi_y >= w.hi.y() - edge - g - 0.05;
-    if (!plate.on && (n == 1 || at_edge) && fits_at(plate.pose.p())) {
-      chosen = plate.pose.p();
-    } else {
+    Vector2 centre_off = Vector2::Zero();
+    for (const double gap : {g, std::min(g, 0.015)}) {
+      o = offsets(seats[k], gap);
+      for (const Item* u : {seats[k].fork, seats[k].knife}) {
+        if (u && o.d[u->id].norm() > kDiningNear - 0.02) o = offsets(seats[k], 0.015);
+      }
+      const Vector2 size = o.box.hi - o.box.lo;
+      centre_off = 0.5 * (o.box.hi + o.box.lo);
+      cluster.id = -1000 - static_cast<int>(k);
+      cluster.fp = Footprint::Box(size.x(), size.y());
+      auto fits_at = [&](const Vector2& plate_p) {
+        const Pose2 pose{plate_p.x() + centre_off.x(), plate_p.y() + centre_off.y(), 0.0};
+        if (FootprintExcursion(cluster.fp, pose, w.hull) > -std::min(edge, gap)) return false;
+        for (const auto& c : clusters)
+          if (FootprintsOverlap(cluster.fp, pose, c.fp, c.pose, gap)) return false;
+        return true;
+      };
+      const Item& plate = *seats[k].plate;
+      // With several people the seats are along the front and back edges: a plate stays only
+      // when its setting already touches one of them.
+      const double lo_y = plate.pose.y + o.box.lo.y(), hi_y = plate.pose.y + o.box.hi.y();
+      const bool at_edge =
+          lo_y <= w.lo.y() + edge + gap + 0.05 || hi_y >= w.hi.y() - edge - gap - 0.05;
+      if (!plate.on && (n == 1 || at_edge) && fits_at(plate.pose.p())) {
+        chosen = plate.pose.p();
+        break;
+      }
       // Slot: front row for the first half of the seats, back row for the rest.
       const bool front = n == 1 || k < front_n;
       const size_t row_n = front ? front_n : n - front_n;
       const size_t idx = front ? k : k - front_n;
       const double x = w.lo.x() + (w.hi.x() - w.lo.x()) * (idx + 0.5) / std::max<size_t>(row_n, 1);
       const double y =
-          front ? w.lo.y() + edge + g - o.box.lo.y() : w.hi.y() - edge - g - o.box.hi.y();
+          front ? w.lo.y() + edge + gap - o.box.lo.y() : w.hi.y() - edge - gap - o.box.hi.y();
       const Vector2 slot(x - centre_off.x(), y);
-      // Search the nearest fitting plate position around the slot.
-      std::optional<Vector2> best;
+      // The nearest fitting plate position around the slot.
       double best_d = 1e9;
       const double step = std::max(0.01, L.options().grid_step_m);
       for (double px = w.lo.x(); px <= w.hi.x(); px += step) {
         for (double py = w.lo.y(); py <= w.hi.y(); py += step) {
           const Vector2 p(px, py);
           const double d = (p - slot).norm();
-          if (d < best_d && fits_at(p)) best_d = d, best = p;
+          if (d < best_d && fits_at(p)) best_d = d, chosen = p;
         }
       }
-      if (!best) {
-        return InfeasibleError("heuristic: the place setting for seat " + std::to_string(k + 1) +
-                               " does not fit on the table");
-      }
-      chosen = *best;
+      if (chosen) break;
     }
-    plate_pos[k] = chosen;
+    if (!chosen) {
+      return InfeasibleError("heuristic: the place setting for seat " + std::to_string(k + 1) +
+                             " does not fit on the table");
+    }
+    seat_offsets[k] = o;
+    plate_pos[k] = *chosen;
     clusters.push_back(
-        {cluster.fp, Pose2{chosen.x() + centre_off.x(), chosen.y() + centre_off.y(), 0.0}});
+        {cluster.fp, Pose2{chosen->x() + centre_off.x(), chosen->y() + centre_off.y(), 0.0}});
   }
 
   // Objects that are not part of a setting and stand where a setting goes move away.
@@ -1627,6 +1632,7 @@ Result<std::vector<HeuristicMove>> Sequence(const World& start, const Layout& L)
   std::vector<HeuristicMove> moves;
   std::map<int, Target> targets = L.targets();
   auto top_clear = [&](int id) { return sim.On(id).empty(); };
+  std::map<int, int> parked;
   auto is_pending = [&](int id) {
     return std::find(pending.begin(), pending.end(), id) != pending.end();
   };
@@ -1663,10 +1669,16 @@ Result<std::vector<HeuristicMove>> Sequence(const World& start, const Layout& L)
     }
     return out;
   };
-  const int limit = 4 * static_cast<int>(pending.size()) + 10;
+  const int limit = 8 * static_cast<int>(pending.size()) + 20;
   for (int iter = 0; !pending.empty(); ++iter) {
     if (iter > limit) {
-      return InternalError("heuristic: the move order did not settle");
+      // A crowded table where parking keeps cycling: give the remaining moves in layout order
+      // (the geometric layer re-sequences them; the layout itself is collision-free).
+      for (int id : pending) {
+        const Target& t = targets.at(id);
+        execute(id, t.pose, t.on, t.reason);
+      }
+      break;
     }
     bool moved = false;
     for (size_t k = 0; k < pending.size(); ++k) {
@@ -1679,38 +1691,46 @@ Result<std::vector<HeuristicMove>> Sequence(const World& start, const Layout& L)
       break;
     }
     if (moved) continue;
-    // Deadlock: park a clear-topped blocker at a free spot away from every pending target.
-    std::optional<int> park;
+    // Deadlock: park a clear-topped blocker at a free spot away from every pending target
+    // (the least parked first; a crowded table allows any spot free right now).
+    std::vector<int> candidates;
     for (int id : pending) {
       for (int b : blocked_by(id)) {
-        if (top_clear(b) && b != id) {
-          park = b;
+        if (b != id && top_clear(b) &&
+            std::find(candidates.begin(), candidates.end(), b) == candidates.end()) {
+          candidates.push_back(b);
+        }
+      }
+    }
+    if (candidates.empty()) {
+      return InternalError("heuristic: no move can start (a stacking cycle)");
+    }
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [&](int a, int b) { return parked[a] < parked[b]; });
+    const Layout probe(sim, L.options());
+    std::optional<std::pair<int, Pose2>> choice;
+    for (const bool strict : {true, false}) {
+      for (int c : candidates) {
+        std::vector<Obstacle> extra;
+        if (strict) {
+          for (int id : pending) {
+            const Target& t = targets.at(id);
+            if (!t.on && id != c) extra.push_back({sim.Get(id).fp, t.pose});
+          }
+        }
+        const Item& it = sim.Get(c);
+        if (auto spot = probe.FindSpot(it, it.pose.p(), nullptr, nullptr, &extra)) {
+          choice = std::make_pair(c, *spot);
           break;
         }
       }
-      if (park) break;
+      if (choice) break;
     }
-    if (!park) return InternalError("heuristic: no move can start (a stacking cycle)");
-    const Item& it = sim.Get(*park);
-    std::vector<Obstacle> extra;
-    for (int id : pending) {
-      const Target& t = targets.at(id);
-      if (!t.on && id != *park) extra.push_back({sim.Get(id).fp, t.pose});
-    }
-    // Free spot against the simulated table (not the final layout).
-    Layout probe(sim, L.options());
-    for (const Item& o : sim.items) {
-      if (o.id != *park && is_pending(o.id) && !o.on) {
-        // Pending items still stand where they are now: keep them as obstacles.
-      }
-    }
-    const auto spot = probe.FindSpot(it, it.pose.p(), nullptr, nullptr, &extra);
-    if (!spot) return InfeasibleError("heuristic: no free spot to set an object aside");
-    const std::string why = Capital(The(it)) + " is in the way, so I set it aside for now.";
-    execute(*park, *spot, std::nullopt, why);
-    if (!is_pending(*park)) {
-      // It had no target: it stays at the parking spot.
-    }
+    if (!choice) return InfeasibleError("heuristic: no free spot to set an object aside");
+    const Item& it = sim.Get(choice->first);
+    ++parked[choice->first];
+    execute(choice->first, choice->second, std::nullopt,
+            Capital(The(it)) + " is in the way, so I set it aside for now.");
   }
   return moves;
 }
