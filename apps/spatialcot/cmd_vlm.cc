@@ -12,6 +12,7 @@
 #include "spatialcot/core/io.h"
 #include "spatialcot/vlm/parse.h"
 #include "spatialcot/vlm/prompts.h"
+#include "spatialcot/vlm/replay.h"
 
 namespace spatialcot::apps {
 namespace {
@@ -114,8 +115,35 @@ void RunPrompts(bool json) {
   }
 }
 
+struct ScoreArgs {
+  std::string file;
+  std::string format = "normalized";
+};
+
+void RunScore(const ScoreArgs& args) {
+  vlm::ReplayOptions options;
+  options.format = ValueOrFail(vlm::ParseCoordFormat(args.format));
+  const auto report = ValueOrFail(vlm::ParseReplayFile(args.file, options));
+  Json failures = Json::array();
+  for (const auto& f : report.failures) {
+    failures.push_back({{"line", f.line},
+                        {"episode_id", f.episode_id},
+                        {"step", f.step},
+                        {"code", std::string(StatusCodeName(f.status.code()))},
+                        {"error", f.status.message()}});
+  }
+  Json j = {{"records", report.records},
+            {"parsed", report.parsed},
+            {"recorded_errors", report.recorded_errors},
+            {"unparsable", report.failures.size()},
+            {"failures", failures}};
+  std::cout << j.dump() << "\n";
+  std::cerr << report.BriefReport() << "\n";
+}
+
 void RegisterVlmCommands(CLI::App& app) {
-  CLI::App* vlm = app.add_subcommand("vlm", "VLM answers and prompts: parse, prompt, prompts");
+  CLI::App* vlm =
+      app.add_subcommand("vlm", "VLM answers and prompts: parse, score, prompt, prompts");
   vlm->require_subcommand(1);
 
   auto parse_args = std::make_shared<ParseArgs>();
@@ -136,6 +164,18 @@ void RegisterVlmCommands(CLI::App& app) {
   prompt->add_option("id", prompt_args->id, "prompt id (see `spatialcot vlm prompts`)")->required();
   prompt->add_option("--slot", prompt_args->slots, "slot value as name=value (repeatable)");
   prompt->callback([prompt_args] { RunPrompt(*prompt_args); });
+
+  auto score_args = std::make_shared<ScoreArgs>();
+  CLI::App* score = vlm->add_subcommand(
+      "score",
+      "Parse every answer of a replay JSONL (docs/vlm.md) and print how many parse, with each "
+      "failure");
+  score->add_option("file", score_args->file, "replay JSONL")->required();
+  score
+      ->add_option("--format", score_args->format,
+                   "format of records without \"format\": normalized|qwen1000|pixels|molmo|auto")
+      ->capture_default_str();
+  score->callback([score_args] { RunScore(*score_args); });
 
   auto json = std::make_shared<bool>(false);
   CLI::App* prompts = vlm->add_subcommand("prompts", "List the prompt catalogue");

@@ -87,6 +87,27 @@ TEST(VlmCli, ParseFailureExitsTwoWithJson) {
   EXPECT_EQ(run.code, 2);
 }
 
+TEST(VlmCli, ScoreReportsEveryFailure) {
+  const fs::path file =
+      fs::temp_directory_path() / ("spatialcot_vlm_score_" + std::to_string(::getpid()) + ".jsonl");
+  std::ofstream(file) << "{\"episode_id\": \"a\", \"step\": 0, \"answer\": \"Action: done\"}\n"
+                      << "{\"episode_id\": \"a\", \"step\": 1, \"answer\": \"move (310, 620) "
+                         "to (550, 400)\"}\n";
+  CliRun run = RunCli("vlm score " + file.string(), "");
+  ASSERT_EQ(run.code, 0) << run.out;
+  Json j = Json::parse(run.out);
+  EXPECT_EQ(j["records"], 2);
+  EXPECT_EQ(j["parsed"], 1);
+  ASSERT_EQ(j["failures"].size(), 1u);
+  EXPECT_EQ(j["failures"][0]["line"], 2);
+  run = RunCli("vlm score --format auto " + file.string(), "");
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_EQ(Json::parse(run.out)["parsed"], 2);
+  fs::remove(file);
+  run = RunCli("vlm score " + file.string(), "");
+  EXPECT_NE(run.code, 0);
+}
+
 TEST(VlmCli, PromptAndPrompts) {
   CliRun run = RunCli("vlm prompt navigation.direct --slot target=dishwasher", "");
   ASSERT_EQ(run.code, 0);

@@ -126,6 +126,32 @@ TEST_F(ReplayTest, ScoresAnswersProducedElsewhere) {
   EXPECT_NE(c.status().message().find("qwen.jsonl:4"), std::string::npos) << c.status();
 }
 
+TEST_F(ReplayTest, ParseReplayFileCountsEachOutcome) {
+  Write("mixed.jsonl",
+        "{\"episode_id\": \"a\", \"step\": 0, \"answer\": \"Action: done\"}\n"
+        "{\"episode_id\": \"a\", \"step\": 1, \"answer\": \"Action: move (0.1, 0.2)\"}\n"
+        "{\"episode_id\": \"a\", \"step\": 2, \"error\": {\"code\": \"unavailable\", "
+        "\"message\": \"timeout\"}}\n"
+        "{\"episode_id\": \"b\", \"step\": 0, \"kind\": \"navigation\", \"answer\": "
+        "\"I should go to (300, 820) to find the bed.\", \"format\": \"qwen1000\"}\n"
+        "{\"episode_id\": \"b\", \"step\": 1, \"kind\": \"alignment\", \"answer\": "
+        "\"(1.5, 0.2)\"}\n");
+  const auto report = ParseReplayFile(dir_ / "mixed.jsonl");
+  ASSERT_TRUE(report.ok()) << report.status();
+  EXPECT_EQ(report->records, 5);
+  EXPECT_EQ(report->parsed, 2);
+  EXPECT_EQ(report->recorded_errors, 1);
+  ASSERT_EQ(report->failures.size(), 2u);
+  EXPECT_EQ(report->failures[0].line, 2);
+  EXPECT_NE(report->failures[0].status.message().find("one point"), std::string::npos);
+  EXPECT_EQ(report->failures[1].episode_id, "b");
+  EXPECT_EQ(report->failures[1].status.code(), StatusCode::kOutOfRange);
+  EXPECT_EQ(report->BriefReport(), "5 records: 2 parsed, 1 recorded errors, 2 unparsable");
+  Write("badkind.jsonl",
+        "{\"episode_id\": \"a\", \"step\": 0, \"kind\": \"x\", \"answer\": \"done\"}\n");
+  EXPECT_FALSE(ParseReplayFile(dir_ / "badkind.jsonl").ok());
+}
+
 TEST_F(ReplayTest, LoadErrorsAreReported) {
   const auto missing = LoadReplayReasoner(dir_ / "nope.jsonl");
   ASSERT_FALSE(missing.ok());

@@ -1,5 +1,6 @@
 #include "spatialcot/vlm/replay.h"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -66,6 +67,9 @@ std::string Key(const std::string& episode, int step, const std::string& prompt_
 
 struct Record {
   int line = 0;
+  std::string episode_id;
+  int step = 0;
+  TaskKind kind = TaskKind::kTabletop;
   std::string answer;
   std::optional<Status> error;
   std::optional<CoordFormat> format;
@@ -81,6 +85,33 @@ class ReplayReasoner : public Reasoner {
   }
 
   const Status& load_status() const { return load_status_; }
+
+  ReplayParseReport ParseAll() const {
+    std::vector<const Record*> ordered;
+    for (const auto& [key, r] : records_) ordered.push_back(&r);
+    std::sort(ordered.begin(), ordered.end(),
+              [](const Record* a, const Record* b) { return a->line < b->line; });
+    ReplayParseReport report;
+    for (const Record* r : ordered) {
+      ++report.records;
+      if (r->error) {
+        ++report.recorded_errors;
+        continue;
+      }
+      ParseOptions parse;
+      parse.format = r->format.value_or(options_.format);
+      parse.kind = r->kind;
+      parse.image_width_px = r->width;
+      parse.image_height_px = r->height;
+      const auto parsed = ParseAnswer(r->answer, parse);
+      if (parsed.ok()) {
+        ++report.parsed;
+      } else {
+        report.failures.push_back({r->line, r->episode_id, r->step, parsed.status()});
+      }
+    }
+    return report;
+  }
 
   Result<ReasonerOutput> Propose(const ReasonerInput& input) override {
     if (!load_status_.ok()) return load_status_;
@@ -137,6 +168,20 @@ class ReplayReasoner : public Reasoner {
       }
       Record r;
       r.line = number;
+      r.episode_id = j["episode_id"].get<std::string>();
+      r.step = j["step"].get<int>();
+      if (j.contains("kind")) {
+        const std::string kind = j["kind"].is_string() ? j["kind"].get<std::string>() : "";
+        if (kind == "tabletop" || kind == "manipulation") {
+          r.kind = TaskKind::kTabletop;
+        } else if (kind == "navigation") {
+          r.kind = TaskKind::kNavigation;
+        } else if (kind == "alignment") {
+          r.kind = TaskKind::kAlignment;
+        } else {
+          return InvalidArgumentError(where + ": 'kind' must be tabletop, navigation or alignment");
+        }
+      }
       const std::string prompt_id = j.contains("prompt_id") && j["prompt_id"].is_string()
                                         ? j["prompt_id"].get<std::string>()
                                         : "";
@@ -198,6 +243,19 @@ Result<std::unique_ptr<Reasoner>> LoadReplayReasoner(const std::filesystem::path
   auto reasoner = std::make_unique<ReplayReasoner>(jsonl, options);
   if (!reasoner->load_status().ok()) return reasoner->load_status();
   return std::unique_ptr<Reasoner>(std::move(reasoner));
+}
+
+std::string ReplayParseReport::BriefReport() const {
+  return std::to_string(records) + " records: " + std::to_string(parsed) + " parsed, " +
+         std::to_string(recorded_errors) + " recorded errors, " + std::to_string(failures.size()) +
+         " unparsable";
+}
+
+Result<ReplayParseReport> ParseReplayFile(const std::filesystem::path& jsonl,
+                                          const ReplayOptions& options) {
+  ReplayReasoner reasoner(jsonl, options);
+  if (!reasoner.load_status().ok()) return reasoner.load_status();
+  return reasoner.ParseAll();
 }
 
 struct RecordingReasoner::Impl {

@@ -10,6 +10,8 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "spatialcot/vlm/parse.h"
 #include "spatialcot/vlm/reasoner.h"
@@ -34,6 +36,27 @@ std::unique_ptr<Reasoner> MakeReplayReasoner(const std::filesystem::path& jsonl,
 /// As MakeReplayReasoner, but returns the load error.
 Result<std::unique_ptr<Reasoner>> LoadReplayReasoner(const std::filesystem::path& jsonl,
                                                      const ReplayOptions& options = {});
+
+/// How many answers of a replay file parse (to score answers produced elsewhere).
+struct ReplayParseReport {
+  struct Failure {
+    int line = 0;
+    std::string episode_id;
+    int step = 0;
+    Status status;
+  };
+  int records = 0;
+  int parsed = 0;
+  int recorded_errors = 0;  // records holding an "error" instead of an answer
+  std::vector<Failure> failures;
+  /// "204 records: 150 parsed, 4 recorded errors, 50 unparsable".
+  std::string BriefReport() const;
+};
+
+/// Parses every answer of `jsonl` with its record's kind ("tabletop" when absent), format and
+/// image size. Load errors as LoadReplayReasoner.
+Result<ReplayParseReport> ParseReplayFile(const std::filesystem::path& jsonl,
+                                          const ReplayOptions& options = {});
 
 struct RecordingOptions {
   /// Written as each record's "format" (the inner backend's coordinate format).
