@@ -144,17 +144,27 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     o.on = t.on;
   }
   SPATIALCOT_RETURN_IF_ERROR(goal.Validate().WithContext("target scene"));
+  // Objects that stay where they are need no check: their state is what the world is (a
+  // perceived scene may show two of them closer than the clearance, or sticking out of the
+  // perceived table outline); only pairs with a moved object are checked.
+  auto moves_somewhere = [&](const TableObject& g) {
+    const TableObject& s = current.Get(g.id);
+    return s.on != g.on || (s.pose.p() - g.pose.p()).norm() > options.position_tolerance_m;
+  };
   for (size_t i = 0; i < goal.objects.size(); ++i) {
     const TableObject& a = goal.objects[i];
-    if (!a.on && FootprintExcursion(a.footprint(), a.pose, goal.table.polygon_T) > 1e-9) {
+    const bool a_moves = moves_somewhere(a);
+    if (a_moves && !a.on &&
+        FootprintExcursion(a.footprint(), a.pose, goal.table.polygon_T) > 1e-9) {
       return InfeasibleError("target layout: " + a.id + " leaves the table");
     }
-    if (a.on && !FootprintContains(goal.Get(*a.on), a.pose.p(), options.support_margin_m)) {
+    if (a_moves && a.on &&
+        !FootprintContains(goal.Get(*a.on), a.pose.p(), options.support_margin_m)) {
       return InfeasibleError("target layout: the centre of " + a.id + " is off " + *a.on);
     }
     for (size_t j = i + 1; j < goal.objects.size(); ++j) {
       const TableObject& b = goal.objects[j];
-      if (a.on != b.on) continue;
+      if (a.on != b.on || (!a_moves && !moves_somewhere(b))) continue;
       if (FootprintsOverlap(a.footprint(), a.pose, b.footprint(), b.pose, c - 1e-9)) {
         return InfeasibleError("target layout: " + a.id + " and " + b.id +
                                " overlap or are closer than the clearance");

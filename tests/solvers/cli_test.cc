@@ -1,0 +1,83 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "spatialcot/core/io.h"
+#include "spatialcot/solvers/placement.h"
+
+namespace spatialcot::solvers {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kMaps = fs::path(SPATIALCOT_TEST_DATA_DIR) / "maps/movingai";
+
+int RunCli(const std::string& args) {
+  const std::string cmd =
+      std::string(SPATIALCOT_BIN_DIR) + "/spatialcot " + args + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+fs::path TempDir() {
+  const fs::path d = fs::temp_directory_path() / ("solvers_cli_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(Cli, PathGridAndOmpl) {
+  const fs::path out = TempDir() / "path.json";
+  for (const std::string planner : {"grid", "ompl"}) {
+    ASSERT_EQ(RunCli("path --map " + (kMaps / "maze-32-32-4.map").string() + " --scen " +
+                     (kMaps / "maze-32-32-4.scen").string() + " --limit 10 --planner " + planner +
+                     " --json " + out.string()),
+              0);
+    const auto j = ReadJsonFile(out);
+    ASSERT_TRUE(j.ok()) << j.status();
+    EXPECT_EQ((*j)["summary"]["total"], 10);
+    EXPECT_EQ((*j)["summary"]["solved"], 10);
+    ASSERT_EQ((*j)["queries"].size(), 10u);
+    const auto& q = (*j)["queries"][0];
+    EXPECT_TRUE(q.contains("start") && q.contains("goal") && q.contains("optimal") &&
+                q.contains("time_ms") && q.contains("status"));
+    if (planner == "grid") {
+      EXPECT_NEAR((*j)["summary"]["max_ratio"].get<double>(), 1.0, 1e-6);
+    } else {
+      EXPECT_LE((*j)["summary"]["mean_ratio"].get<double>(), 1.05);
+    }
+  }
+  EXPECT_NE(RunCli("path --map /nonexistent.map --scen /nonexistent.scen --json " + out.string()),
+            0);
+}
+
+TEST(Cli, RefineFeasibleAndInfeasible) {
+  const fs::path dir = TempDir();
+  PlacementProblem p;
+  p.region = {{-0.5, -0.3}, {0.5, -0.3}, {0.5, 0.3}, {-0.5, 0.3}};
+  p.objects = {{"a", Footprint::Box(0.2, 0.2), {}, {0.0, 0.0, 0.0}, true},
+               {"b", Footprint::Disc(0.2), {}, {0.05, 0.0, 0.0}, true}};
+  ASSERT_TRUE(WriteJsonFile(dir / "p.json", ToJson(p)).ok());
+  for (const std::string solver : {"ceres", "ipopt", "auto"}) {
+    ASSERT_EQ(RunCli("refine " + (dir / "p.json").string() + " --solver " + solver + " --json " +
+                     (dir / "out.json").string()),
+              0);
+    const auto j = ReadJsonFile(dir / "out.json");
+    ASSERT_TRUE(j.ok());
+    EXPECT_TRUE((*j)["feasible"].get<bool>());
+    ASSERT_EQ((*j)["poses"].size(), 2u);
+    std::vector<Pose2> poses;
+    for (const auto& jp : (*j)["poses"]) poses.push_back({jp["x"], jp["y"], jp["yaw_rad"]});
+    EXPECT_TRUE(CheckPlacement(p, poses).empty());
+  }
+  p.objects[0].footprint = Footprint::Box(2.0, 0.2);
+  ASSERT_TRUE(WriteJsonFile(dir / "bad.json", ToJson(p)).ok());
+  EXPECT_EQ(RunCli("refine " + (dir / "bad.json").string() + " --json " +
+                   (dir / "bad_out.json").string()),
+            2);
+  const auto j = ReadJsonFile(dir / "bad_out.json");
+  ASSERT_TRUE(j.ok());
+  EXPECT_FALSE((*j)["feasible"].get<bool>());
+}
+
+}  // namespace
+}  // namespace spatialcot::solvers

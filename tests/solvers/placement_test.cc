@@ -1,0 +1,185 @@
+#include "spatialcot/solvers/placement.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "spatialcot/core/random.h"
+
+namespace spatialcot::solvers {
+namespace {
+
+PlacementProblem TwoBoxes() {
+  PlacementProblem p;
+  p.region = {{-0.5, -0.3}, {0.5, -0.3}, {0.5, 0.3}, {-0.5, 0.3}};
+  PlacementObject a{"a", Footprint::Box(0.2, 0.2), {}, {0.0, 0.0, 0.0}, true};
+  PlacementObject b{"b", Footprint::Disc(0.2), {}, {0.05, 0.0, 0.0}, true};
+  p.objects = {a, b};
+  return p;
+}
+
+TEST(CheckPlacement, FindsOverlapRegionAndRelations) {
+  PlacementProblem p = TwoBoxes();
+  std::vector<Pose2> poses = {{0, 0, 0}, {0.05, 0, 0}};
+  auto v = CheckPlacement(p, poses);
+  ASSERT_FALSE(v.empty());
+  EXPECT_EQ(v.front().kind, "overlap");
+  poses = {{-0.2, 0, 0}, {0.2, 0, 0}};
+  EXPECT_TRUE(CheckPlacement(p, poses).empty());
+  poses[1].x = 0.45;  // disc sticks out of the region
+  v = CheckPlacement(p, poses);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].kind, "region");
+  EXPECT_NEAR(v[0].amount_m, 0.05, 1e-9);
+  Predicate left;
+  left.relation = Relation::kLeftOf;
+  left.subjects = {"b"};
+  left.reference = "a";
+  left.margin_m = 0.01;
+  p.constraints = {left};
+  poses = {{-0.2, 0, 0}, {0.2, 0, 0}};
+  v = CheckPlacement(p, poses);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].kind, "left_of");
+  EXPECT_NEAR(v[0].amount_m, 0.3 + 0.01 + 0.3, 1e-9);  // b max x + margin - a min x
+}
+
+TEST(Refine, SeparatesOverlappingCandidatesWithEverySolver) {
+  const PlacementProblem p = TwoBoxes();
+  for (SolverKind kind : {SolverKind::kCeres, SolverKind::kIpopt, SolverKind::kAuto}) {
+    RefineOptions o;
+    o.solver = kind;
+    const auto r = Refine(p, o);
+    ASSERT_TRUE(r.ok()) << SolverKindName(kind) << ": " << r.status();
+    EXPECT_TRUE(r->summary.feasible);
+    EXPECT_TRUE(CheckPlacement(p, r->poses).empty());
+    // Nearest layout: the pair is pushed apart just past the clearance, symmetric-ish.
+    const double gap = FootprintSignedDistance(p.objects[0].footprint, r->poses[0],
+                                               p.objects[1].footprint, r->poses[1]);
+    EXPECT_NEAR(gap, p.clearance_m, 2e-3) << SolverKindName(kind);
+    EXPECT_FALSE(r->summary.BriefReport().empty());
+  }
+}
+
+TEST(Refine, RespectsRelationsAndFixedObstacles) {
+  PlacementProblem p = TwoBoxes();
+  p.objects.push_back({"wall", Footprint::Box(0.1, 0.6), {0.2, 0.0, 0.0}, {0.2, 0.0, 0.0}, false});
+  Predicate right;
+  right.relation = Relation::kRightOf;
+  right.subjects = {"b"};
+  right.reference = "a";
+  right.margin_m = 0.01;
+  Predicate near;
+  near.relation = Relation::kNear;
+  near.subjects = {"b"};
+  near.reference = "a";
+  near.max_m = 0.3;
+  p.constraints = {right, near};
+  const auto r = Refine(p);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_TRUE(CheckPlacement(p, r->poses).empty());
+  EXPECT_EQ(r->poses[2], p.objects[2].current_pose);
+  EXPECT_LT(r->poses[0].x, r->poses[1].x);
+  EXPECT_LT(r->poses[1].x, 0.2);  // stays left of the wall: right of a and near it
+}
+
+TEST(Refine, ReportsInfeasibleWithReason) {
+  PlacementProblem p = TwoBoxes();
+  p.objects[0].footprint = Footprint::Box(1.2, 0.1);
+  auto r = Refine(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInfeasible);
+  EXPECT_NE(r.status().message().find("does not fit"), std::string::npos) << r.status();
+
+  p = TwoBoxes();
+  Predicate l1;
+  l1.relation = Relation::kLeftOf;
+  l1.subjects = {"a"};
+  l1.reference = "b";
+  Predicate l2 = l1;
+  l2.subjects = {"b"};
+  l2.reference = "a";
+  p.constraints = {l1, l2};
+  r = Refine(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("contradictory"), std::string::npos) << r.status();
+
+  // Three boxes wider than half the table and deeper than a third of it: no layout, and no
+  // simple bound says so; the solver must give up honestly.
+  p = TwoBoxes();
+  p.objects.clear();
+  for (int i = 0; i < 3; ++i) {
+    p.objects.push_back(
+        {"w" + std::to_string(i), Footprint::Box(0.55, 0.21), {}, {0.0, 0.1 * i, 0.0}, true});
+  }
+  RefineOptions o;
+  o.max_restarts = 2;
+  r = Refine(p, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInfeasible);
+  EXPECT_NE(r.status().message().find("no feasible layout found"), std::string::npos) << r.status();
+}
+
+TEST(Refine, JsonRoundTrip) {
+  PlacementProblem p = TwoBoxes();
+  Predicate near;
+  near.relation = Relation::kNear;
+  near.subjects = {"b"};
+  near.reference = "a";
+  near.max_m = 0.3;
+  p.constraints = {near};
+  const auto back = PlacementProblemFromJson(ToJson(p));
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->objects.size(), 2u);
+  EXPECT_EQ(back->objects[1].footprint.shape, ShapeType::kCylinder);
+  EXPECT_EQ(back->objects[1].candidate_pose, p.objects[1].candidate_pose);
+  ASSERT_EQ(back->constraints.size(), 1u);
+  EXPECT_DOUBLE_EQ(back->constraints[0].max_m, 0.3);
+  Json bad = ToJson(p);
+  bad["objects"][0].erase("size_m");
+  EXPECT_FALSE(PlacementProblemFromJson(bad).ok());
+  bad = ToJson(p);
+  bad["constraints"][0]["reference"] = "nobody";
+  EXPECT_FALSE(PlacementProblemFromJson(bad).ok());
+}
+
+// Generated problems (normal and hard, some infeasible by construction): every feasible answer
+// passes the exact check, every infeasible problem is reported infeasible, and (almost) every
+// feasible problem is solved.
+TEST(Refine, GeneratedProblems) {
+  for (int size : {3, 5, 10, 20, 40}) {
+    int feasible = 0, solved = 0;
+    const int count = size >= 20 ? 16 : 30;
+    for (int i = 0; i < count; ++i) {
+      RandomGenerator rng = RandomGenerator(99).Fork(size * 1000 + i);
+      PlacementGeneratorOptions g;
+      g.num_objects = size;
+      const bool hard = i % 2 == 1;
+      g.coverage = hard ? 0.45 : 0.25;
+      g.candidate_offset_min_m = hard ? 0.10 : 0.0;
+      g.candidate_offset_max_m = hard ? 0.15 : 0.05;
+      g.num_relations = std::max(1, size / 5);
+      g.infeasible_probability = 0.15;
+      const auto gen = GeneratePlacementProblem(g, rng);
+      if (gen.feasible) {
+        ASSERT_TRUE(CheckPlacement(gen.problem, gen.ground_truth).empty())
+            << "generator ground truth must be feasible";
+      }
+      const auto r = Refine(gen.problem);
+      if (r.ok()) {
+        EXPECT_TRUE(gen.feasible) << "size " << size << " problem " << i << " ("
+                                  << gen.infeasible_kind << ") reported feasible";
+        EXPECT_TRUE(CheckPlacement(gen.problem, r->poses).empty());
+        ++solved;
+      } else {
+        EXPECT_EQ(r.status().code(), StatusCode::kInfeasible) << r.status();
+      }
+      feasible += gen.feasible ? 1 : 0;
+    }
+    EXPECT_GE(solved, feasible - 1) << "size " << size;
+    EXPECT_LE(solved, feasible);
+  }
+}
+
+}  // namespace
+}  // namespace spatialcot::solvers
