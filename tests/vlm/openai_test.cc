@@ -470,6 +470,26 @@ TEST(OpenAiOptions, ValidateRejectsBadSettings) {
   EXPECT_THROW(MakeOpenAiReasoner(OpenAiOptions{}), std::invalid_argument);
 }
 
+TEST(OpenAiRequest, ExtraBodyIsMergedAndNullRemovesAField) {
+  OpenAiOptions o;
+  o.model = "gpt-x";
+  // Newer OpenAI models take max_completion_tokens instead of max_tokens.
+  o.extra_body_json = R"({"max_tokens": null, "max_completion_tokens": 64, "top_p": 0.9})";
+  o.include_history = true;
+  ReasonerInput input;
+  input.prompt = "p";
+  input.history = {"Action: move (0.10, 0.20) to (0.30, 0.40)"};
+  const auto body = BuildChatRequest(o, input);
+  ASSERT_TRUE(body.ok()) << body.status();
+  const Json j = Json::parse(*body);
+  EXPECT_FALSE(j.contains("max_tokens"));
+  EXPECT_EQ(j["max_completion_tokens"], 64);
+  EXPECT_DOUBLE_EQ(j["top_p"].get<double>(), 0.9);
+  const Json& content = j["messages"][0]["content"];
+  ASSERT_EQ(content.size(), 2u);  // no image: the prompt and the history
+  EXPECT_NE(content[1]["text"].get<std::string>().find("1. Action: move"), std::string::npos);
+}
+
 TEST(OpenAiContent, ExtractsTextParts) {
   const auto parts = ExtractChatContent(
       R"({"choices": [{"message": {"content": [{"type": "text", "text": "Action: "},
