@@ -28,6 +28,7 @@ struct RenderArgs {
   std::string out;
   std::string depth;
   std::string cloud;
+  std::string label_png;
   std::string view = "oblique";
   std::string layout = "initial";
   uint64_t seed = 0;
@@ -99,6 +100,10 @@ void RunRender(const RenderArgs& a) {
     OkOrFail(WriteDepthPng(a.depth, obs.depth));
     std::cout << "wrote " << a.depth << " (16-bit depth, mm)\n";
   }
+  if (!a.label_png.empty()) {
+    OkOrFail(WritePng(a.label_png, sim::LabelImage(obs)));
+    std::cout << "wrote " << a.label_png << " (instance labels, black = table/background)\n";
+  }
   if (!a.cloud.empty()) {
     OkOrFail(WritePcd(a.cloud, obs.cloud));
     std::cout << "wrote " << a.cloud << " (organized, camera frame, labels)\n";
@@ -133,6 +138,7 @@ void RegisterSimCommands(CLI::App& app) {
   ren->add_option("--out", r->out, "Output RGB PNG")->required();
   ren->add_option("--depth", r->depth, "Output 16-bit depth PNG (mm)");
   ren->add_option("--cloud", r->cloud, "Output organized PCD (camera frame, labels)");
+  ren->add_option("--label-png", r->label_png, "Output instance-label PNG (exact labels)");
   ren->add_option("--view", r->view, "oblique (default) or top");
   ren->add_option("--layout", r->layout, "initial (default) or reference");
   ren->add_option("--seed", r->seed, "Depth noise seed");

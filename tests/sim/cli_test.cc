@@ -49,15 +49,17 @@ TEST_F(CliTest, GenerateRenderCheck) {
   const auto task = spatialcot::sim::ReadTaskFile(P("t.json"));
   ASSERT_TRUE(task.ok()) << task.status();
   EXPECT_EQ(task->level, 3);
-  ASSERT_EQ(RunCli("tabletop render " + P("t.json") + " --out " + P("o.png") + " --depth " +
-                   P("d.png") + " --cloud " + P("c.pcd") + " --seed 3 --labels"),
-            0);
+  ASSERT_EQ(
+      RunCli("tabletop render " + P("t.json") + " --out " + P("o.png") + " --depth " + P("d.png") +
+             " --cloud " + P("c.pcd") + " --seed 3 --labels --label-png " + P("l.png")),
+      0);
   ASSERT_EQ(RunCli("tabletop render " + P("t.json") + " --out " + P("o2.png") + " --depth " +
                    P("d2.png") + " --cloud " + P("c2.pcd") + " --seed 3 --labels"),
             0);
   EXPECT_EQ(Bytes(P("o.png")), Bytes(P("o2.png")));
   EXPECT_EQ(Bytes(P("d.png")), Bytes(P("d2.png")));
   EXPECT_EQ(Bytes(P("c.pcd")), Bytes(P("c2.pcd")));
+  EXPECT_TRUE(fs::exists(P("l.png")));
   EXPECT_EQ(RunCli("tabletop render " + P("t.json") + " --out " + P("top.png") + " --view top"), 0);
   EXPECT_TRUE(fs::exists(P("top.png")));
   EXPECT_EQ(RunCli("tabletop check " + P("t.json")), 1);
