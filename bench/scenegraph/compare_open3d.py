@@ -121,13 +121,14 @@ def main():
         valid = np.isfinite(pts).all(axis=1)
         lab_file = os.path.join(args.labels, os.path.splitext(os.path.basename(f))[0] + ".labels")
         labels = np.fromfile(lab_file, dtype="<u4") if os.path.exists(lab_file) else None
-        times = []
+        times, cpu = [], []
         for _ in range(args.repeat):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             det, centroids = pipeline(pcd, valid, args)
             times.append(1000 * (time.perf_counter() - t0))
+            cpu.append(1000 * (time.process_time() - c0))
         out = {"file": f, "median_ms": float(np.median(times)), "min_ms": float(np.min(times)),
-               "n_objects": len(centroids)}
+               "median_cpu_ms": float(np.median(cpu)), "n_objects": len(centroids)}
         if labels is not None and len(labels) == len(pts) and (labels > 0).any():
             SEG_CENTROIDS.clear()
             m = valid & (labels >= 10)

@@ -4,6 +4,7 @@
 //   [--verbose] CLOUD...
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -80,17 +81,21 @@ int main(int argc, char** argv) {
     if (radius > 0) options.normal_radius_px = radius;
     if (no_stack) options.min_stack_surface_height_m = -1;
     if (no_crease) options.concave_angle_deg = 0;
-    std::vector<double> times;
+    std::vector<double> times, cpu_times;
     spatialcot::Result<spatialcot::SceneGraph> graph = spatialcot::InternalError("not run");
     for (int r = 0; r < repeat; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
       graph = sg::BuildSceneGraph(cloud, options);
+      cpu_times.push_back(1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC);
       times.push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     std::sort(times.begin(), times.end());
+    std::sort(cpu_times.begin(), cpu_times.end());
     spatialcot::Json j{
-        {"file", f}, {"median_ms", times[times.size() / 2]}, {"min_ms", times.front()}};
+        {"file", f}, {"median_ms", times[times.size() / 2]}, {"min_ms", times.front()},
+                       {"median_cpu_ms", cpu_times[cpu_times.size() / 2]}};
     if (!graph.ok()) {
       j["error"] = graph.status().message();
       rc = 1;

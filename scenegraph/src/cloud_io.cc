@@ -2,6 +2,7 @@
 #include "spatialcot/scenegraph/cloud_io.h"
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
@@ -134,6 +135,8 @@ Result<PointCloud> LoadPointCloud(const std::filesystem::path& path, const LoadO
   const std::string ext = Lower(path.extension().string());
   pcl::PCLPointCloud2 blob;
   int rc = -1;
+  // Our own messages say what went wrong; PCL's would only add noise on stderr.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   try {
     if (ext == ".pcd") {
       pcl::PCDReader reader;
