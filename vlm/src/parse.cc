@@ -102,8 +102,8 @@ struct Section {
 bool IsWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
 /// Finds the section labels. At a line start (after markdown "#", "-", "*", ">") a label is
-/// matched case-insensitively and may be a heading without colon; inside a line only the
-/// capitalized or upper-case label followed by a colon counts ("... Action: move ...").
+/// matched case-insensitively and may be a heading without colon; inside a line only a
+/// capitalized Thought or Action label followed by a colon counts ("... Action: move ...").
 bool EqualsIgnoreCase(std::string_view text, const char* word) {
   for (size_t k = 0; k < text.size(); ++k) {
     if (word[k] == '\0' ||
@@ -135,6 +135,10 @@ std::vector<Section> FindSections(const std::string& t) {
       const size_t n = std::char_traits<char>::length(def.word);
       if (i + n > t.size()) continue;
       if (!EqualsIgnoreCase(std::string_view(t).substr(i, n), def.word)) continue;
+      // Inside a line only Thought and Action start a section (the paper's one-line "Thought:
+      // ... Action: ..."); "my Plan: ..." or "the Answer: ..." in free text stay text.
+      if (!was_at_line_start && def.kind != LabelKind::kThought && def.kind != LabelKind::kAction)
+        continue;
       if (i + n < t.size() && IsWordChar(t[i + n])) continue;
       size_t j = i + n;
       while (j < t.size() && (t[j] == ' ' || t[j] == '\t' || t[j] == '*' || t[j] == '_')) ++j;

@@ -95,6 +95,9 @@ add("json_structured", json.dumps({"thought": "The fork goes left of the plate."
     move(a, b, "fork goes left"))
 add("json_structured_done", json.dumps({"thought": "Everything is in place.", "action": "done"}), done(thought_contains="in place"))
 add("json_in_fence", "```json\n" + json.dumps({"thought": "t", "action": "move (0.31, 0.62) to (0.55, 0.40)"}) + "\n```", move(a, b))
+add("inline_plan_word", "Thought: My Plan: fork first, then the knife. Answer: it is simple.\nAction: move (0.31, 0.62) to (0.55, 0.40)",
+    move(a, b, "My Plan: fork first"))
+add("inline_relations_word", "Thought: Relations: the fork must be left of the plate.\nAction: done", done(thought_contains="Relations: the fork"))
 add("same_action_twice", "Action: move (0.31, 0.62) to (0.55, 0.40)\nAction: move (0.31, 0.62) to (0.55, 0.40)", move(a, b))
 
 for i, text in enumerate(["Action: done", "Action: Done.", "Action: [done]", "Action: stop", "Action: finished",
