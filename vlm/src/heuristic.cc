@@ -198,7 +198,9 @@ class HeuristicReasoner final : public Reasoner {
           likely + " " +
           (is_top ? "The " + RoomWords(best->room_type) + " is in view at " + FormatPoint(goal) +
                         " and the floor there is navigable, so I go there."
-                  : "Of the navigable places in view, " + where + " at " + FormatPoint(goal) +
+                  : (ranking.empty() ? std::string()
+                                     : "No " + RoomWords(ranking[0].first) + " is in view. ") +
+                        "Of the navigable places in view, " + where + " at " + FormatPoint(goal) +
                         " is the most promising (" + Percent(best_p) +
                         "), so I go there to find the " + target + ".");
     }

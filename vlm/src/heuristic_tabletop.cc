@@ -986,7 +986,7 @@ Status DiningLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
   n = std::min(n, plates.size());
   plan.intent = "A dining table " +
                 (in.people > 0 ? "for " + std::to_string(in.people) + " people"
-                               : std::string("set for every plate on it")) +
+                               : std::string("for me (one setting per plate)")) +
                 " has a plate in front of each seat with the fork on its left, the knife on its "
                 "right, the spoon right of the knife, the glass or cup behind it on the right and "
                 "the napkin left of the fork.";
