@@ -4,9 +4,9 @@
 //   [--verbose] CLOUD...
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -93,8 +93,9 @@ int main(int argc, char** argv) {
     }
     std::sort(times.begin(), times.end());
     std::sort(cpu_times.begin(), cpu_times.end());
-    spatialcot::Json j{
-        {"file", f}, {"median_ms", times[times.size() / 2]}, {"min_ms", times.front()},
+    spatialcot::Json j{{"file", f},
+                       {"median_ms", times[times.size() / 2]},
+                       {"min_ms", times.front()},
                        {"median_cpu_ms", cpu_times[cpu_times.size() / 2]}};
     if (!graph.ok()) {
       j["error"] = graph.status().message();

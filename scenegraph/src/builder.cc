@@ -700,7 +700,7 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
     return finish(InvalidArgumentError(m.str()));
   }
   if (!w_.organized && !o_.segment_by_labels) {
-    w_.nbrs = internal::RadiusNeighbours(w_.q, 2.5 * std::max(o_.voxel_size_m, 0.004), 48);
+    w_.nbrs = internal::RadiusNeighbours(w_.q, 2.0 * std::max(o_.voxel_size_m, 0.004), 24);
   }
   if (Status st = FindPlane(); !st.ok()) return finish(st);
 
