@@ -4,8 +4,9 @@
 // refined by least squares on all inliers -> points above the plane and over the support's hull
 // -> segmentation into objects (organized clouds: pixel-grid connected components that do not
 // cross depth jumps or concave creases; unorganized: voxel down-sampling and the same rules on a
-// radius-neighbour graph; or the instance labels when `segment_by_labels`) -> splitting of stacked
-// objects at horizontal support surfaces -> per-object geometry in F and S -> relations.
+// radius-neighbour graph; or the instance labels when `segment_by_labels`) -> merging of small
+// fragments into their nearest object -> splitting of stacked objects at horizontal support
+// surfaces -> per-object geometry in F and S -> relations.
 #pragma once
 
 #include <cstdint>

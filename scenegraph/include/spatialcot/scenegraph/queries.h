@@ -16,9 +16,10 @@ namespace spatialcot::scenegraph {
 const SceneObject* ObjectAtPixel(const SceneGraph& graph, const Vector2& xy_norm,
                                  double radius_px = 6);
 
-/// Any graph: the object whose projected footprint box (its AABB in F projected by the camera,
-/// whose pose X_WC is here the camera in F) contains xy_norm; among several, the one nearest the
-/// camera; else the object whose projected centroid is nearest within 0.05 (normalized units).
+/// Any graph: the object whose footprint prism (footprint_S from bottom_m to height_m), projected
+/// by the camera (whose pose X_WC is here the camera in F), contains xy_norm; among several, the
+/// one nearest the camera; else the object whose projected centroid is nearest within 0.05
+/// (normalized units); nullptr when none.
 const SceneObject* ObjectAt(const SceneGraph& graph, const PinholeCamera& camera_in_F,
                             const Vector2& xy_norm);
 
