@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -153,6 +154,34 @@ TEST(RoomPriors, TopRankedRoomTypeFindsHeldOutObjectsFarMoreOftenThanChance) {
   // Measured on tiny-val: see docs/vlm-heuristic.md. The assertion keeps a margin below it.
   EXPECT_GT(hit_rate, 0.75);
   EXPECT_GT(hit_rate, chance_rate + 0.3);
+}
+
+TEST(RoomPriors, LearnPriorsCommandWritesTheTableAndItsSource) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("learn_priors_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path houses = ProcthorDir() / "tiny-val.jsonl.gz";
+  const std::string cmd = std::string(SPATIALCOT_BIN_DIR) + "/spatialcot learn-priors --houses " +
+                          houses.string() + " --out " + (dir / "p.json").string() + " --out-cc " +
+                          (dir / "p.cc").string() + " 2>/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  auto written = RoomPriors::Load(dir / "p.json");
+  ASSERT_TRUE(written.ok()) << written.status();
+  auto loaded = LoadHouses(houses, {});
+  ASSERT_TRUE(loaded.ok());
+  const RoomPriors learned = RoomPriors::Learn(*loaded);
+  EXPECT_EQ(written->ToJson()["objects"], learned.ToJson()["objects"]);
+  EXPECT_EQ(written->houses(), 20);
+  std::ifstream cc(dir / "p.cc");
+  const std::string source((std::istreambuf_iterator<char>(cc)), std::istreambuf_iterator<char>());
+  EXPECT_NE(source.find("kEmbeddedRoomPriorsJson"), std::string::npos);
+  // A missing input is an error exit, and nothing is written.
+  const std::string bad = std::string(SPATIALCOT_BIN_DIR) + "/spatialcot learn-priors --houses " +
+                          (dir / "none.gz").string() + " --out " + (dir / "q.json").string() +
+                          " 2>/dev/null";
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "q.json"));
+  std::filesystem::remove_all(dir);
 }
 
 // ---- navigation answers -----------------------------------------------------------------------
