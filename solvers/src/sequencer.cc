@@ -219,9 +219,8 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     return p;
   };
   // A table spot for `id` away from the other table-level objects and (when possible) from the
-  // targets of the objects still to be placed, nearest to `near`.
-  auto buffer_spot = [&](const std::string& id,
-                         const std::string& exclude_target_of) -> Result<Pose2> {
+  // targets of the objects still to be placed, nearest to its current position.
+  auto buffer_spot = [&](const std::string& id) -> Result<Pose2> {
     const TableObject& obj = state.Get(id);
     for (int with_reservations = 1; with_reservations >= 0; --with_reservations) {
       PlacementProblem pb;
@@ -253,7 +252,6 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
           pb.objects.push_back(f);
         }
       }
-      (void)exclude_target_of;
       // Several starts over the table: the nearest free spot first, then a coarse grid.
       std::vector<Vector2> starts = {obj.pose.p()};
       const auto [lo, hi] = PolygonBounds(pb.region);
@@ -294,7 +292,7 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     if (!at_target(id) && support_ready && placeable(id, tp, g.on)) {
       return do_move(id, tp, g.on, "target (" + why + ")");
     }
-    SPATIALCOT_ASSIGN_OR_RETURN(const Pose2 spot, buffer_spot(id, ""));
+    SPATIALCOT_ASSIGN_OR_RETURN(const Pose2 spot, buffer_spot(id));
     return do_move(id, spot, std::nullopt, "buffer (" + why + ")");
   };
 
