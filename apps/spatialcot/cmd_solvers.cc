@@ -19,7 +19,7 @@ struct PathArgs {
   std::string scen_path;
   int limit = 0;
   std::string planner = "ompl";
-  double time_limit_s = 2.0;
+  double time_limit_s = 10.0;
   double robot_radius = 0.0;
   uint64_t seed = 1;
   std::string json_out;
