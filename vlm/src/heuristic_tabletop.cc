@@ -1387,6 +1387,9 @@ Status SortLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
 }
 
 Status LineUpLayout(Layout& L, Plan& plan) {
+  // Objects within 1 cm of their row slot stay: perceived sizes change by millimetres between
+  // observations, and the 3 cm gaps keep the 1 cm margin even then.
+  constexpr double kRowTolerance = 0.01;
   const World& w = L.world();
   plan.intent =
       "Lining up means every object on the table in one left-to-right row, from the "
@@ -1431,7 +1434,7 @@ Status LineUpLayout(Layout& L, Plan& plan) {
     if (!inside) continue;
     double cost = 0.001 * std::abs(y - w.MidY());
     for (size_t k = 0; k < items.size(); ++k) {
-      if ((items[k]->pose.p() - poses[k].p()).norm() < kPoseTolerance && !items[k]->on) continue;
+      if ((items[k]->pose.p() - poses[k].p()).norm() < kRowTolerance && !items[k]->on) continue;
       cost += 1.0;  // a move
       for (const Item& other : w.items) {
         if (other.id == items[k]->id || other.on) continue;
@@ -1448,7 +1451,7 @@ Status LineUpLayout(Layout& L, Plan& plan) {
     if (k + 1 < items.size()) {
       plan.relations.push_back({Relation::kLeftOf, it.id, items[k + 1]->id, kRelationMargin, 0.0});
     }
-    if (!it.on && (it.pose.p() - (*best)[k].p()).norm() < kPoseTolerance) continue;
+    if (!it.on && (it.pose.p() - (*best)[k].p()).norm() < kRowTolerance) continue;
     std::string why = Capital(The(it)) + " is number " + std::to_string(k + 1) + " of " +
                       std::to_string(items.size()) + " by size";
     if (k > 0) why += ", larger than the " + Name(*items[k - 1]);
