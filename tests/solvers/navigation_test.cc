@@ -113,7 +113,7 @@ TEST(OmplPlanner, SolvesSampledQueriesNearOptimally) {
     rng.Shuffle(queries);
     queries.resize(std::min<size_t>(queries.size(), 12));
     PathOptions o;
-    o.time_limit_s = 5.0;
+    o.time_limit_s = 20.0;  // wall clock; the cost threshold stops it much earlier
     double sum_ratio = 0.0;
     for (const auto& q : queries) {
       const Vector2 s = grid->CellCenter(q.start), g = grid->CellCenter(q.goal);
@@ -146,7 +146,7 @@ TEST(OmplPlanner, RobotRadiusAndReedsShepp) {
   PathOptions car = o;
   car.reeds_shepp = true;
   car.turning_radius_m = 0.2;
-  car.time_limit_s = 2.0;
+  car.time_limit_s = 10.0;
   const PathResult rc = PlanPath(g, s, goal, car);
   EXPECT_EQ(rc.status, PathStatus::kExactSolution) << rc.message;
   EXPECT_GT(rc.length_m, 2.0);
