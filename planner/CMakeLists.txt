@@ -1,1 +1,10 @@
-# spatialcot::planner — sources are listed here as the module is written.
+spatialcot_add_module(planner SOURCES
+  src/charts.cc
+  src/eval.cc
+  src/perception.cc
+  src/tabletop_loop.cc
+)
+# Public headers include vlm/reasoner.h (and through it core); the rest is private.
+target_link_libraries(spatialcot_planner
+  PUBLIC spatialcot::core spatialcot::vlm
+  PRIVATE spatialcot::sim spatialcot::scenegraph spatialcot::solvers PkgConfig::CAIRO)

@@ -34,6 +34,9 @@ inline void OkOrFail(const Status& status, int code = 1) {
   if (!status.ok()) Fail(status, code);
 }
 
+/// The command line as typed (set by main before parsing), for reports.
+std::string& InvocationLine();
+
 /// Adds one module's subcommands to the app.
 using RegisterFn = void (*)(CLI::App& app);
 

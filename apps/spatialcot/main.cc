@@ -11,6 +11,10 @@ std::vector<std::pair<int, RegisterFn>>& CommandRegistry() {
   static std::vector<std::pair<int, RegisterFn>> registry;
   return registry;
 }
+std::string& InvocationLine() {
+  static std::string line;
+  return line;
+}
 }  // namespace spatialcot::apps
 
 int main(int argc, char** argv) {
@@ -27,6 +31,9 @@ int main(int argc, char** argv) {
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& [order, fn] : registry) fn(app);
 
+  for (int i = 0; i < argc; ++i) {
+    spatialcot::apps::InvocationLine() += (i ? " " : "") + std::string(i ? argv[i] : "spatialcot");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,88 @@
+// The SpatialCoT loop on the table: observe (render image + cloud) -> scene graph -> reasoner
+// proposal (Thought + Action, optionally a whole plan and intended relations) -> refine the target
+// layout under non-collision, table bounds and the proposed relations -> sequence -> validate ->
+// act, until the reasoner says done or the step limit is reached.
+//
+// The loop never reads the task's goal predicates or reference layout: only the world's success
+// check (sim::TabletopWorld::Done) does.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spatialcot/core/image.h"
+#include "spatialcot/core/io.h"
+#include "spatialcot/core/tabletop.h"
+#include "spatialcot/vlm/reasoner.h"
+
+namespace spatialcot::planner {
+
+/// How the scene graph is segmented from the simulated cloud.
+enum class Perception {
+  kLabels,  // instance labels of the simulated sensor (oracle segmentation), geometry from points
+  kGeometric,  // the geometric pipeline, labels used only for categories
+};
+
+struct LoopOptions {
+  /// Refine with the geometric layer (ours); off = execute the reasoner's move as given.
+  bool refine = true;
+  /// Ask for "Thought: ... Action: ..." (on) or the action alone (off).
+  bool rationale = true;
+  Perception perception = Perception::kLabels;
+  /// Clearance kept between footprints by the refiner and sequencer, metres. It absorbs the
+  /// perception error of footprints estimated from points.
+  double clearance_m = 0.02;
+  /// Reasoner calls per episode at most = step_limit + this (answers that fail to parse count).
+  int extra_reasoner_calls = 4;
+  /// Keep the per-step images (observation with overlays) in the record.
+  bool keep_images = false;
+  void Validate() const;
+};
+
+/// One step of an episode.
+struct StepRecord {
+  int step = 0;
+  std::string prompt_id;
+  std::string prompt;
+  std::string raw_answer;
+  /// "move (0.31, 0.62) to (0.55, 0.40)", "done", or "error: ...".
+  std::string parsed_action;
+  std::optional<vlm::ImageMove> proposed;
+  std::optional<vlm::ImageMove> executed;
+  /// What the geometric layer did ("refined: ...", "infeasible: ...", "kept").
+  std::string refinement;
+  /// The world's answer ("ok", "collision: ...", "invalid start: ...", "done").
+  std::string result;
+  /// Observation with overlays (when LoopOptions::keep_images).
+  ImageRgb8 overlay;
+};
+
+struct EpisodeRecord {
+  std::string task_id;
+  int level = 0;
+  std::string family;
+  std::string instruction;
+  bool success = false;
+  bool collided = false;
+  int steps = 0;
+  int moves = 0;
+  int invalid_actions = 0;
+  int reasoner_errors = 0;
+  std::string message;
+  /// The world's goal check at the end (which predicates hold).
+  std::string goal_summary;
+  /// The world's scene at the end (ground truth, for inspection).
+  TabletopScene final_scene;
+  std::vector<StepRecord> log;
+};
+
+Json ToJson(const StepRecord& step);
+Json ToJson(const EpisodeRecord& episode, bool with_log = true);
+
+/// Runs one episode of `task` with `reasoner` (reasoner errors are logged and counted, never
+/// thrown). Throws std::invalid_argument on invalid options.
+EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reasoner,
+                                 const LoopOptions& options);
+
+}  // namespace spatialcot::planner

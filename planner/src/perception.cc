@@ -1,0 +1,67 @@
+#include "spatialcot/planner/perception.h"
+
+#include <cmath>
+
+namespace spatialcot::planner {
+
+PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC, double min_z_T) {
+  PointCloud out = cloud_C;
+  out.frame = "table";
+  const Eigen::Matrix3f R = X_TC.linear().cast<float>();
+  const Eigen::Vector3f t = X_TC.translation().cast<float>();
+  for (CloudPoint& p : out.points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const Eigen::Vector3f q = R * Eigen::Vector3f(p.x, p.y, p.z) + t;
+    if (q.z() < min_z_T) {
+      p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+      continue;
+    }
+    p.x = q.x();
+    p.y = q.y();
+    p.z = q.z();
+  }
+  return out;
+}
+
+std::string PerceivedId(int id) { return "o" + std::to_string(id); }
+
+Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
+  TabletopScene scene;
+  if (graph.support.hull_S.size() < 3) {
+    return FailedPreconditionError("the scene graph has no support outline (table top)");
+  }
+  scene.table.polygon_T = MakeCounterClockwise(graph.support.hull_S);
+  scene.table.height_m = 0.0;  // unknown from the cloud; unused by the planner
+  for (const SceneObject& o : graph.objects) {
+    TableObject t;
+    t.id = PerceivedId(o.id);
+    t.category = o.category.empty() ? "object" : o.category;
+    const Vector2 size = o.footprint_size_m.cwiseMax(0.005);
+    const double box_area = size.x() * size.y();
+    const double hull_area = std::abs(SignedArea(o.footprint_S));
+    const double aspect = std::max(size.x(), size.y()) / std::min(size.x(), size.y());
+    // A disc fills pi/4 ~ 0.785 of its bounding square, a box all of it.
+    const bool round = aspect < 1.15 && box_area > 0.0 && hull_area / box_area < 0.88;
+    const double own_height = std::max(0.005, o.height_m - o.bottom_m);
+    if (round) {
+      t.shape = ShapeType::kCylinder;
+      const double d = std::max(size.x(), size.y());
+      t.size_m = Vector3(d, d, own_height);
+      t.pose = Pose2{o.footprint_pose_S.x, o.footprint_pose_S.y, 0.0};
+    } else {
+      t.shape = ShapeType::kBox;
+      t.size_m = Vector3(size.x(), size.y(), own_height);
+      t.pose = o.footprint_pose_S;
+    }
+    if (o.on) t.on = PerceivedId(*o.on);
+    scene.objects.push_back(std::move(t));
+  }
+  // Drop supports that the graph lost (keeps the scene valid).
+  for (auto& t : scene.objects) {
+    if (t.on && !scene.Has(*t.on)) t.on.reset();
+  }
+  if (Status s = scene.Validate(); !s.ok()) return s.WithContext("perceived scene");
+  return scene;
+}
+
+}  // namespace spatialcot::planner

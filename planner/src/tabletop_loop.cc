@@ -1,0 +1,609 @@
+#include "spatialcot/planner/tabletop_loop.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "spatialcot/core/coord_text.h"
+#include "spatialcot/planner/perception.h"
+#include "spatialcot/scenegraph/builder.h"
+#include "spatialcot/scenegraph/queries.h"
+#include "spatialcot/sim/categories.h"
+#include "spatialcot/sim/overlay.h"
+#include "spatialcot/sim/world.h"
+#include "spatialcot/solvers/placement.h"
+#include "spatialcot/solvers/sequencer.h"
+#include "spatialcot/vlm/prompts.h"
+
+namespace spatialcot::planner {
+
+void LoopOptions::Validate() const {
+  if (!(clearance_m >= 0.0) || clearance_m > 0.2) {
+    throw std::invalid_argument("LoopOptions: clearance_m must be in [0, 0.2] m");
+  }
+  if (extra_reasoner_calls < 0)
+    throw std::invalid_argument("LoopOptions: extra_reasoner_calls must be >= 0");
+}
+
+namespace {
+
+std::string MoveText(const vlm::ImageMove& m) {
+  return "move " + FormatPoint(ClampToImage(m.start_norm)) + " to " +
+         FormatPoint(ClampToImage(m.end_norm));
+}
+
+// Top of an object above the table, in the perceived scene.
+double TopHeight(const TabletopScene& scene, const TableObject& o) {
+  return scene.BaseHeight(o.id) + o.height_m();
+}
+
+// The top object of the stack that `id` belongs to (what the world picks).
+std::string TopOfStack(const TabletopScene& scene, std::string id) {
+  for (size_t guard = 0; guard <= scene.objects.size(); ++guard) {
+    const auto above = scene.ObjectsOn(id);
+    if (above.empty()) return id;
+    id = above.front();
+  }
+  return id;
+}
+
+// A reasoner's move resolved to perceived objects.
+struct ResolvedMove {
+  std::string object_id;
+  Vector2 target_xy;
+  std::optional<std::string> onto;
+};
+
+const SceneObject* ObjectUnder(const SceneGraph& graph, const PinholeCamera& camera,
+                               const Vector2& xy) {
+  if (const SceneObject* o = scenegraph::ObjectAtPixel(graph, xy, 8.0)) return o;
+  return scenegraph::ObjectAt(graph, camera, xy);
+}
+
+// Object knowledge: whether things can be put on an object of this category (a plate, a book, a
+// box: yes; a fork, a cup: no). Unknown categories are assumed to hold things.
+bool CanHoldThings(const std::string& category) {
+  const sim::CategoryInfo* info = sim::FindCategory(category);
+  return info == nullptr || info->can_support;
+}
+
+// Where the ray through `end` meets a top surface (an object's, if its footprint contains the
+// hit, the highest first) or else the table plane.
+std::pair<Vector2, std::optional<std::string>> ResolveEnd(const TabletopScene& scene,
+                                                          const PinholeCamera& camera,
+                                                          const Vector2& end_norm,
+                                                          const std::string& moved_id) {
+  const Ray ray = camera.RayThroughNormalized(end_norm);
+  std::optional<std::string> best;
+  double best_top = 0.0;
+  Vector2 best_xy = Vector2::Zero();
+  for (const TableObject& o : scene.objects) {
+    if (o.id == moved_id || !CanHoldThings(o.category)) continue;
+    const double top = TopHeight(scene, o);
+    const auto hit = IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, top}, Vector3::UnitZ()));
+    if (!hit.ok()) continue;
+    const Vector2 xy = hit->head<2>();
+    if (FootprintSignedDistance(o.footprint(), o.pose, Footprint::Disc(1e-6),
+                                Pose2{xy.x(), xy.y(), 0}) <= 0.0 &&
+        (!best || top > best_top)) {
+      best = o.id;
+      best_top = top;
+      best_xy = xy;
+    }
+  }
+  if (best) return {best_xy, best};
+  const auto hit = IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, 0}, Vector3::UnitZ()));
+  if (!hit.ok()) return {Vector2(std::nan(""), std::nan("")), std::nullopt};
+  return {hit->head<2>(), std::nullopt};
+}
+
+// Image points of a planned move, the way the world casts rays: start = the top-face centre of
+// the object, end = the target footprint centre at its support's top height.
+Result<vlm::ImageMove> ToImage(const solvers::PlannedMove& move, const TabletopScene& before,
+                               const PinholeCamera& camera) {
+  const TableObject& o = before.Get(move.object_id);
+  const double top = TopHeight(before, o);
+  double support_top = 0.0;
+  if (move.to_on) support_top = TopHeight(before, before.Get(*move.to_on));
+  SPATIALCOT_ASSIGN_OR_RETURN(const Vector2 start,
+                              camera.ProjectToNormalized({move.from.x, move.from.y, top}));
+  SPATIALCOT_ASSIGN_OR_RETURN(const Vector2 end,
+                              camera.ProjectToNormalized({move.to.x, move.to.y, support_top}));
+  if (!PinholeCamera::InImage(start) || !PinholeCamera::InImage(end)) {
+    return OutOfRangeError("the planned move leaves the image");
+  }
+  return vlm::ImageMove{start, end};
+}
+
+// One move of the refined, sequenced plan.
+struct RefinedMove {
+  vlm::ImageMove move;
+  std::string object_id;
+  std::string category;
+  /// Where the object is expected to be before the move, and where it goes (T, metres).
+  Pose2 from;
+  Pose2 to;
+  /// The support it goes onto (expected pose of that support), if any.
+  std::optional<Pose2> support_pose;
+  std::optional<std::string> support_category;
+  std::string reason;
+};
+
+struct Refined {
+  std::vector<RefinedMove> moves;
+  std::string note;
+};
+
+// The perceived object that matches an expected one: same category (when known), nearest to the
+// expected footprint centre, within max_m; nullptr when none.
+const TableObject* MatchObject(const TabletopScene& scene, const Vector2& expected_xy,
+                               const std::string& category, double max_m = 0.06) {
+  const TableObject* best = nullptr;
+  double best_d = max_m;
+  for (const TableObject& o : scene.objects) {
+    if (category != "object" && o.category != "object" && o.category != category) continue;
+    const double d = (o.pose.p() - expected_xy).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = &o;
+    }
+  }
+  return best;
+}
+
+// A pixel of `object_id` that the world's ray will hit on that object: among its pixels whose
+// 5x5 neighbourhood all belong to it, the one nearest `near_norm`; nullopt when the object shows
+// no such pixel (or the graph is not organized).
+std::optional<Vector2> VisiblePixel(const SceneGraph& graph, int object_id,
+                                    const Vector2& near_norm) {
+  if (graph.width <= 0 || graph.height <= 0 || graph.point_object.empty()) return std::nullopt;
+  const int w = graph.width, h = graph.height;
+  const Vector2 target(near_norm.x() * w, near_norm.y() * h);
+  std::optional<Vector2> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int v = 2; v < h - 2; ++v) {
+    for (int u = 2; u < w - 2; ++u) {
+      if (graph.point_object[size_t(v) * w + u] != object_id) continue;
+      const Vector2 c(u + 0.5, v + 0.5);
+      const double d = (c - target).squaredNorm();
+      if (d >= best_d) continue;
+      bool interior = true;
+      for (int dv = -2; dv <= 2 && interior; ++dv) {
+        for (int du = -2; du <= 2 && interior; ++du) {
+          interior = graph.point_object[size_t(v + dv) * w + (u + du)] == object_id;
+        }
+      }
+      if (!interior) continue;
+      best_d = d;
+      best = Vector2(c.x() / w, c.y() / h);
+    }
+  }
+  return best;
+}
+
+// Re-derives a planned move on a (fresh) observation: finds the moved object and its target
+// support again by their expected places, checks the move against the perceived scene with
+// `clearance_m`, and returns image points the world will interpret as intended: the start on a
+// visible pixel of the object (nothing in front of it), the end at the target footprint centre on
+// the support's top surface.
+Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera& camera,
+                                      const RefinedMove& planned, double clearance_m) {
+  SPATIALCOT_ASSIGN_OR_RETURN(const TabletopScene perceived, PerceivedScene(graph));
+  const TableObject* o = MatchObject(perceived, planned.from.p(), planned.category);
+  if (o == nullptr)
+    return FailedPreconditionError("the " + planned.category +
+                                   " to move is no longer where the plan expects it");
+  if (!perceived.ObjectsOn(o->id).empty()) {
+    return FailedPreconditionError("something stands on the " + planned.category + " to move");
+  }
+  solvers::PlannedMove m;
+  m.object_id = o->id;
+  m.from = o->pose;
+  m.from_on = o->on;
+  m.to = Pose2{planned.to.x, planned.to.y, o->pose.yaw_rad};
+  if (planned.support_pose) {
+    const TableObject* s =
+        MatchObject(perceived, planned.support_pose->p(), *planned.support_category);
+    if (s == nullptr || s->id == o->id)
+      return FailedPreconditionError("the planned support is no longer there");
+    m.to_on = s->id;
+    m.to = Pose2{s->pose.x, s->pose.y, o->pose.yaw_rad};
+  }
+  SPATIALCOT_RETURN_IF_ERROR(solvers::CheckMove(perceived, m, clearance_m));
+  SPATIALCOT_ASSIGN_OR_RETURN(vlm::ImageMove image, ToImage(m, perceived, camera));
+  int graph_id = -1;
+  for (const SceneObject& so : graph.objects) {
+    if (PerceivedId(so.id) == o->id) graph_id = so.id;
+  }
+  if (const auto pixel = VisiblePixel(graph, graph_id, image.start_norm)) image.start_norm = *pixel;
+  return image;
+}
+
+// The geometric layer: the reasoner's plan -> a feasible target layout -> sequenced moves -> the
+// first move, validated, in image coordinates.
+Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& camera,
+                               const vlm::ReasonerOutput& out, const LoopOptions& options) {
+  SPATIALCOT_ASSIGN_OR_RETURN(const TabletopScene perceived, PerceivedScene(graph));
+  std::vector<vlm::ImageMove> plan = out.layout;
+  if (plan.empty() && out.move) plan.push_back(*out.move);
+  if (plan.empty()) return InvalidArgumentError("the answer has no move to refine");
+
+  // 1. Resolve each proposed move to an object and a target.
+  std::vector<ResolvedMove> resolved;
+  std::set<std::string> moved;
+  for (size_t i = 0; i < plan.size(); ++i) {
+    const SceneObject* picked = ObjectUnder(graph, camera, plan[i].start_norm);
+    if (picked == nullptr) {
+      if (i == 0) {
+        return InvalidArgumentError("the move's start " +
+                                    FormatPoint(ClampToImage(plan[i].start_norm)) +
+                                    " is on no object");
+      }
+      continue;
+    }
+    const std::string id = PerceivedId(picked->id);
+    if (moved.count(id)) continue;  // the first mention of an object wins
+    auto [xy, onto] = ResolveEnd(perceived, camera, plan[i].end_norm, id);
+    if (!std::isfinite(xy.x())) continue;
+    moved.insert(id);
+    resolved.push_back({id, xy, onto});
+  }
+  if (resolved.empty())
+    return InvalidArgumentError("no proposed move could be resolved to an object");
+
+  // 2. The target scene: moved objects at their proposed spots (stacked ones centred on their
+  // support), the rest where they are. A proposal that puts two objects onto the same support
+  // means a stack: the later one goes on top of the earlier one.
+  TabletopScene target = perceived;
+  for (const ResolvedMove& r : resolved) {
+    TableObject& o = target.Get(r.object_id);
+    o.pose.x = r.target_xy.x();
+    o.pose.y = r.target_xy.y();
+    o.on.reset();
+    std::optional<std::string> onto = r.onto;
+    for (size_t guard = 0; onto && guard <= target.objects.size(); ++guard) {
+      std::optional<std::string> above;
+      for (const TableObject& t : target.objects) {
+        if (t.id != r.object_id && t.on && *t.on == *onto) above = t.id;
+      }
+      if (!above) break;
+      onto = above;
+    }
+    o.on = onto;
+  }
+  // Something placed onto an object that itself gets moved onto the moved one would form a
+  // cycle: drop such stacking.
+  if (!target.Validate().ok()) {
+    for (const ResolvedMove& r : resolved) target.Get(r.object_id).on.reset();
+  }
+  for (const ResolvedMove& r : resolved) {
+    TableObject& o = target.Get(r.object_id);
+    if (o.on) {
+      const TableObject& s = target.Get(*o.on);
+      o.pose.x = s.pose.x;
+      o.pose.y = s.pose.y;
+    }
+  }
+
+  // 3. Refine the table level: moved objects are free, the others fixed obstacles.
+  solvers::PlacementProblem problem;
+  problem.region = perceived.table.polygon_T;
+  problem.clearance_m = options.clearance_m;
+  for (const TableObject& o : target.objects) {
+    if (o.on) continue;
+    solvers::PlacementObject p;
+    p.id = o.id;
+    p.footprint = o.footprint();
+    p.current_pose = perceived.Get(o.id).pose;
+    p.candidate_pose = o.pose;
+    p.movable = moved.count(o.id) > 0;
+    problem.objects.push_back(p);
+  }
+  for (const vlm::IntendedRelation& rel : out.relations) {
+    if (rel.relation == Relation::kOn || rel.relation == Relation::kNoOverlap ||
+        rel.relation == Relation::kWithinTable) {
+      continue;
+    }
+    const SceneObject* s = ObjectUnder(graph, camera, rel.subject_norm);
+    const SceneObject* r = ObjectUnder(graph, camera, rel.reference_norm);
+    if (s == nullptr || r == nullptr || s == r) continue;
+    const std::string sid = PerceivedId(s->id), rid = PerceivedId(r->id);
+    const int si = problem.FindIndex(sid), ri = problem.FindIndex(rid);
+    if (si < 0 || ri < 0) continue;
+    if (!problem.objects[si].movable && !problem.objects[ri].movable) continue;
+    Predicate p;
+    p.relation = rel.relation;
+    p.subjects = {sid};
+    p.reference = rid;
+    p.margin_m = rel.margin_m;
+    if (rel.relation == Relation::kNear) p.max_m = rel.max_m > 0.0 ? rel.max_m : 0.3;
+    problem.constraints.push_back(p);
+  }
+  std::string note;
+  auto solution = solvers::Refine(problem);
+  if (!solution.ok() && !problem.constraints.empty()) {
+    note = "relations dropped (" + solution.status().message() + "); ";
+    problem.constraints.clear();
+    solution = solvers::Refine(problem);
+  }
+  if (!solution.ok()) return solution.status().WithContext("refinement");
+  double shift = 0.0;
+  for (size_t i = 0; i < problem.objects.size(); ++i) {
+    if (!problem.objects[i].movable) continue;
+    TableObject& o = target.Get(problem.objects[i].id);
+    shift = std::max(shift, (solution->poses[i].p() - o.pose.p()).norm());
+    o.pose = solution->poses[i];
+  }
+  for (TableObject& o : target.objects) {  // stacked objects follow their refined supports
+    if (o.on && moved.count(o.id)) {
+      const TableObject& s = target.Get(*o.on);
+      o.pose.x = s.pose.x;
+      o.pose.y = s.pose.y;
+    }
+  }
+  std::ostringstream ns;
+  ns << note << "refined " << problem.objects.size() << " table objects ("
+     << problem.constraints.size() << " relations, largest shift " << std::round(shift * 1000.0)
+     << " mm, " << solution->summary.solver_used << ")";
+
+  // 4. Sequence; validate every move against the state before it and turn it into image
+  // coordinates of the current camera.
+  solvers::SequencerOptions seq;
+  seq.clearance_m = options.clearance_m;
+  seq.position_tolerance_m = 0.01;
+  SPATIALCOT_ASSIGN_OR_RETURN(const auto moves,
+                              solvers::SequenceRearrangement(perceived, target, seq));
+  if (moves.empty())
+    return FailedPreconditionError("the proposed layout is already reached; nothing to move");
+  Refined refined;
+  TabletopScene state = perceived;
+  for (const solvers::PlannedMove& m : moves) {
+    SPATIALCOT_RETURN_IF_ERROR(solvers::CheckMove(state, m, options.clearance_m)
+                                   .WithContext("validation of " + m.object_id));
+    SPATIALCOT_ASSIGN_OR_RETURN(const vlm::ImageMove image_move, ToImage(m, state, camera));
+    RefinedMove rm;
+    rm.move = image_move;
+    rm.object_id = m.object_id;
+    rm.category = state.Get(m.object_id).category;
+    rm.from = m.from;
+    rm.to = m.to;
+    if (m.to_on) {
+      rm.support_pose = state.Get(*m.to_on).pose;
+      rm.support_category = state.Get(*m.to_on).category;
+    }
+    rm.reason = m.reason;
+    refined.moves.push_back(rm);
+    SPATIALCOT_ASSIGN_OR_RETURN(state, solvers::ApplyMove(state, m));
+  }
+  ns << "; " << moves.size() << " move(s) sequenced:";
+  for (const auto& m : moves) {
+    ns << " " << m.object_id << "->(" << std::round(m.to.x * 1000) / 1000 << ", "
+       << std::round(m.to.y * 1000) / 1000 << (m.to_on ? " on " + *m.to_on : "") << ")";
+  }
+  refined.note = ns.str();
+  return refined;
+}
+
+}  // namespace
+
+Json ToJson(const StepRecord& s) {
+  Json j{{"step", s.step},
+         {"prompt_id", s.prompt_id},
+         {"prompt", s.prompt},
+         {"raw_answer", s.raw_answer},
+         {"parsed_action", s.parsed_action},
+         {"refinement", s.refinement},
+         {"result", s.result}};
+  auto move_json = [](const vlm::ImageMove& m) {
+    return Json{{"start", {m.start_norm.x(), m.start_norm.y()}},
+                {"end", {m.end_norm.x(), m.end_norm.y()}}};
+  };
+  j["proposed"] = s.proposed ? move_json(*s.proposed) : Json(nullptr);
+  j["executed"] = s.executed ? move_json(*s.executed) : Json(nullptr);
+  return j;
+}
+
+Json ToJson(const EpisodeRecord& e, bool with_log) {
+  Json j{{"task_id", e.task_id},
+         {"level", e.level},
+         {"family", e.family},
+         {"instruction", e.instruction},
+         {"success", e.success},
+         {"collided", e.collided},
+         {"steps", e.steps},
+         {"moves", e.moves},
+         {"invalid_actions", e.invalid_actions},
+         {"reasoner_errors", e.reasoner_errors},
+         {"message", e.message},
+         {"goal", e.goal_summary}};
+  j["final_scene"] = spatialcot::ToJson(e.final_scene);
+  if (with_log) {
+    Json log = Json::array();
+    for (const auto& s : e.log) log.push_back(ToJson(s));
+    j["log"] = log;
+  }
+  return j;
+}
+
+EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reasoner,
+                                 const LoopOptions& options) {
+  options.Validate();
+  EpisodeRecord record;
+  record.task_id = task.id;
+  record.level = task.level;
+  record.family = task.family;
+  record.instruction = task.instruction;
+
+  sim::WorldOptions world_options;
+  world_options.render.seed = task.seed;
+  sim::TabletopWorld world(task, world_options);
+  const std::string prompt_id =
+      options.rationale ? vlm::kPromptManipulationCotPlan : vlm::kPromptManipulationDirect;
+  std::vector<std::string> history;
+  const int max_calls = task.step_limit + options.extra_reasoner_calls;
+
+  for (int call = 0; call < max_calls && !world.finished(); ++call) {
+    StepRecord step;
+    step.step = call;
+    step.prompt_id = prompt_id;
+    const sim::Observation& obs = world.Observe();
+
+    // Perception: the cloud in the table frame (W = T in the world; the robot knows where its
+    // table is), without what lies below the table top, then the scene graph.
+    scenegraph::BuilderOptions builder;
+    builder.segment_by_labels = options.perception == Perception::kLabels;
+    // Thin objects (a phone, a napkin) stand only millimetres above the table: keep the support
+    // band tight so that their points are not taken for the table.
+    builder.plane_distance_threshold_m = 0.004;
+    builder.min_object_height_m = 0.003;
+    // A fork at the back of the table shows only ~300 pixels: keep every pixel and small objects.
+    builder.organized_stride = 1;
+    builder.min_object_points = 30;
+    for (const sim::LabelInfo& l : obs.labels) builder.label_categories[l.label] = l.category;
+    builder.viewpoint_F = obs.camera.X_WC().translation();
+    builder.up_hint_F = Vector3::UnitZ();
+    const Result<SceneGraph> graph =
+        scenegraph::BuildSceneGraph(TransformCloud(obs.cloud, obs.camera.X_WC(), -0.03), builder);
+    if (!graph.ok()) {
+      record.message = "perception failed: " + graph.status().message();
+      step.result = record.message;
+      record.log.push_back(std::move(step));
+      break;
+    }
+
+    auto prompt = vlm::RenderPrompt(prompt_id, {{"instruction", task.instruction}});
+    step.prompt = prompt.ok() ? *prompt : task.instruction;
+    vlm::ReasonerInput input;
+    input.kind = vlm::TaskKind::kTabletop;
+    input.instruction = task.instruction;
+    input.prompt = step.prompt;
+    input.prompt_id = prompt_id;
+    input.image = &obs.rgb;
+    input.scene_graph = &*graph;
+    input.camera = &obs.camera;
+    input.with_rationale = options.rationale;
+    input.history = history;
+    input.episode_id = task.id;
+    input.step = call;
+
+    const Result<vlm::ReasonerOutput> out = reasoner.Propose(input);
+    if (!out.ok()) {
+      ++record.reasoner_errors;
+      step.parsed_action = "error: " + out.status().message();
+      step.result = "no action";
+      history.push_back(step.parsed_action);
+      record.log.push_back(std::move(step));
+      continue;
+    }
+    step.raw_answer = out->raw_text;
+    history.push_back(out->raw_text);
+    if (out->action == vlm::ActionKind::kDone) {
+      step.parsed_action = "done";
+      step.result = "done";
+      record.log.push_back(std::move(step));
+      break;
+    }
+    if (out->action != vlm::ActionKind::kMove || !out->move) {
+      ++record.reasoner_errors;
+      step.parsed_action = "error: the answer is neither a move nor done";
+      record.log.push_back(std::move(step));
+      continue;
+    }
+    step.proposed = *out->move;
+    step.parsed_action = MoveText(*out->move);
+
+    std::vector<vlm::ImageMove> to_execute;
+    std::vector<RefinedMove> planned_moves;
+    if (options.refine) {
+      const Result<Refined> refined = RefineProposal(*graph, obs.camera, *out, options);
+      if (!refined.ok()) {
+        step.refinement = "not executed: " + refined.status().message();
+        step.result = "skipped";
+        record.log.push_back(std::move(step));
+        continue;
+      }
+      planned_moves = refined->moves;
+      for (const RefinedMove& m : refined->moves) to_execute.push_back(m.move);
+      step.refinement = refined->note;
+    } else {
+      to_execute.push_back(*out->move);
+      step.refinement = "off";
+    }
+    // Execute the moves; with refinement the whole validated sequence, each on a fresh
+    // observation (the world interprets points in the last observation's camera).
+    for (size_t k = 0; k < to_execute.size() && !world.finished(); ++k) {
+      vlm::ImageMove execute = to_execute[k];
+      if (options.refine && k == 0) {
+        const Result<vlm::ImageMove> first =
+            RevalidateMove(*graph, obs.camera, planned_moves[0], options.clearance_m);
+        if (!first.ok()) {
+          step.refinement += "; not executed: " + first.status().message();
+          step.result = "skipped";
+          break;
+        }
+        execute = *first;
+      }
+      if (k > 0) {
+        // Close the loop at every move: perceive again and re-check the next planned move; when
+        // it no longer holds, ask the reasoner again instead of executing it.
+        const sim::Observation& fresh = world.Observe();
+        const Result<SceneGraph> fresh_graph = scenegraph::BuildSceneGraph(
+            TransformCloud(fresh.cloud, fresh.camera.X_WC(), -0.03), builder);
+        if (!fresh_graph.ok()) break;
+        const Result<vlm::ImageMove> again =
+            RevalidateMove(*fresh_graph, fresh.camera, planned_moves[k], 0.5 * options.clearance_m);
+        if (!again.ok()) {
+          step.refinement += "; plan stopped before move " + std::to_string(k + 1) + ": " +
+                             again.status().message();
+          break;
+        }
+        execute = *again;
+        StepRecord next;
+        next.step = call;
+        next.prompt_id = prompt_id;
+        next.parsed_action = "(continuing the refined plan)";
+        next.refinement =
+            "planned move " + std::to_string(k + 1) + " of " + std::to_string(to_execute.size());
+        record.log.push_back(std::move(step));
+        step = std::move(next);
+      }
+      step.executed = execute;
+      if (options.keep_images) {
+        sim::Overlay overlay(world.Observe().rgb);
+        if (k == 0) {
+          overlay.Point(out->move->start_norm, {230, 60, 60}, "proposed");
+          overlay.Point(out->move->end_norm, {230, 60, 60});
+          overlay.Arrow(out->move->start_norm, out->move->end_norm, {230, 60, 60});
+        }
+        if (options.refine) {
+          overlay.Point(execute.start_norm, {40, 200, 80}, "refined");
+          overlay.Point(execute.end_norm, {40, 200, 80});
+          overlay.Arrow(execute.start_norm, execute.end_norm, {40, 200, 80});
+        }
+        overlay.Title("step " + std::to_string(world.steps() + 1) + ": " + MoveText(execute));
+        step.overlay = overlay.Finish();
+      }
+      const sim::MoveOutcome outcome = world.Move(execute.start_norm, execute.end_norm);
+      step.result = sim::MoveStatusName(outcome.status) +
+                    (outcome.message.empty() ? "" : ": " + outcome.message);
+      if (outcome.status == sim::MoveStatus::kOk) ++record.moves;
+      if (outcome.status != sim::MoveStatus::kOk) break;
+    }
+    record.log.push_back(std::move(step));
+  }
+
+  const sim::EpisodeOutcome end = world.Done();
+  record.success = end.success;
+  record.collided = end.collided;
+  record.steps = end.steps;
+  record.invalid_actions = end.invalid_actions;
+  if (record.message.empty()) record.message = end.message;
+  record.goal_summary = end.goal.Summary();
+  record.final_scene = world.scene();
+  return record;
+}
+
+}  // namespace spatialcot::planner
