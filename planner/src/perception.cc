@@ -60,6 +60,22 @@ Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
   for (auto& t : scene.objects) {
     if (t.on && !scene.Has(*t.on)) t.on.reset();
   }
+  // An object raised off the table whose centre is over another object whose top is where its
+  // bottom is stands on that object, even when the graph did not say so (a fork on a plate).
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    TableObject& t = scene.objects[i];
+    const SceneObject& g = graph.objects[i];
+    if (t.on || g.bottom_m < 0.004) continue;
+    const SceneObject* best = nullptr;
+    for (size_t j = 0; j < graph.objects.size(); ++j) {
+      if (j == i) continue;
+      const SceneObject& s = graph.objects[j];
+      if (std::abs(s.height_m - g.bottom_m) > 0.015) continue;
+      if (!PolygonContains(s.footprint_S, t.pose.p(), 0.005)) continue;
+      if (best == nullptr || s.height_m > best->height_m) best = &s;
+    }
+    if (best != nullptr) t.on = PerceivedId(best->id);
+  }
   if (Status s = scene.Validate(); !s.ok()) return s.WithContext("perceived scene");
   return scene;
 }

@@ -40,16 +40,6 @@ double TopHeight(const TabletopScene& scene, const TableObject& o) {
   return scene.BaseHeight(o.id) + o.height_m();
 }
 
-// The top object of the stack that `id` belongs to (what the world picks).
-std::string TopOfStack(const TabletopScene& scene, std::string id) {
-  for (size_t guard = 0; guard <= scene.objects.size(); ++guard) {
-    const auto above = scene.ObjectsOn(id);
-    if (above.empty()) return id;
-    id = above.front();
-  }
-  return id;
-}
-
 // A reasoner's move resolved to perceived objects.
 struct ResolvedMove {
   std::string object_id;
@@ -70,34 +60,42 @@ bool CanHoldThings(const std::string& category) {
   return info == nullptr || info->can_support;
 }
 
-// Where the ray through `end` meets a top surface (an object's, if its footprint contains the
-// hit, the highest first) or else the table plane.
+// What the world does with an end point, on the perceived scene: the ray's first hit. On the top
+// surface of an object that can hold things, that object is the support and the hit the centre;
+// on anything else (a side, or the top of a fork) or on nothing, the object goes where the ray
+// meets the table plane. The first hit is found by marching along the ray in 2 mm steps through
+// the objects' extruded footprints (the moved object ignored).
 std::pair<Vector2, std::optional<std::string>> ResolveEnd(const TabletopScene& scene,
                                                           const PinholeCamera& camera,
                                                           const Vector2& end_norm,
                                                           const std::string& moved_id) {
   const Ray ray = camera.RayThroughNormalized(end_norm);
-  std::optional<std::string> best;
-  double best_top = 0.0;
-  Vector2 best_xy = Vector2::Zero();
-  for (const TableObject& o : scene.objects) {
-    if (o.id == moved_id || !CanHoldThings(o.category)) continue;
-    const double top = TopHeight(scene, o);
-    const auto hit = IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, top}, Vector3::UnitZ()));
-    if (!hit.ok()) continue;
-    const Vector2 xy = hit->head<2>();
-    if (FootprintSignedDistance(o.footprint(), o.pose, Footprint::Disc(1e-6),
-                                Pose2{xy.x(), xy.y(), 0}) <= 0.0 &&
-        (!best || top > best_top)) {
-      best = o.id;
-      best_top = top;
-      best_xy = xy;
+  const auto table_hit =
+      IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, 0}, Vector3::UnitZ()));
+  if (!table_hit.ok()) return {Vector2(std::nan(""), std::nan("")), std::nullopt};
+  const double t_table = (*table_hit - ray.origin).norm();
+  const Footprint point = Footprint::Disc(1e-6);
+  constexpr double kStep = 0.002;
+  for (double t = 0.0; t < t_table; t += kStep) {
+    const Vector3 p = ray.origin + t * ray.direction;
+    for (const TableObject& o : scene.objects) {
+      if (o.id == moved_id) continue;
+      const double base = scene.BaseHeight(o.id), top = base + o.height_m();
+      if (p.z() > top || p.z() < base) continue;
+      if (FootprintSignedDistance(o.footprint(), o.pose, point, Pose2{p.x(), p.y(), 0}) > 0.0)
+        continue;
+      // Entered o: through its top when the previous sample was above the top plane.
+      const Vector3 prev = ray.origin + std::max(0.0, t - kStep) * ray.direction;
+      const bool through_top = prev.z() > top;
+      if (through_top && CanHoldThings(o.category)) {
+        const auto on_top =
+            IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, top}, Vector3::UnitZ()));
+        return {on_top.ok() ? Vector2(on_top->head<2>()) : Vector2(p.head<2>()), o.id};
+      }
+      return {table_hit->head<2>(), std::nullopt};
     }
   }
-  if (best) return {best_xy, best};
-  const auto hit = IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, 0}, Vector3::UnitZ()));
-  if (!hit.ok()) return {Vector2(std::nan(""), std::nan("")), std::nullopt};
-  return {hit->head<2>(), std::nullopt};
+  return {table_hit->head<2>(), std::nullopt};
 }
 
 // Image points of a planned move, the way the world casts rays: start = the top-face centre of
@@ -214,6 +212,15 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
   }
   SPATIALCOT_RETURN_IF_ERROR(solvers::CheckMove(perceived, m, clearance_m));
   SPATIALCOT_ASSIGN_OR_RETURN(vlm::ImageMove image, ToImage(m, perceived, camera));
+  // The world interprets the end point by what its ray meets first: refuse a move whose end
+  // would land elsewhere (hidden behind another object from this view, or caught by a top).
+  const auto [landing, landing_on] = ResolveEnd(perceived, camera, image.end_norm, o->id);
+  if (landing_on != m.to_on || !std::isfinite(landing.x()) ||
+      (landing - m.to.p()).norm() > 0.5 * clearance_m + 0.01) {
+    return FailedPreconditionError(
+        "the place for the " + planned.category +
+        " is not reachable from this view (its end point is hidden or caught by another object)");
+  }
   int graph_id = -1;
   for (const SceneObject& so : graph.objects) {
     if (PerceivedId(so.id) == o->id) graph_id = so.id;
