@@ -9,10 +9,8 @@ add_executable(spatialcot
   spatialcot/cmd_planner.cc
   spatialcot/cmd_solvers.cc
 )
-target_link_libraries(spatialcot PRIVATE spatialcot::core CLI11::CLI11)
-target_link_libraries(spatialcot PRIVATE spatialcot::sim)
-target_link_libraries(spatialcot PRIVATE spatialcot::scenegraph)
-target_link_libraries(spatialcot PRIVATE spatialcot::vlm)
-target_link_libraries(spatialcot PRIVATE spatialcot::planner)
-target_link_libraries(spatialcot PRIVATE spatialcot::solvers)
+# apps sees every module.
+target_link_libraries(spatialcot PRIVATE
+  spatialcot::core spatialcot::scenegraph spatialcot::solvers spatialcot::vlm spatialcot::sim
+  spatialcot::planner CLI11::CLI11)
 spatialcot_set_warnings(spatialcot)
