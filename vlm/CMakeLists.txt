@@ -4,6 +4,7 @@ spatialcot_add_module(vlm SOURCES
   src/heuristic_room_priors.cc
   src/heuristic_room_priors_data.cc
   src/heuristic_tabletop.cc
+  src/implied_relations.cc
   src/noise.cc
   src/openai.cc
   src/parse.cc

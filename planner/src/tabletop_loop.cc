@@ -16,6 +16,7 @@
 #include "spatialcot/sim/world.h"
 #include "spatialcot/solvers/placement.h"
 #include "spatialcot/solvers/sequencer.h"
+#include "spatialcot/vlm/implied_relations.h"
 #include "spatialcot/vlm/prompts.h"
 
 namespace spatialcot::planner {
@@ -309,7 +310,10 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     p.movable = moved.count(o.id) > 0;
     problem.objects.push_back(p);
   }
-  for (const vlm::IntendedRelation& rel : out.relations) {
+  // Relations the answer states, else those its proposed positions imply.
+  const std::vector<vlm::IntendedRelation> relations =
+      out.relations.empty() ? vlm::ImpliedRelations(out, graph, camera) : out.relations;
+  for (const vlm::IntendedRelation& rel : relations) {
     if (rel.relation == Relation::kOn || rel.relation == Relation::kNoOverlap ||
         rel.relation == Relation::kWithinTable) {
       continue;

@@ -3,6 +3,7 @@ spatialcot_add_test(vlm_test
   SOURCES
     cli_test.cc
     heuristic_room_priors_test.cc heuristic_test.cc
+    implied_relations_test.cc
     noise_test.cc
     openai_test.cc
     parse_corpus_test.cc
