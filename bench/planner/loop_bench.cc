@@ -25,15 +25,21 @@ void BM_Episode(benchmark::State& state) {
   size_t i = 0;
   int moves = 0;
   for (auto _ : state) {
-    const auto e = spatialcot::planner::RunTabletopEpisode(tasks[i++ % tasks.size()], *reasoner, options);
+    const auto e =
+        spatialcot::planner::RunTabletopEpisode(tasks[i++ % tasks.size()], *reasoner, options);
     moves += e.moves;
     benchmark::DoNotOptimize(e.success);
   }
-  state.counters["episodes/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["moves/episode"] = static_cast<double>(moves) / static_cast<double>(state.iterations());
+  state.counters["episodes/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["moves/episode"] =
+      static_cast<double>(moves) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_Episode)->ArgsProduct({{1, 2, 3, 4}, {0, 1}})->ArgNames({"level", "refine"})
-    ->Unit(benchmark::kMillisecond)->Iterations(8);
+BENCHMARK(BM_Episode)
+    ->ArgsProduct({{1, 2, 3, 4}, {0, 1}})
+    ->ArgNames({"level", "refine"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(8);
 
 }  // namespace
 
