@@ -23,6 +23,33 @@ PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC, doub
   return out;
 }
 
+// Moves every edge of a convex CCW polygon inwards by d and intersects neighbouring edges; keeps
+// the polygon when it would vanish.
+Polygon2 ErodeConvex(const Polygon2& polygon, double d) {
+  const size_t n = polygon.size();
+  if (n < 3) return polygon;
+  std::vector<std::pair<Vector2, Vector2>> lines;  // point, direction
+  for (size_t i = 0; i < n; ++i) {
+    const Vector2 a = polygon[i], b = polygon[(i + 1) % n];
+    const Vector2 dir = (b - a).normalized();
+    if (!dir.allFinite()) continue;
+    const Vector2 inward(-dir.y(), dir.x());
+    lines.emplace_back(a + d * inward, dir);
+  }
+  Polygon2 out;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const auto& [p, u] = lines[(i + lines.size() - 1) % lines.size()];
+    const auto& [q, v] = lines[i];
+    const double cross = u.x() * v.y() - u.y() * v.x();
+    if (std::abs(cross) < 1e-9) continue;  // collinear edges
+    const double t = ((q - p).x() * v.y() - (q - p).y() * v.x()) / cross;
+    out.push_back(p + t * u);
+  }
+  if (out.size() < 3 || SignedArea(out) <= 0.0 || SignedArea(out) > SignedArea(polygon))
+    return polygon;
+  return out;
+}
+
 std::string PerceivedId(int id) { return "o" + std::to_string(id); }
 
 Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
@@ -30,7 +57,9 @@ Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
   if (graph.support.hull_S.size() < 3) {
     return FailedPreconditionError("the scene graph has no support outline (table top)");
   }
-  scene.table.polygon_T = MakeCounterClockwise(graph.support.hull_S);
+  // The outline of the table's visible points reaches a few millimetres past the real edge
+  // (depth noise): erode it so that "inside the table" holds for the real table too.
+  scene.table.polygon_T = ErodeConvex(MakeCounterClockwise(graph.support.hull_S), 0.015);
   scene.table.height_m = 0.0;  // unknown from the cloud; unused by the planner
   for (const SceneObject& o : graph.objects) {
     TableObject t;
