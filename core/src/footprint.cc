@@ -7,13 +7,6 @@
 namespace spatialcot {
 namespace {
 
-double SegmentPointDistance(const Vector2& a, const Vector2& b, const Vector2& p) {
-  const Vector2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-
 // Distance from p to a box (0 inside), and the signed distance (negative inside).
 double BoxSignedDistance(const Vector2& half, const Pose2& pose, const Vector2& p_P) {
   const Vector2 p = pose.InverseTransform(p_P);
@@ -33,17 +26,8 @@ double BoxBox(const Footprint& a, const Pose2& pa, const Footprint& b, const Pos
   for (const double yaw : {pa.yaw_rad, pb.yaw_rad}) {
     for (int k = 0; k < 2; ++k) {
       const double ang = yaw + k * M_PI / 2;
-      const Vector2 axis(std::cos(ang), std::sin(ang));
-      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-      for (const auto& c : ca) {
-        amin = std::min(amin, c.dot(axis));
-        amax = std::max(amax, c.dot(axis));
-      }
-      for (const auto& c : cb) {
-        bmin = std::min(bmin, c.dot(axis));
-        bmax = std::max(bmax, c.dot(axis));
-      }
-      max_sep = std::max(max_sep, std::max(bmin - amax, amin - bmax));
+      max_sep =
+          std::max(max_sep, SeparationAlongAxis(ca, cb, Vector2(std::cos(ang), std::sin(ang))));
     }
   }
   if (max_sep < 0.0) return max_sep;  // overlapping: minus the penetration depth
@@ -51,8 +35,8 @@ double BoxBox(const Footprint& a, const Pose2& pa, const Footprint& b, const Pos
   double d = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 4; ++i) {
     for (int j = 0; j < 4; ++j) {
-      d = std::min(d, SegmentPointDistance(ca[i], ca[(i + 1) % 4], cb[j]));
-      d = std::min(d, SegmentPointDistance(cb[i], cb[(i + 1) % 4], ca[j]));
+      d = std::min(d, DistanceToSegment(cb[j], ca[i], ca[(i + 1) % 4]));
+      d = std::min(d, DistanceToSegment(ca[j], cb[i], cb[(i + 1) % 4]));
     }
   }
   return d;
@@ -73,8 +57,8 @@ double FootprintSignedDistance(const Footprint& a, const Pose2& pa, const Footpr
   const bool disc_a = a.shape == ShapeType::kCylinder;
   const bool disc_b = b.shape == ShapeType::kCylinder;
   if (disc_a && disc_b) return (pa.p() - pb.p()).norm() - a.radius_m() - b.radius_m();
-  if (disc_a) return BoxSignedDistance(0.5 * b.size_m, pb, pa.p()) - a.radius_m();
-  if (disc_b) return BoxSignedDistance(0.5 * a.size_m, pa, pb.p()) - b.radius_m();
+  if (disc_a) return FootprintPointSignedDistance(b, pb, pa.p()) - a.radius_m();
+  if (disc_b) return FootprintPointSignedDistance(a, pa, pb.p()) - b.radius_m();
   return BoxBox(a, pa, b, pb);
 }
 
@@ -92,6 +76,51 @@ double FootprintExcursion(const Footprint& f, const Pose2& pose, const Polygon2&
     worst = std::max(worst, SignedDistanceToPolygon(region, c));
   }
   return worst;
+}
+
+double FootprintRegionSeparation(const Footprint& f, const Pose2& pose, const Polygon2& region) {
+  if (f.shape == ShapeType::kCylinder)
+    return SignedDistanceToPolygon(region, pose.p()) - f.radius_m();
+  const Polygon2 box = RectangleCorners(pose, f.size_m);
+  if (IsConvexPolygon(region)) return ConvexPolygonSeparation(box, region);
+  // Non-convex region: a boolean test; the negative measure is the deepest box corner inside.
+  double deepest = 0.0;
+  bool inside = false;
+  for (const auto& c : box) {
+    const double sd = SignedDistanceToPolygon(region, c);
+    if (sd < 0) {
+      inside = true;
+      deepest = std::min(deepest, sd);
+    }
+  }
+  for (const auto& v : region) {
+    const Vector2 q = pose.InverseTransform(v);
+    if (std::abs(q.x()) < 0.5 * f.size_m.x() && std::abs(q.y()) < 0.5 * f.size_m.y()) inside = true;
+  }
+  for (size_t i = 0; i < 4 && !inside; ++i)
+    for (size_t j = 0; j < region.size() && !inside; ++j)
+      if (SegmentsCrossProperly(box[i], box[(i + 1) % 4], region[j],
+                                region[(j + 1) % region.size()]))
+        inside = true;
+  return inside ? std::min(deepest, -1e-6) : 0.0;
+}
+
+bool FootprintContainsPoint(const Footprint& f, const Pose2& pose, const Vector2& p) {
+  if (f.shape == ShapeType::kCylinder) return (p - pose.p()).norm() <= f.radius_m();
+  const Vector2 q = pose.InverseTransform(p);
+  return std::abs(q.x()) <= 0.5 * f.size_m.x() && std::abs(q.y()) <= 0.5 * f.size_m.y();
+}
+
+double FootprintPointSignedDistance(const Footprint& f, const Pose2& pose, const Vector2& p) {
+  if (f.shape == ShapeType::kCylinder) return (p - pose.p()).norm() - f.radius_m();
+  return BoxSignedDistance(0.5 * f.size_m, pose, p);
+}
+
+Vector2 FootprintHalfExtents(const Footprint& f, const Pose2& pose) {
+  if (f.shape == ShapeType::kCylinder) return Vector2::Constant(f.radius_m());
+  const double c = std::abs(std::cos(pose.yaw_rad)), s = std::abs(std::sin(pose.yaw_rad));
+  const double hx = 0.5 * f.size_m.x(), hy = 0.5 * f.size_m.y();
+  return {c * hx + s * hy, s * hx + c * hy};
 }
 
 Polygon2 FootprintOutline(const Footprint& f, const Pose2& pose, int segments) {

@@ -51,8 +51,7 @@ Polygon2 MakeCounterClockwise(Polygon2 polygon) {
   return polygon;
 }
 
-namespace {
-double SegmentDistance(const Vector2& p, const Vector2& a, const Vector2& b) {
+double DistanceToSegment(const Vector2& p, const Vector2& a, const Vector2& b) {
   const Vector2 ab = b - a;
   const double len2 = ab.squaredNorm();
   double t = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;
@@ -60,6 +59,7 @@ double SegmentDistance(const Vector2& p, const Vector2& a, const Vector2& b) {
   return (a + t * ab - p).norm();
 }
 
+namespace {
 bool InsideStrict(const Polygon2& polygon, const Vector2& p) {
   bool inside = false;
   const size_t n = polygon.size();
@@ -80,7 +80,7 @@ double SignedDistanceToPolygon(const Polygon2& polygon, const Vector2& p) {
   double d = std::numeric_limits<double>::infinity();
   const size_t n = polygon.size();
   for (size_t i = 0; i < n; ++i)
-    d = std::min(d, SegmentDistance(p, polygon[i], polygon[(i + 1) % n]));
+    d = std::min(d, DistanceToSegment(p, polygon[i], polygon[(i + 1) % n]));
   return InsideStrict(polygon, p) ? -d : d;
 }
 
@@ -121,6 +121,57 @@ std::pair<Vector2, Vector2> PolygonBounds(const Polygon2& polygon) {
     hi = hi.cwiseMax(p);
   }
   return {lo, hi};
+}
+
+bool IsConvexPolygon(const Polygon2& polygon) {
+  const size_t n = polygon.size();
+  int sign = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Vector2 a = polygon[(i + 1) % n] - polygon[i];
+    const Vector2 b = polygon[(i + 2) % n] - polygon[(i + 1) % n];
+    const double cross = a.x() * b.y() - a.y() * b.x();
+    if (std::abs(cross) < 1e-15) continue;
+    const int s = cross > 0 ? 1 : -1;
+    if (sign == 0) sign = s;
+    if (s != sign) return false;
+  }
+  return true;
+}
+
+bool SegmentsCrossProperly(const Vector2& a, const Vector2& b, const Vector2& c, const Vector2& d) {
+  auto orient = [](const Vector2& p, const Vector2& q, const Vector2& r) {
+    return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
+  };
+  const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c),
+               d4 = orient(a, b, d);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+double SeparationAlongAxis(const Polygon2& a, const Polygon2& b, const Vector2& axis) {
+  double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+  for (const auto& c : a) {
+    amin = std::min(amin, c.dot(axis));
+    amax = std::max(amax, c.dot(axis));
+  }
+  for (const auto& c : b) {
+    bmin = std::min(bmin, c.dot(axis));
+    bmax = std::max(bmax, c.dot(axis));
+  }
+  return std::max(bmin - amax, amin - bmax);
+}
+
+double ConvexPolygonSeparation(const Polygon2& a, const Polygon2& b) {
+  double max_sep = -std::numeric_limits<double>::infinity();
+  for (const Polygon2* poly : {&a, &b}) {
+    const size_t n = poly->size();
+    for (size_t i = 0; i < n; ++i) {
+      const Vector2 e = (*poly)[(i + 1) % n] - (*poly)[i];
+      if (e.norm() < 1e-15) continue;
+      const Vector2 axis = Vector2(-e.y(), e.x()).normalized();
+      max_sep = std::max(max_sep, SeparationAlongAxis(a, b, axis));
+    }
+  }
+  return max_sep;
 }
 
 }  // namespace spatialcot

@@ -2,8 +2,81 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "spatialcot/core/random.h"
+
 namespace spatialcot {
 namespace {
+
+// A random convex polygon: a regular n-gon (3..8 vertices) with random size, rotation, centre,
+// squashed along a random axis; either orientation.
+Polygon2 RandomConvex(RandomGenerator& rng, double max_radius, double spread) {
+  const int n = static_cast<int>(rng.UniformInt(3, 8));
+  const double r = rng.Uniform(0.03, max_radius), squash = rng.Uniform(0.4, 1.0);
+  const double rot = rng.Uniform(-M_PI, M_PI), squash_dir = rng.Uniform(-M_PI, M_PI);
+  const Vector2 c(rng.Uniform(-spread, spread), rng.Uniform(-spread, spread));
+  const Vector2 u(std::cos(squash_dir), std::sin(squash_dir));
+  Polygon2 poly;
+  for (int k = 0; k < n; ++k) {
+    const double t = rot + 2 * M_PI * k / n;
+    Vector2 q = r * Vector2(std::cos(t), std::sin(t));
+    q -= (1.0 - squash) * q.dot(u) * u;
+    poly.push_back(c + q);
+  }
+  if (rng.Bernoulli(0.5)) std::reverse(poly.begin(), poly.end());
+  return poly;
+}
+
+// Points on a grid of `step` over the polygon's bounds that the polygon contains.
+std::vector<Vector2> SampleInside(const Polygon2& poly, double step) {
+  const auto [lo, hi] = PolygonBounds(poly);
+  std::vector<Vector2> out;
+  for (double x = lo.x() + 0.5 * step; x < hi.x(); x += step) {
+    for (double y = lo.y() + 0.5 * step; y < hi.y(); y += step) {
+      if (PolygonContains(poly, {x, y})) out.emplace_back(x, y);
+    }
+  }
+  for (const auto& v : poly) out.push_back(v);
+  return out;
+}
+
+// Exact distance between two disjoint convex polygons: the closest vertex-edge pair.
+double VertexEdgeDistance(const Polygon2& a, const Polygon2& b) {
+  double d = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 2; ++pass) {
+    const Polygon2& p = pass ? a : b;
+    const Polygon2& q = pass ? b : a;
+    for (const auto& v : p) {
+      for (size_t i = 0; i < q.size(); ++i)
+        d = std::min(d, DistanceToSegment(v, q[i], q[(i + 1) % q.size()]));
+    }
+  }
+  return d;
+}
+
+// Penetration depth of two convex polygons by brute force over 7200 directions: the smallest
+// overlap of their projections.
+double SampledPenetration(const Polygon2& a, const Polygon2& b) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 7200; ++k) {
+    const double t = M_PI * k / 7200;
+    const Vector2 u(std::cos(t), std::sin(t));
+    double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+    for (const auto& v : a) {
+      amin = std::min(amin, v.dot(u));
+      amax = std::max(amax, v.dot(u));
+    }
+    for (const auto& v : b) {
+      bmin = std::min(bmin, v.dot(u));
+      bmax = std::max(bmax, v.dot(u));
+    }
+    best = std::min(best, std::min(amax - bmin, bmax - amin));
+  }
+  return best;
+}
 
 TEST(GeometryTest, PoseTransformRoundTrip) {
   const Pose2 pose{0.3, -0.2, 0.7};
@@ -41,6 +114,107 @@ TEST(GeometryTest, RectangleCornersAreCounterClockwise) {
   ASSERT_EQ(r.size(), 4u);
   EXPECT_NEAR(SignedArea(r), 0.08, 1e-12);
   EXPECT_LT((PolygonCentroid(r) - Vector2(1.0, 2.0)).norm(), 1e-12);
+}
+
+TEST(GeometryTest, DistanceToSegmentMatchesDenseSampling) {
+  RandomGenerator rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vector2 a(rng.Uniform(-1, 1), rng.Uniform(-1, 1)),
+        b(rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    const Vector2 p(rng.Uniform(-1.5, 1.5), rng.Uniform(-1.5, 1.5));
+    double sampled = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 20000; ++k)
+      sampled = std::min(sampled, (a + (b - a) * (k / 20000.0) - p).norm());
+    const double d = DistanceToSegment(p, a, b);
+    EXPECT_LE(d, sampled + 1e-12);
+    EXPECT_GE(d, sampled - 2e-4);
+  }
+  EXPECT_NEAR(DistanceToSegment({3, 4}, {0, 0}, {0, 0}), 5.0, 1e-15);  // degenerate segment
+}
+
+TEST(GeometryTest, IsConvexPolygon) {
+  RandomGenerator rng(12);
+  for (int trial = 0; trial < 100; ++trial) {
+    Polygon2 poly = RandomConvex(rng, 0.3, 0.5);
+    EXPECT_TRUE(IsConvexPolygon(poly));
+    if (poly.size() < 4) continue;
+    // Pulling one vertex past the centre makes it reflex.
+    const Vector2 c = PolygonCentroid(poly);
+    poly[1] = c + 0.2 * (c - poly[1]);
+    EXPECT_FALSE(IsConvexPolygon(poly));
+  }
+  const Polygon2 l_shape = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  EXPECT_FALSE(IsConvexPolygon(l_shape));
+  EXPECT_FALSE(IsConvexPolygon(Polygon2(l_shape.rbegin(), l_shape.rend())));
+  // A collinear extra vertex on an edge does not break convexity.
+  EXPECT_TRUE(IsConvexPolygon({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {0, 1}}));
+}
+
+TEST(GeometryTest, SegmentsCrossProperlyMatchesParametricIntersection) {
+  RandomGenerator rng(13);
+  int crossing = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Vector2 a(rng.Uniform(-1, 1), rng.Uniform(-1, 1)),
+        b(rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    const Vector2 c(rng.Uniform(-1, 1), rng.Uniform(-1, 1)),
+        d(rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    // Solve a + s (b - a) = c + t (d - c).
+    Eigen::Matrix2d m;
+    m.col(0) = b - a;
+    m.col(1) = c - d;
+    if (std::abs(m.determinant()) < 1e-6) continue;
+    const Vector2 st = m.inverse() * (c - a);
+    const double margin = std::min({st.x(), 1 - st.x(), st.y(), 1 - st.y()});
+    if (std::abs(margin) < 1e-6) continue;
+    EXPECT_EQ(SegmentsCrossProperly(a, b, c, d), margin > 0) << trial;
+    crossing += margin > 0;
+  }
+  EXPECT_GT(crossing, 200);
+  // Touching at an end point or overlapping collinearly is not a proper crossing.
+  EXPECT_FALSE(SegmentsCrossProperly({0, 0}, {1, 0}, {1, 0}, {1, 1}));
+  EXPECT_FALSE(SegmentsCrossProperly({0, 0}, {1, 0}, {0.5, 0}, {0.5, 1}));
+  EXPECT_FALSE(SegmentsCrossProperly({0, 0}, {2, 0}, {1, 0}, {3, 0}));
+  EXPECT_TRUE(SegmentsCrossProperly({0, 0}, {1, 1}, {0, 1}, {1, 0}));
+}
+
+TEST(GeometryTest, SeparationAlongAxis) {
+  const Polygon2 a = RectangleCorners({0, 0, 0}, {0.2, 0.2});
+  const Polygon2 b = RectangleCorners({0.5, 0, 0}, {0.2, 0.2});
+  EXPECT_NEAR(SeparationAlongAxis(a, b, Vector2::UnitX()), 0.3, 1e-15);
+  EXPECT_NEAR(SeparationAlongAxis(b, a, Vector2::UnitX()), 0.3, 1e-15);
+  EXPECT_NEAR(SeparationAlongAxis(a, b, Vector2::UnitY()), -0.2, 1e-15);
+}
+
+TEST(GeometryTest, ConvexPolygonSeparationAgreesWithBruteForce) {
+  RandomGenerator rng(14);
+  int apart = 0, overlapping = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const Polygon2 a = RandomConvex(rng, 0.25, 0.05);
+    const Polygon2 b = RandomConvex(rng, 0.25, 0.4);
+    const double sep = ConvexPolygonSeparation(a, b);
+    EXPECT_NEAR(sep, ConvexPolygonSeparation(b, a), 1e-12);
+    // Overlap by sampling: a grid point of one polygon inside the other.
+    bool sampled_overlap = false;
+    for (const auto& p : SampleInside(a, 0.004)) sampled_overlap |= PolygonContains(b, p);
+    for (const auto& p : SampleInside(b, 0.004)) sampled_overlap |= PolygonContains(a, p);
+    if (sep > 1e-9) {
+      ++apart;
+      EXPECT_FALSE(sampled_overlap) << trial;
+      // A lower bound on the true distance (and positive only when apart).
+      EXPECT_LE(sep, VertexEdgeDistance(a, b) + 1e-12) << trial;
+    } else if (sep < -0.01) {
+      ++overlapping;
+      EXPECT_TRUE(sampled_overlap) << trial;
+      EXPECT_NEAR(-sep, SampledPenetration(a, b), 1e-3) << trial;
+    }
+  }
+  EXPECT_GT(apart, 100);
+  EXPECT_GT(overlapping, 100);
+  // Parallel facing edges: the gap is exact.
+  EXPECT_NEAR(ConvexPolygonSeparation(
+                  RectangleCorners({0, 0, 0.3}, {0.2, 0.1}),
+                  RectangleCorners({0.3 * std::cos(0.3), 0.3 * std::sin(0.3), 0.3}, {0.2, 0.1})),
+              0.1, 1e-12);
 }
 
 }  // namespace

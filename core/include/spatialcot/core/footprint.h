@@ -41,6 +41,26 @@ bool FootprintsOverlap(const Footprint& a, const Pose2& pose_a, const Footprint&
 /// regions; for a disc in a non-convex region it is exact up to the region's reflex vertices.
 double FootprintExcursion(const Footprint& f, const Pose2& pose, const Polygon2& region);
 
+/// Separation of a placed footprint from a polygon region (either orientation): >= 0 when they
+/// do not overlap (touching allowed), < 0 when they do. Discs: the exact signed distance (the gap,
+/// or minus the penetration depth). Boxes on a convex region: ConvexPolygonSeparation of the
+/// corners and the region (> 0: a lower bound on the gap; < 0: minus the penetration depth).
+/// Boxes on a non-convex region: 0 when apart, else the signed distance of the deepest box corner
+/// inside the region, at most -1e-6 (also when only edges cross or a region vertex is inside).
+double FootprintRegionSeparation(const Footprint& f, const Pose2& pose, const Polygon2& region);
+
+/// True when p (parent frame) lies on the placed footprint, boundary included: |x| <= size_x / 2
+/// and |y| <= size_y / 2 in the box's frame, or |p - centre| <= radius for a disc.
+bool FootprintContainsPoint(const Footprint& f, const Pose2& pose, const Vector2& p);
+
+/// Signed distance from p (parent frame) to the placed footprint: the distance when outside
+/// (> 0), minus the distance to the boundary when inside (< 0), 0 on it. Exact.
+double FootprintPointSignedDistance(const Footprint& f, const Pose2& pose, const Vector2& p);
+
+/// Half extents, along the parent frame's axes, of the axis-aligned box that bounds the placed
+/// footprint (a disc: its radius on both axes).
+Vector2 FootprintHalfExtents(const Footprint& f, const Pose2& pose);
+
 /// The footprint's outline (4 corners for a box, `segments` points for a disc), CCW.
 Polygon2 FootprintOutline(const Footprint& f, const Pose2& pose, int segments = 32);
 

@@ -60,5 +60,22 @@ Vector2 PolygonCentroid(const Polygon2& polygon);
 Polygon2 RectangleCorners(const Pose2& pose, const Vector2& size_m);
 /// Axis-aligned bounds of a polygon: {min, max}.
 std::pair<Vector2, Vector2> PolygonBounds(const Polygon2& polygon);
+/// Euclidean distance from p to the segment ab (a point when a == b).
+double DistanceToSegment(const Vector2& p, const Vector2& a, const Vector2& b);
+/// True when every vertex turns the same way (either orientation); turns with |cross| < 1e-15
+/// (collinear or repeated vertices) are ignored, so fewer than 3 distinct vertices count as convex.
+bool IsConvexPolygon(const Polygon2& polygon);
+/// True when the segments ab and cd cross at one point interior to both: touching at an end
+/// point, and collinear overlap, do not count.
+bool SegmentsCrossProperly(const Vector2& a, const Vector2& b, const Vector2& c, const Vector2& d);
+/// Gap between the projections of the vertex sets a and b onto `axis` (unit length): > 0 when
+/// the intervals are apart, 0 when they touch, minus their overlap otherwise.
+double SeparationAlongAxis(const Polygon2& a, const Polygon2& b, const Vector2& axis);
+/// Separating-axis test of two convex polygons (either orientation): the largest
+/// SeparationAlongAxis over the edge normals of both (edges shorter than 1e-15 skipped). > 0 when
+/// they are apart (a lower bound on their distance, exact when the closest features are parallel
+/// edges), 0 when they touch, minus the penetration depth (the shortest separating translation)
+/// when they overlap. -infinity when neither polygon has an edge.
+double ConvexPolygonSeparation(const Polygon2& a, const Polygon2& b);
 
 }  // namespace spatialcot
