@@ -390,13 +390,7 @@ bool Attempt::Dining(TabletopTask* t) {
   rel(Relation::kBehind, drinks, plates, kRelationMarginM);
   near(drinks, plates, 0.35);
   rel(Relation::kLeftOf, napkins, forks, kRelationMarginM);
-  {
-    Predicate p;
-    p.relation = Relation::kOn;
-    p.subjects = plates;
-    p.reference = "table";
-    g.push_back(p);
-  }
+  g.push_back(MakeOnTable(plates));
   t->goal.any_of = {g};
 
   // Initial scene.
@@ -633,13 +627,7 @@ bool Attempt::LineUp(TabletopTask* t) {
   for (size_t k = 1; k < sorted.size(); ++k)
     g.push_back(MakeBinary(Relation::kLeftOf, sorted[k - 1], sorted[k]));
   g.push_back(MakeAligned(ids, "x"));
-  {
-    Predicate p;
-    p.relation = Relation::kOn;
-    p.subjects = ids;
-    p.reference = "table";
-    g.push_back(p);
-  }
+  g.push_back(MakeOnTable(ids));
   t->goal.any_of = {g};
   std::vector<std::pair<std::string, std::string>> stacks;
   if (NeedsStack()) {
@@ -736,11 +724,7 @@ bool Attempt::Unstack(TabletopTask* t) {
   }
   std::vector<std::string> ids = Add(&s, sc);
   t->instruction = "Unstack everything and put all objects on the table.";
-  Predicate p;
-  p.relation = Relation::kOn;
-  p.subjects = ids;
-  p.reference = "table";
-  t->goal.any_of = {{p}};
+  t->goal.any_of = {{MakeOnTable(ids)}};
   auto stacks = RandomStacks(s, nstacks);
   if (stacks.empty()) return false;
   if (!RandomLayout(&s, stacks)) return false;

@@ -98,82 +98,6 @@ bool MatchAll(const std::vector<std::vector<bool>>& ok, size_t n_refs,
   return true;
 }
 
-bool IsConvex(const Polygon2& poly) {
-  const size_t n = poly.size();
-  int sign = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const Vector2 a = poly[(i + 1) % n] - poly[i];
-    const Vector2 b = poly[(i + 2) % n] - poly[(i + 1) % n];
-    const double cross = a.x() * b.y() - a.y() * b.x();
-    if (std::abs(cross) < 1e-15) continue;
-    const int s = cross > 0 ? 1 : -1;
-    if (sign == 0) sign = s;
-    if (s != sign) return false;
-  }
-  return true;
-}
-
-bool SegmentsCrossProperly(const Vector2& a, const Vector2& b, const Vector2& c, const Vector2& d) {
-  auto orient = [](const Vector2& p, const Vector2& q, const Vector2& r) {
-    return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
-  };
-  const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c),
-               d4 = orient(a, b, d);
-  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
-}
-
-// >= 0 when the footprint lies entirely outside the region (touching allowed); < 0 otherwise
-// (minus a penetration measure).
-double OutsideSeparation(const TableObject& o, const Polygon2& region) {
-  if (o.shape == ShapeType::kCylinder) {
-    return SignedDistanceToPolygon(region, o.pose.p()) - 0.5 * o.size_m.x();
-  }
-  const Polygon2 box = RectangleCorners(o.pose, o.size_m.head<2>());
-  if (IsConvex(region)) {
-    double max_sep = -std::numeric_limits<double>::infinity();
-    auto test_axes = [&](const Polygon2& poly) {
-      for (size_t i = 0; i < poly.size(); ++i) {
-        const Vector2 e = poly[(i + 1) % poly.size()] - poly[i];
-        if (e.norm() < 1e-15) continue;
-        const Vector2 axis = Vector2(-e.y(), e.x()).normalized();
-        double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-        for (const auto& c : box) {
-          amin = std::min(amin, c.dot(axis));
-          amax = std::max(amax, c.dot(axis));
-        }
-        for (const auto& c : region) {
-          bmin = std::min(bmin, c.dot(axis));
-          bmax = std::max(bmax, c.dot(axis));
-        }
-        max_sep = std::max(max_sep, std::max(bmin - amax, amin - bmax));
-      }
-    };
-    test_axes(box);
-    test_axes(region);
-    return max_sep;
-  }
-  // Non-convex region: boolean test, negative measure = deepest box corner inside.
-  double deepest = 0.0;
-  bool inside = false;
-  for (const auto& c : box) {
-    const double sd = SignedDistanceToPolygon(region, c);
-    if (sd < 0) {
-      inside = true;
-      deepest = std::min(deepest, sd);
-    }
-  }
-  for (const auto& v : region) {
-    const Vector2 q = o.pose.InverseTransform(v);
-    if (std::abs(q.x()) < 0.5 * o.size_m.x() && std::abs(q.y()) < 0.5 * o.size_m.y()) inside = true;
-  }
-  for (size_t i = 0; i < 4 && !inside; ++i)
-    for (size_t j = 0; j < region.size() && !inside; ++j)
-      if (SegmentsCrossProperly(box[i], box[(i + 1) % 4], region[j],
-                                region[(j + 1) % region.size()]))
-        inside = true;
-  return inside ? std::min(deepest, -1e-6) : 0.0;
-}
-
 std::vector<const TableObject*> Resolve(const std::vector<std::string>& ids,
                                         const TabletopScene& scene, std::string* missing) {
   std::vector<const TableObject*> out;
@@ -195,16 +119,11 @@ std::vector<const TableObject*> Resolve(const std::vector<std::string>& ids,
 }  // namespace
 
 Vector2 FootprintHalfExtentsT(const TableObject& o) {
-  if (o.shape == ShapeType::kCylinder) return Vector2::Constant(0.5 * o.size_m.x());
-  const double c = std::abs(std::cos(o.pose.yaw_rad)), s = std::abs(std::sin(o.pose.yaw_rad));
-  const double hx = 0.5 * o.size_m.x(), hy = 0.5 * o.size_m.y();
-  return {c * hx + s * hy, s * hx + c * hy};
+  return FootprintHalfExtents(o.footprint(), o.pose);
 }
 
 bool FootprintContainsPoint(const TableObject& o, const Vector2& p_T) {
-  if (o.shape == ShapeType::kCylinder) return (p_T - o.pose.p()).norm() <= 0.5 * o.size_m.x();
-  const Vector2 q = o.pose.InverseTransform(p_T);
-  return std::abs(q.x()) <= 0.5 * o.size_m.x() && std::abs(q.y()) <= 0.5 * o.size_m.y();
+  return spatialcot::FootprintContainsPoint(o.footprint(), o.pose, p_T);
 }
 
 PredicateCheck CheckPredicate(const Predicate& p, const TabletopScene& scene) {
@@ -305,7 +224,7 @@ PredicateCheck CheckPredicate(const Predicate& p, const TabletopScene& scene) {
         if (p.relation == Relation::kInside) {
           v = std::max(0.0, FootprintExcursion(s->footprint(), s->pose, p.region_T));
         } else {
-          v = std::max(0.0, -OutsideSeparation(*s, p.region_T));
+          v = std::max(0.0, -FootprintRegionSeparation(s->footprint(), s->pose, p.region_T));
         }
         if (v > 0.0) {
           out.holds = false;
@@ -466,6 +385,14 @@ Predicate MakeOn(const std::string& subject, const std::string& reference) {
   p.relation = Relation::kOn;
   p.subjects = {subject};
   p.reference = reference;
+  return p;
+}
+
+Predicate MakeOnTable(std::vector<std::string> subjects) {
+  Predicate p;
+  p.relation = Relation::kOn;
+  p.subjects = std::move(subjects);
+  p.reference = "table";
   return p;
 }
 

@@ -39,9 +39,11 @@ PredicateCheck CheckPredicate(const Predicate& predicate, const TabletopScene& s
 /// The goal holds when all predicates of at least one alternative hold. An empty goal fails.
 GoalCheck CheckGoal(const Goal& goal, const TabletopScene& scene);
 
-/// The axis-aligned half extents in T of a placed footprint (for the left/right/front/behind gaps).
+/// The axis-aligned half extents in T of a placed footprint (for the left/right/front/behind
+/// gaps): core FootprintHalfExtents of object.footprint() at object.pose.
 Vector2 FootprintHalfExtentsT(const TableObject& object);
-/// True when the point lies on the object's footprint (boundary included).
+/// True when the point lies on the object's footprint (boundary included): core
+/// FootprintContainsPoint of object.footprint() at object.pose.
 bool FootprintContainsPoint(const TableObject& object, const Vector2& p_T);
 
 /// Predicate builders with the default margins.
@@ -52,6 +54,8 @@ Predicate MakeMatched(Relation relation, std::vector<std::string> subjects,
 Predicate MakeNear(const std::string& subject, const std::string& reference, double max_m,
                    double min_m = 0.0);
 Predicate MakeOn(const std::string& subject, const std::string& reference);
+/// All `subjects` stand on the table (on nothing else).
+Predicate MakeOnTable(std::vector<std::string> subjects);
 Predicate MakeInside(std::vector<std::string> subjects, Polygon2 region_T);
 Predicate MakeOutside(std::vector<std::string> subjects, Polygon2 region_T);
 Predicate MakeAligned(std::vector<std::string> subjects, const std::string& axis,
