@@ -5,6 +5,7 @@ spatialcot_add_module(solvers SOURCES
   src/path_planning.cc
   src/placement.cc
   src/placement_ceres.cc
+  src/placement_fast.cc
   src/placement_ipopt.cc
   src/placement_json.cc
   src/sequencer.cc

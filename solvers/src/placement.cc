@@ -869,6 +869,8 @@ std::string SolverKindName(SolverKind kind) {
       return "ipopt";
     case SolverKind::kAuto:
       return "auto";
+    case SolverKind::kFast:
+      return "fast";
   }
   return "auto";
 }
@@ -877,7 +879,9 @@ Result<SolverKind> ParseSolverKind(const std::string& name) {
   if (name == "ceres") return SolverKind::kCeres;
   if (name == "ipopt") return SolverKind::kIpopt;
   if (name == "auto") return SolverKind::kAuto;
-  return InvalidArgumentError("unknown solver '" + name + "' (expected ceres, ipopt or auto)");
+  if (name == "fast") return SolverKind::kFast;
+  return InvalidArgumentError("unknown solver '" + name +
+                              "' (expected ceres, ipopt, auto or fast)");
 }
 
 void RefineOptions::Validate() const {
@@ -933,6 +937,12 @@ std::vector<Violation> CheckPlacement(const PlacementProblem& problem,
     }
     for (size_t j = i + 1; j < objs.size(); ++j) {
       if (!objs[i].movable && !objs[j].movable) continue;
+      // Broad phase: the exact distance is at least the gap between the enclosing circles, so a
+      // pair whose circles are farther apart than the clearance (plus the tolerance) holds.
+      const double circle_gap = (poses[i].p() - poses[j].p()).norm() -
+                                objs[i].footprint.BoundingRadius() -
+                                objs[j].footprint.BoundingRadius();
+      if (circle_gap > problem.clearance_m + std::abs(tolerance_m) + 1e-9) continue;
       const double sd =
           FootprintSignedDistance(objs[i].footprint, poses[i], objs[j].footprint, poses[j]);
       add("overlap", objs[i].id, objs[j].id, problem.clearance_m - sd);
@@ -1142,6 +1152,41 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
   for (size_t k = 0; k < model.objs.size(); ++k) p0[k] = model.objs[k].candidate_p;
   double best_violation = kInf;
   std::string best_worst;
+  if (kind == SolverKind::kFast || (kind == SolverKind::kAuto && options.fast_stage)) {
+    std::vector<Vector2> p = p0;
+    internal::SolveStats stats;
+    const bool found = internal::SolveFast(model, &p, options, &stats);
+    sum.iterations += stats.iterations;
+    if (found) {
+      std::string worst;
+      const std::vector<Pose2> poses = model.Poses(p);
+      const double v =
+          internal::MaxViolation(problem, poses, options.feasibility_tolerance_m, &worst);
+      best_violation = v;
+      best_worst = worst;
+      if (v <= 0.0) {
+        sol.poses = poses;
+        for (size_t k = 0; k < problem.objects.size(); ++k) {
+          if (!problem.objects[k].movable) sol.poses[k] = problem.objects[k].current_pose;
+        }
+        sum.feasible = true;
+        sum.solver_used = "fast";
+        sum.termination = stats.termination;
+        sum.time_ms = NowMs() - t0;
+        sum.message = "exact check passed";
+        return sol;
+      }
+    }
+    if (kind == SolverKind::kFast) {
+      std::ostringstream os;
+      os << "infeasible placement: no feasible layout found by the fast stage ("
+         << stats.termination << ")";
+      if (std::isfinite(best_violation)) {
+        os << "; largest violation " << best_violation << " m: " << best_worst;
+      }
+      return InfeasibleError(os.str());
+    }
+  }
   for (int start = 0; start <= options.max_restarts; ++start) {
     std::vector<Vector2> p = p0;
     if (start > 0) {

@@ -82,6 +82,14 @@ std::vector<Vector2> SolveCeres(const Model& model, const std::vector<Vector2>& 
 std::vector<Vector2> SolveIpopt(const Model& model, const std::vector<Vector2>& p0,
                                 const RefineOptions& options, SolveStats* stats);
 
+/// Fast stage (placement_fast.cc): sequential convex programming from the candidates, every
+/// requirement a row linearized at the current layout (pairs conservatively: their separation is
+/// convex), each QP solved by dual coordinate ascent (identity Hessian), rows re-linearized until
+/// the layout stops moving. p holds all positions (fixed ones are reset to theirs); true when the
+/// layout found satisfies every term (SAT separation, static terms) with the margin.
+bool SolveFast(const Model& model, std::vector<Vector2>* p, const RefineOptions& options,
+               SolveStats* stats);
+
 /// Alternating projections onto the violated terms (push-apart): each sweep moves the movable
 /// objects of every violated term along its gradient until the term holds with the margin.
 /// Returns true when a sweep found no violated term.

@@ -43,9 +43,9 @@ struct PlacementProblem {
   int FindIndex(const std::string& id) const;
 };
 
-enum class SolverKind { kCeres, kIpopt, kAuto };
+enum class SolverKind { kCeres, kIpopt, kAuto, kFast };
 std::string SolverKindName(SolverKind kind);
-/// "ceres", "ipopt", "auto"; kInvalidArgument otherwise.
+/// "ceres", "ipopt", "auto", "fast"; kInvalidArgument otherwise.
 Result<SolverKind> ParseSolverKind(const std::string& name);
 
 struct RefineOptions {
@@ -66,6 +66,9 @@ struct RefineOptions {
   /// Standard deviation of a restart's perturbation, metres.
   double restart_sigma_m = 0.05;
   uint64_t seed = 1;
+  /// auto: try the fast stage (sequential linearization + dual coordinate ascent, no Ceres or
+  /// Ipopt) first and use the Ceres / Ipopt path only when it finds no exactly feasible layout.
+  bool fast_stage = true;
   /// Throws std::invalid_argument on a bad value.
   void Validate() const;
 };
@@ -90,7 +93,7 @@ struct RefineSummary {
   int iterations = 0;
   int restarts = 0;
   double time_ms = 0.0;
-  /// "ceres", "ipopt" or "ceres+ipopt".
+  /// "fast", "ceres", "ipopt", "ceres+ipopt" or "ceres+construction".
   std::string solver_used;
   /// "converged", "infeasible", "iteration_limit", ...
   std::string termination;
