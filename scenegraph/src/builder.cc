@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 #include <numeric>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -474,20 +475,34 @@ std::vector<std::vector<int>> Builder::Segment(const std::vector<uint8_t>& cand,
 
 std::vector<std::vector<int>> Builder::SegmentByLabels(const std::vector<uint8_t>& support) {
   std::unordered_map<uint32_t, std::vector<int>> by_label;
+  int n_support = 0, n_support_unlabelled = 0;
   for (size_t k = 0; k < w_.q.size(); ++k) {
     if (!w_.valid[k]) continue;
     const uint32_t l = cloud_.points[k].label;
-    if (l != 0) by_label[l].push_back(static_cast<int>(k));
+    n_support += support[k];
+    if (l == 0) {
+      n_support_unlabelled += support[k];
+    } else {
+      by_label[l].push_back(static_cast<int>(k));
+    }
   }
   std::vector<uint32_t> labels;
   for (const auto& [l, v] : by_label) labels.push_back(l);
   std::sort(labels.begin(), labels.end());
+  // The support's labels (see BuilderOptions::support_labels).
+  std::set<uint32_t> support_labels(o_.support_labels.begin(), o_.support_labels.end());
+  if (o_.support_labels.empty() && n_support_unlabelled * 2 < n_support) {
+    for (uint32_t l : labels) {
+      const auto& v = by_label[l];
+      int on_support = 0;
+      for (int k : v) on_support += support[k];
+      if (on_support * 2 > static_cast<int>(v.size())) support_labels.insert(l);
+    }
+  }
   std::vector<std::vector<int>> segs;
   for (uint32_t l : labels) {
     const auto& v = by_label[l];
-    int on_support = 0;
-    for (int k : v) on_support += support[k];
-    if (on_support * 2 > static_cast<int>(v.size())) continue;
+    if (support_labels.count(l) != 0) continue;
     if (static_cast<int>(v.size()) < std::min(o_.min_object_points, 20)) continue;
     segs.push_back(v);
   }

@@ -51,9 +51,10 @@ std::optional<double> HitBox(const Ray& ray, const Box& box) {
   return t0;
 }
 
-// Two boxes side by side and a third stacked on the right one; a 1.2 x 0.8 m table top; 2 mm
-// depth noise; 640 x 480.
-Synthetic MakeScene(uint64_t seed, int width = 640, int height = 480) {
+// The boxes on a 1.2 x 0.8 m table top (label `table_label`) seen from the front and above by
+// ray casting; 2 mm depth noise.
+Synthetic Render(std::vector<Box> boxes, uint64_t seed, int width, int height,
+                 uint32_t table_label) {
   CameraIntrinsics K;
   K.width_px = width;
   K.height_px = height;
@@ -62,9 +63,7 @@ Synthetic MakeScene(uint64_t seed, int width = 640, int height = 480) {
   K.cy_px = height / 2.0;
   Synthetic s{
       PointCloud{}, PinholeCamera::LookAt(K, Vector3(0, -0.9, 0.7), Vector3(0, 0.05, 0)), {}};
-  s.boxes = {{Vector3(-0.25, -0.05, 0), Vector3(-0.13, 0.07, 0.10), 20, 200, 40, 40},
-             {Vector3(0.08, -0.08, 0), Vector3(0.26, 0.10, 0.08), 30, 40, 200, 40},
-             {Vector3(0.12, -0.04, 0.08), Vector3(0.22, 0.06, 0.15), 40, 40, 40, 200}};
+  s.boxes = std::move(boxes);
   RandomGenerator rng(seed);
   PointCloud& c = s.cloud_C;
   c.width = width;
@@ -104,11 +103,32 @@ Synthetic MakeScene(uint64_t seed, int width = 640, int height = 480) {
         q.r = hit->r, q.g = hit->g, q.b = hit->b, q.label = hit->label;
       } else {
         q.r = q.g = q.b = 180;
-        q.label = 1;
+        q.label = table_label;
       }
     }
   }
   return s;
+}
+
+// Two boxes side by side and a third stacked on the right one, on a table labelled 1; 640 x 480.
+Synthetic MakeScene(uint64_t seed, int width = 640, int height = 480) {
+  return Render({{Vector3(-0.25, -0.05, 0), Vector3(-0.13, 0.07, 0.10), 20, 200, 40, 40},
+                 {Vector3(0.08, -0.08, 0), Vector3(0.26, 0.10, 0.08), 30, 40, 200, 40},
+                 {Vector3(0.12, -0.04, 0.08), Vector3(0.22, 0.06, 0.15), 40, 40, 40, 200}},
+                seed, width, height, 1);
+}
+
+// MakeScene's boxes plus a napkin 3 mm thick (label 50, 0.15 x 0.12 m at (0.02, -0.20)) and a
+// plate-like slab 5 mm thick (label 60, 0.10 x 0.10 m at (-0.30, -0.22)) lying flat on the table:
+// their points lie inside the default plane band (1 cm).
+constexpr uint32_t kNapkin = 50, kSlab = 60;
+Synthetic MakeThinScene(uint64_t seed, uint32_t table_label) {
+  return Render({{Vector3(-0.25, -0.05, 0), Vector3(-0.13, 0.07, 0.10), 20, 200, 40, 40},
+                 {Vector3(0.08, -0.08, 0), Vector3(0.26, 0.10, 0.08), 30, 40, 200, 40},
+                 {Vector3(0.12, -0.04, 0.08), Vector3(0.22, 0.06, 0.15), 40, 40, 40, 200},
+                 {Vector3(-0.055, -0.26, 0), Vector3(0.095, -0.14, 0.003), kNapkin, 220, 80, 90},
+                 {Vector3(-0.35, -0.27, 0), Vector3(-0.25, -0.17, 0.005), kSlab, 230, 230, 220}},
+                seed, 640, 480, table_label);
 }
 
 PointCloud Transformed(const PointCloud& in, const Isometry3& X_NO) {
@@ -359,6 +379,136 @@ TEST(BuildSceneGraph, SegmentByLabelsUsesInstanceLabelsAndCategories) {
   EXPECT_NE(std::find(rels.begin(), rels.end(), "on"), rels.end());
 }
 
+const SceneObject* ObjectWithLabel(const SceneGraph& g, uint32_t label) {
+  for (const auto& o : g.objects) {
+    if (o.label == label) return &o;
+  }
+  return nullptr;
+}
+
+// The builder's view of a thin-object scene: the cloud in the table frame (S == T).
+Result<SceneGraph> BuildThin(const Synthetic& s, BuilderOptions options) {
+  options.viewpoint_F = s.camera.X_WC().translation();
+  return BuildSceneGraph(Transformed(s.cloud_C, s.camera.X_WC()), options);
+}
+
+TEST(BuildSceneGraph, SegmentByLabelsKeepsThinLabelledObjectsOnAnUnlabelledTable) {
+  // Simulated-sensor convention: the table is label 0. Every labelled segment is an object, the
+  // napkin (3 mm) and the slab (5 mm) included, although all their points are support inliers.
+  const Synthetic s = MakeThinScene(31, 0);
+  BuilderOptions options;
+  options.segment_by_labels = true;
+  options.label_categories = {{kNapkin, "napkin"}, {kSlab, "plate"}};
+  auto g = BuildThin(s, options);
+  ASSERT_TRUE(g.ok()) << g.status();
+  EXPECT_EQ(g->objects.size(), 5u);
+  struct Expected {
+    uint32_t label;
+    Vector2 centre, size;
+    double thickness;
+  };
+  for (const Expected& e : {Expected{kNapkin, {0.02, -0.20}, {0.15, 0.12}, 0.003},
+                            Expected{kSlab, {-0.30, -0.22}, {0.10, 0.10}, 0.005}}) {
+    SCOPED_TRACE("label " + std::to_string(e.label));
+    const SceneObject* o = ObjectWithLabel(*g, e.label);
+    ASSERT_NE(o, nullptr);
+    EXPECT_FALSE(o->on.has_value());
+    // The footprint (in S == T): centre, axis-aligned size (either order), hull within 5 mm.
+    EXPECT_NEAR(o->footprint_pose_S.x, e.centre.x(), 0.005);
+    EXPECT_NEAR(o->footprint_pose_S.y, e.centre.y(), 0.005);
+    const double c = std::abs(std::cos(o->footprint_pose_S.yaw_rad));
+    const Vector2 size = c > std::sqrt(0.5)
+                             ? o->footprint_size_m
+                             : Vector2(o->footprint_size_m.y(), o->footprint_size_m.x());
+    EXPECT_NEAR(size.x(), e.size.x(), 0.01);
+    EXPECT_NEAR(size.y(), e.size.y(), 0.01);
+    EXPECT_LT(std::min(c, std::sqrt(1 - c * c)), 0.05);  // axis-aligned
+    for (const auto& v : o->footprint_S) {
+      EXPECT_LT(std::abs(v.x() - e.centre.x()), 0.5 * e.size.x() + 0.005);
+      EXPECT_LT(std::abs(v.y() - e.centre.y()), 0.5 * e.size.y() + 0.005);
+    }
+    EXPECT_LT(o->height_m, e.thickness + 0.006);
+    EXPECT_LT(o->bottom_m, 0.003);
+    EXPECT_GT(o->n_points, 1000);
+  }
+  EXPECT_EQ(ObjectsOfCategory(*g, "napkin").size(), 1u);
+  EXPECT_EQ(ObjectsOfCategory(*g, "plate").size(), 1u);
+  // Every labelled point is assigned to its object, the table's points to the support.
+  auto score =
+      ScoreAgainstLabels(*g, Transformed(s.cloud_C, s.camera.X_WC()), ScoreOptions{10, 500, 0.99});
+  ASSERT_TRUE(score.ok()) << score.status();
+  EXPECT_EQ(score->n_segments, 5);
+  EXPECT_DOUBLE_EQ(score->precision, 1.0);
+  EXPECT_DOUBLE_EQ(score->recall, 1.0);
+  int table_points = 0, table_on_support = 0;
+  for (size_t i = 0; i < s.cloud_C.points.size(); ++i) {
+    if (!std::isfinite(s.cloud_C.points[i].x) || s.cloud_C.points[i].label != 0) continue;
+    ++table_points;
+    table_on_support += g->point_object[i] == -1;
+  }
+  EXPECT_GT(table_on_support, 0.99 * table_points);
+}
+
+TEST(BuildSceneGraph, SegmentByLabelsOnALabelledTable) {
+  // mOSD convention: the table carries a label (1). Found from the cloud, the support's labels are
+  // those made mostly of support inliers, which takes the thin objects too; naming the support's
+  // labels makes every other label an object.
+  const Synthetic s = MakeThinScene(32, 1);
+  BuilderOptions options;
+  options.segment_by_labels = true;
+  auto g = BuildThin(s, options);
+  ASSERT_TRUE(g.ok()) << g.status();
+  EXPECT_EQ(g->objects.size(), 3u);
+  EXPECT_EQ(ObjectWithLabel(*g, kNapkin), nullptr);
+  EXPECT_EQ(ObjectWithLabel(*g, 1), nullptr);
+  options.support_labels = {1};
+  g = BuildThin(s, options);
+  ASSERT_TRUE(g.ok()) << g.status();
+  EXPECT_EQ(g->objects.size(), 5u);
+  EXPECT_EQ(ObjectWithLabel(*g, 1), nullptr);
+  const SceneObject* napkin = ObjectWithLabel(*g, kNapkin);
+  ASSERT_NE(napkin, nullptr);
+  EXPECT_NEAR(napkin->footprint_pose_S.x, 0.02, 0.005);
+  EXPECT_NEAR(napkin->footprint_pose_S.y, -0.20, 0.005);
+  EXPECT_NEAR(napkin->footprint_size_m.maxCoeff(), 0.15, 0.01);
+  EXPECT_NEAR(napkin->footprint_size_m.minCoeff(), 0.12, 0.01);
+  // A support label that is not in the cloud changes nothing else; label 0 is never an object.
+  options.support_labels = {0, 1, 7};
+  g = BuildThin(s, options);
+  ASSERT_TRUE(g.ok()) << g.status();
+  EXPECT_EQ(g->objects.size(), 5u);
+}
+
+TEST(BuildSceneGraph, GeometricModeIgnoresLabelsAndNeedsHeight) {
+  // The geometric pipeline is unchanged: the same objects whatever the labels say, and objects
+  // lower than min_object_height_m (1.2 cm) are part of the table.
+  for (uint32_t table_label : {0u, 1u}) {
+    const Synthetic s = MakeThinScene(33, table_label);
+    BuilderOptions options;
+    options.support_labels = {1};  // not used without segment_by_labels
+    auto g = BuildThin(s, options);
+    ASSERT_TRUE(g.ok()) << g.status();
+    ASSERT_EQ(g->objects.size(), 3u);
+    for (const auto& o : g->objects) {
+      EXPECT_GT(o.height_m, 0.05);
+      EXPECT_NE(o.label, kNapkin);
+      EXPECT_NE(o.label, kSlab);
+    }
+    // Stripping the labels gives the identical graph.
+    PointCloud unlabelled = Transformed(s.cloud_C, s.camera.X_WC());
+    for (auto& p : unlabelled.points) p.label = 0;
+    options.viewpoint_F = s.camera.X_WC().translation();
+    auto g0 = BuildSceneGraph(unlabelled, options);
+    ASSERT_TRUE(g0.ok()) << g0.status();
+    ASSERT_EQ(g0->objects.size(), g->objects.size());
+    for (size_t i = 0; i < g->objects.size(); ++i) {
+      EXPECT_EQ(g0->objects[i].n_points, g->objects[i].n_points);
+      EXPECT_EQ(g0->objects[i].centroid_F, g->objects[i].centroid_F);
+    }
+    EXPECT_EQ(g0->point_object, g->point_object);
+  }
+}
+
 TEST(BuildSceneGraph, OptionsValidate) {
   BuilderOptions o;
   EXPECT_NO_THROW(o.Validate());
@@ -464,6 +614,16 @@ TEST_P(MosdTest, PrecisionRecallAndCentroidError) {
   ASSERT_TRUE(sl.ok());
   EXPECT_DOUBLE_EQ(sl->recall, 1.0);
   EXPECT_LT(sl->median_centroid_error_m, 1e-6);
+  // Naming mOSD's table labels (1..9) gives the same objects as finding them from the cloud.
+  options.support_labels = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  auto gn = BuildSceneGraph(*cloud, options);
+  ASSERT_TRUE(gn.ok()) << gn.status();
+  ASSERT_EQ(gn->objects.size(), gl->objects.size());
+  EXPECT_EQ(gn->point_object, gl->point_object);
+  auto sn = ScoreAgainstLabels(*gn, *cloud);
+  ASSERT_TRUE(sn.ok());
+  EXPECT_DOUBLE_EQ(sn->precision, 1.0);
+  EXPECT_DOUBLE_EQ(sn->recall, 1.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, MosdTest,

@@ -13,6 +13,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "spatialcot/core/geometry.h"
 #include "spatialcot/core/image.h"
@@ -75,9 +76,20 @@ struct BuilderOptions {
 
   // --- labels (oracle mode) and categories ---
   /// Segment by the instance labels instead of geometry (simulated clouds with exact labels).
-  /// The plane is still found geometrically; label 0 is "none", and a label whose points are
-  /// mostly support inliers is part of the support, not an object.
+  /// The plane is still found geometrically, but the labels, not the heights, decide what is an
+  /// object: every label that is not a support label (below) and has at least
+  /// min(min_object_points, 20) valid points is one object with all its points, however thin it
+  /// is (a napkin or a plate lying flat inside the plane band). min_object_height_m,
+  /// organized_stride (always 1 here) and the segmentation options then do not decide
+  /// membership, nor does plane_distance_threshold_m except through the automatic support-label
+  /// test on a labelled table (below). Label 0 is "none" and never an object.
   bool segment_by_labels = false;
+  /// segment_by_labels: the labels of the support (mOSD: 1..9). Empty (default) = found from
+  /// the cloud: when at least half of the support inliers carry label 0, the support is
+  /// unlabelled (simulated clouds: 0 = table or nothing) and every non-zero label is an object;
+  /// otherwise (the table is labelled, mOSD) a label of which more than half of the points are
+  /// support inliers is the support's. Set it to make thin objects on a labelled table objects.
+  std::vector<uint32_t> support_labels;
   std::map<uint32_t, std::string> label_categories;
 
   // --- relations ---
