@@ -140,6 +140,19 @@ Result<std::string> StringField(const Json& j, const char* key, const std::strin
   return j[key].get<std::string>();
 }
 
+// An optional array of ids: appended to *ids when present.
+Status IdsField(const Json& j, const char* key, const std::string& where,
+                std::vector<std::string>* ids) {
+  if (!j.contains(key)) return Status::Ok();
+  if (!j[key].is_array())
+    return InvalidArgumentError(where + "." + key + ": expected an array of ids");
+  for (const Json& s : j[key]) {
+    if (!s.is_string()) return InvalidArgumentError(where + "." + key + ": expected strings");
+    ids->push_back(s.get<std::string>());
+  }
+  return Status::Ok();
+}
+
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 }  // namespace
 
@@ -284,25 +297,11 @@ Result<Predicate> PredicateFromJson(const Json& j) {
   SPATIALCOT_ASSIGN_OR_RETURN(const std::string rel, StringField(j, "relation", "predicate"));
   SPATIALCOT_ASSIGN_OR_RETURN(p.relation, ParseRelation(rel));
   const std::string where = "predicate '" + rel + "'";
-  if (j.contains("subjects")) {
-    if (!j["subjects"].is_array())
-      return InvalidArgumentError(where + ".subjects: expected an array of ids");
-    for (const Json& s : j["subjects"]) {
-      if (!s.is_string()) return InvalidArgumentError(where + ".subjects: expected strings");
-      p.subjects.push_back(s.get<std::string>());
-    }
-  }
+  SPATIALCOT_RETURN_IF_ERROR(IdsField(j, "subjects", where, &p.subjects));
   if (j.contains("reference")) {
     SPATIALCOT_ASSIGN_OR_RETURN(p.reference, StringField(j, "reference", where));
   }
-  if (j.contains("references")) {
-    if (!j["references"].is_array())
-      return InvalidArgumentError(where + ".references: expected an array of ids");
-    for (const Json& s : j["references"]) {
-      if (!s.is_string()) return InvalidArgumentError(where + ".references: expected strings");
-      p.references.push_back(s.get<std::string>());
-    }
-  }
+  SPATIALCOT_RETURN_IF_ERROR(IdsField(j, "references", where, &p.references));
   if (j.contains("margin_m")) {
     SPATIALCOT_ASSIGN_OR_RETURN(p.margin_m, NumberField(j, "margin_m", where));
   }

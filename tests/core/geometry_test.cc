@@ -62,18 +62,8 @@ double VertexEdgeDistance(const Polygon2& a, const Polygon2& b) {
 double SampledPenetration(const Polygon2& a, const Polygon2& b) {
   double best = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 7200; ++k) {
-    const double t = M_PI * k / 7200;
-    const Vector2 u(std::cos(t), std::sin(t));
-    double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-    for (const auto& v : a) {
-      amin = std::min(amin, v.dot(u));
-      amax = std::max(amax, v.dot(u));
-    }
-    for (const auto& v : b) {
-      bmin = std::min(bmin, v.dot(u));
-      bmax = std::max(bmax, v.dot(u));
-    }
-    best = std::min(best, std::min(amax - bmin, bmax - amin));
+    const Vector2 u(std::cos(M_PI * k / 7200), std::sin(M_PI * k / 7200));
+    best = std::min(best, -SeparationAlongAxis(a, b, u));
   }
   return best;
 }

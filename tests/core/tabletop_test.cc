@@ -85,6 +85,29 @@ TEST(TabletopTest, BadJsonNamesTheField) {
   EXPECT_FALSE(ParseRelation("above").ok());
 }
 
+TEST(TabletopTest, PredicateIdListsAreCheckedByName) {
+  const Json ok =
+      Json::parse(R"({"relation": "left_of", "subjects": ["a", "b"], "references": ["c"]})");
+  auto p = PredicateFromJson(ok);
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_EQ(p->subjects, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(p->references, (std::vector<std::string>{"c"}));
+  EXPECT_TRUE(PredicateFromJson(Json::parse(R"({"relation": "no_overlap"})"))->subjects.empty());
+  for (const char* key : {"subjects", "references"}) {
+    Json bad = ok;
+    bad[key] = "a";
+    auto r = PredicateFromJson(bad);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.status().message(),
+              std::string("predicate 'left_of'.") + key + ": expected an array of ids");
+    bad[key] = Json::parse(R"(["a", 3])");
+    r = PredicateFromJson(bad);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.status().message(),
+              std::string("predicate 'left_of'.") + key + ": expected strings");
+  }
+}
+
 }  // namespace
 }  // namespace spatialcot
 
