@@ -100,20 +100,24 @@ class Builder {
       for (int j : w_.nbrs[k]) f(j);
     }
   }
+  // Connection distance at p: the base distance, growing with the range from the viewpoint
+  // (plus the voxel spread for unorganized clouds).
+  double ConnectDistance(const Vector3f& p) const {
+    const double range = (p.cast<double>() - vp_).norm();
+    return o_.cluster_distance_m + o_.cluster_distance_per_m * range +
+           (w_.organized ? 0.0 : 1.5 * o_.voxel_size_m);
+  }
+  // Working points a and b connect (the distance scaled by the stride between working pixels).
   bool Close(int a, int b) const {
     const Vector3f& pa = w_.q[a];
-    const Vector3f& pb = w_.q[b];
-    const double range = (pa.cast<double>() - vp_).norm();
-    const double thr = o_.cluster_distance_m + o_.cluster_distance_per_m * range +
-                       (w_.organized ? 0.0 : 1.5 * o_.voxel_size_m);
+    const double thr = ConnectDistance(pa);
     const double thr_s = w_.organized ? thr * (0.5 + 0.5 * w_.stride) : thr;
-    return (pa - pb).squaredNorm() < thr_s * thr_s;
+    return (pa - w_.q[b]).squaredNorm() < thr_s * thr_s;
   }
+  // An input point pa is close to working point b.
   bool CloseTo(const Vector3f& pa, int b) const {
     const Vector3f& pb = w_.q[b];
-    const double range = (pb.cast<double>() - vp_).norm();
-    const double thr = o_.cluster_distance_m + o_.cluster_distance_per_m * range +
-                       (w_.organized ? 0.0 : 1.5 * o_.voxel_size_m);
+    const double thr = ConnectDistance(pb);
     return (pa - pb).squaredNorm() < thr * thr;
   }
   bool ConcaveEdge(int a, int b) const {

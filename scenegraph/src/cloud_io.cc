@@ -29,46 +29,32 @@ const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& cloud, const std:
   return nullptr;
 }
 
+template <typename T>
+double Load(const uint8_t* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return static_cast<double>(v);
+}
+
 // Reads one scalar of any PCL datatype as double.
 double ReadScalar(const uint8_t* p, uint8_t datatype) {
   switch (datatype) {
-    case pcl::PCLPointField::INT8: {
-      int8_t v;
-      std::memcpy(&v, p, 1);
-      return v;
-    }
+    case pcl::PCLPointField::INT8:
+      return Load<int8_t>(p);
     case pcl::PCLPointField::UINT8:
       return *p;
-    case pcl::PCLPointField::INT16: {
-      int16_t v;
-      std::memcpy(&v, p, 2);
-      return v;
-    }
-    case pcl::PCLPointField::UINT16: {
-      uint16_t v;
-      std::memcpy(&v, p, 2);
-      return v;
-    }
-    case pcl::PCLPointField::INT32: {
-      int32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case pcl::PCLPointField::UINT32: {
-      uint32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case pcl::PCLPointField::FLOAT32: {
-      float v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case pcl::PCLPointField::FLOAT64: {
-      double v;
-      std::memcpy(&v, p, 8);
-      return v;
-    }
+    case pcl::PCLPointField::INT16:
+      return Load<int16_t>(p);
+    case pcl::PCLPointField::UINT16:
+      return Load<uint16_t>(p);
+    case pcl::PCLPointField::INT32:
+      return Load<int32_t>(p);
+    case pcl::PCLPointField::UINT32:
+      return Load<uint32_t>(p);
+    case pcl::PCLPointField::FLOAT32:
+      return Load<float>(p);
+    case pcl::PCLPointField::FLOAT64:
+      return Load<double>(p);
     default:
       return std::numeric_limits<double>::quiet_NaN();
   }
