@@ -2,7 +2,8 @@
 // Ipopt and auto; every answer goes through the exact check. Also dumps the problems (JSON
 // lines) for the SciPy SLSQP comparison (slsqp_compare.py) and checks SLSQP's answers exactly.
 //
-//   placement_bench [--sizes 3,5,10,20,40] [--count 1000] [--seed 1] [--solvers ceres,ipopt,auto]
+//   placement_bench [--sizes 3,5,10,20,40] [--count 1000] [--seed 1]
+//                   [--solvers ceres,ipopt,auto,fast,auto-nofast] [--set normal|hard] [--verbose]
 //                   [--dump problems.jsonl] [--check-slsqp slsqp_results.jsonl]
 #include <algorithm>
 #include <chrono>
@@ -64,7 +65,26 @@ struct Stats {
   int feasible_problems = 0, solved_exact = 0, infeasible_problems = 0, infeasible_reported = 0;
   int wrong = 0;  // reported feasible but failing the exact check (must stay 0)
   std::vector<double> times_feasible;
+  // Mean distance of the movable objects from their candidates, per exactly solved problem.
+  std::vector<double> moved_m;
 };
+
+double MeanMoved(const PlacementProblem& problem, const std::vector<Pose2>& poses) {
+  double sum = 0.0;
+  int n = 0;
+  for (size_t k = 0; k < problem.objects.size(); ++k) {
+    if (!problem.objects[k].movable) continue;
+    sum += (poses[k].p() - problem.objects[k].candidate_pose.p()).norm();
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / v.size();
+}
 
 }  // namespace
 
@@ -74,6 +94,8 @@ int main(int argc, char** argv) {
   uint64_t seed = 1;
   std::vector<std::string> solvers = {"ceres", "ipopt", "auto"};
   std::string dump, check_slsqp;
+  bool verbose = false;
+  std::string set_filter;  // "normal" / "hard" / "" (both)
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto next = [&]() -> std::string { return a + 1 < argc ? argv[++a] : ""; };
@@ -88,6 +110,10 @@ int main(int argc, char** argv) {
       solvers = Split(next());
     } else if (arg == "--dump") {
       dump = next();
+    } else if (arg == "--verbose") {
+      verbose = true;
+    } else if (arg == "--set") {
+      set_filter = next();
     } else if (arg == "--check-slsqp") {
       check_slsqp = next();
     } else {
@@ -131,30 +157,40 @@ int main(int argc, char** argv) {
         poses.push_back(
             {j["poses"][k][0].get<double>(), j["poses"][k][1].get<double>(), base.yaw_rad});
       }
-      if (CheckPlacement(g.problem, poses).empty()) ++s.solved_exact;
+      if (CheckPlacement(g.problem, poses).empty()) {
+        ++s.solved_exact;
+        s.moved_m.push_back(MeanMoved(g.problem, poses));
+      }
       s.times_feasible.push_back(j["time_ms"].get<double>());
     }
     std::printf(
-        "| solver | objects | set | feasible problems | exactly feasible | median ms | p90 ms "
-        "|\n|---|---|---|---|---|---|---|\n");
+        "| solver | objects | set | feasible problems | exactly feasible | median ms | p90 ms | "
+        "mean moved mm |\n|---|---|---|---|---|---|---|---|\n");
     for (const auto& [key, s] : st) {
-      std::printf("| slsqp | %d | %s | %d | %.1f %% | %.2f | %.2f |\n", key.first,
+      std::printf("| slsqp | %d | %s | %d | %.1f %% | %.2f | %.2f | %.1f |\n", key.first,
                   key.second ? "hard" : "normal", s.feasible_problems,
                   100.0 * s.solved_exact / std::max(1, s.feasible_problems),
-                  Percentile(s.times_feasible, 0.5), Percentile(s.times_feasible, 0.9));
+                  Percentile(s.times_feasible, 0.5), Percentile(s.times_feasible, 0.9),
+                  1e3 * Mean(s.moved_m));
     }
     return 0;
   }
   std::printf(
       "| solver | objects | set | feasible problems | exactly feasible | infeasible problems | "
-      "reported infeasible | wrong | median CPU ms | p90 CPU ms | max CPU ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "reported infeasible | wrong | median CPU ms | p90 CPU ms | max CPU ms | mean moved mm |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& solver : solvers) {
     RefineOptions options;
-    options.solver = ParseSolverKind(solver).value();
+    // "auto-nofast": the previous auto pipeline (Ceres, construction, Ipopt) for comparison.
+    const bool nofast = solver == "auto-nofast";
+    options.solver = ParseSolverKind(nofast ? "auto" : solver).value();
+    options.fast_stage = !nofast;
     for (int size : sizes) {
       Stats by_set[2];
       for (int i = 0; i < count; ++i) {
+        if ((set_filter == "normal" && i % 2 == 1) || (set_filter == "hard" && i % 2 == 0)) {
+          continue;
+        }
         const auto g = MakeProblem(size, i, seed);
         Stats& s = by_set[i % 2];
         const double t0 = CpuMs();
@@ -163,9 +199,17 @@ int main(int argc, char** argv) {
         const bool claims = r.ok();
         const bool exact = claims && CheckPlacement(g.problem, r->poses).empty();
         if (claims && !exact) ++s.wrong;
+        if (verbose) {
+          std::fprintf(stderr, "%s %d #%d %s %.3f ms: %s\n", solver.c_str(), size, i,
+                       g.feasible ? "feasible" : "infeasible", ms,
+                       claims ? r->summary.BriefReport().c_str() : r.status().message().c_str());
+        }
         if (g.feasible) {
           ++s.feasible_problems;
-          if (exact) ++s.solved_exact;
+          if (exact) {
+            ++s.solved_exact;
+            s.moved_m.push_back(MeanMoved(g.problem, r->poses));
+          }
           s.times_feasible.push_back(ms);
         } else {
           ++s.infeasible_problems;
@@ -174,12 +218,12 @@ int main(int argc, char** argv) {
       }
       for (int set = 0; set < 2; ++set) {
         const Stats& s = by_set[set];
-        std::printf("| %s | %d | %s | %d | %.1f %% | %d | %d | %d | %.2f | %.2f | %.2f |\n",
+        std::printf("| %s | %d | %s | %d | %.1f %% | %d | %d | %d | %.3f | %.3f | %.2f | %.1f |\n",
                     solver.c_str(), size, set ? "hard" : "normal", s.feasible_problems,
                     100.0 * s.solved_exact / std::max(1, s.feasible_problems),
                     s.infeasible_problems, s.infeasible_reported, s.wrong,
                     Percentile(s.times_feasible, 0.5), Percentile(s.times_feasible, 0.9),
-                    Percentile(s.times_feasible, 1.0));
+                    Percentile(s.times_feasible, 1.0), 1e3 * Mean(s.moved_m));
         std::fflush(stdout);
       }
     }

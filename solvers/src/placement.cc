@@ -627,6 +627,7 @@ bool GreedyConstruct(const Model& model, std::vector<Vector2>* p, const RefineOp
     if (rng.Bernoulli(shuffle)) std::swap(order[i], order[i + 1]);
   }
   const std::vector<Vector2> p_start = *p;
+  std::vector<std::vector<std::pair<int, int>>> rings;
   // An object that finds no spot moves to the front of the order and the layout is rebuilt.
   for (int attempt = 0; attempt < 6; ++attempt) {
     *p = p_start;
@@ -666,24 +667,30 @@ bool GreedyConstruct(const Model& model, std::vector<Vector2>* p, const RefineOp
       };
       bool found = false;
       for (int ring = 0; ring <= max_ring && !found; ++ring) {
-        // Points on the square ring at Chebyshev distance `ring`, nearest first by Euclidean norm.
-        std::vector<Vector2> pts;
-        if (ring == 0) {
-          pts.push_back(c);
-        } else {
-          for (int i = -ring; i <= ring; ++i) {
-            pts.push_back(c + step_m * Vector2(i, -ring));
-            pts.push_back(c + step_m * Vector2(i, ring));
-            if (i > -ring && i < ring) {
-              pts.push_back(c + step_m * Vector2(-ring, i));
-              pts.push_back(c + step_m * Vector2(ring, i));
+        // Grid offsets on the square ring at Chebyshev distance `ring`, nearest first by
+        // Euclidean norm (computed once per ring and shared by all objects).
+        if (ring >= static_cast<int>(rings.size())) {
+          std::vector<std::pair<int, int>> ring_pts;
+          if (ring == 0) {
+            ring_pts.emplace_back(0, 0);
+          } else {
+            for (int i = -ring; i <= ring; ++i) {
+              ring_pts.emplace_back(i, -ring);
+              ring_pts.emplace_back(i, ring);
+              if (i > -ring && i < ring) {
+                ring_pts.emplace_back(-ring, i);
+                ring_pts.emplace_back(ring, i);
+              }
             }
+            std::stable_sort(ring_pts.begin(), ring_pts.end(), [](const auto& a, const auto& b) {
+              return a.first * a.first + a.second * a.second <
+                     b.first * b.first + b.second * b.second;
+            });
           }
-          std::sort(pts.begin(), pts.end(), [&](const Vector2& a, const Vector2& b) {
-            return (a - c).norm() < (b - c).norm();
-          });
+          rings.push_back(std::move(ring_pts));
         }
-        for (const Vector2& q : pts) {
+        for (const auto& [ix, iy] : rings[ring]) {
+          const Vector2 q = c + step_m * Vector2(ix, iy);
           ++stats->iterations;
           if (q.x() < lo.x() || q.y() < lo.y() || q.x() > hi.x() || q.y() > hi.y()) continue;
           if (ok_at(q)) {
@@ -1175,6 +1182,38 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
         sum.time_ms = NowMs() - t0;
         sum.message = "exact check passed";
         return sol;
+      }
+    }
+    if (!found) {
+      // Jammed from the candidates: build a feasible layout object by object, then let the
+      // fast stage move it back towards the candidates (every round stays feasible from there).
+      std::vector<Vector2> q = p0;
+      internal::SolveStats cstats;
+      if (internal::GreedyConstruct(model, &q, options, rng, 0.0, 0.005, &cstats)) {
+        internal::SolveStats pstats;
+        std::vector<Vector2> polished = q;
+        if (internal::SolveFast(model, &polished, options, &pstats)) q = polished;
+        sum.iterations += cstats.iterations + pstats.iterations;
+        const std::vector<Pose2> poses = model.Poses(q);
+        std::string worst;
+        const double v =
+            internal::MaxViolation(problem, poses, options.feasibility_tolerance_m, &worst);
+        if (v < best_violation) {
+          best_violation = v;
+          best_worst = worst;
+        }
+        if (v <= 0.0) {
+          sol.poses = poses;
+          for (size_t k = 0; k < problem.objects.size(); ++k) {
+            if (!problem.objects[k].movable) sol.poses[k] = problem.objects[k].current_pose;
+          }
+          sum.feasible = true;
+          sum.solver_used = "construction+fast";
+          sum.termination = pstats.termination;
+          sum.time_ms = NowMs() - t0;
+          sum.message = "exact check passed";
+          return sol;
+        }
       }
     }
     if (kind == SolverKind::kFast) {

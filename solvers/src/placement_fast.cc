@@ -13,6 +13,8 @@
 // QP converged, and the objective does not increase from round to round.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "placement_internal.h"
 
@@ -206,15 +208,32 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
 
   const double slack = 0.03;
   const int max_rounds = 40;
-  const int max_sweeps_round = 400;
+  const int max_sweeps_round =
+      std::getenv("FAST_SWEEPS") ? std::atoi(std::getenv("FAST_SWEEPS")) : 100;
+  const int give_up_round = std::getenv("FAST_GIVEUP") ? std::atoi(std::getenv("FAST_GIVEUP")) : 40;
   const double omega = 1.0;
   const double move_tol = 1e-7;
+  // Rows aim at the margin, so a sweep that misses no row by more than a third of it is
+  // feasible; it is converged when the multipliers also barely change.
+  const double viol_tol = margin / 3.0;
+  const double loose_move_tol = 5e-5;
   std::vector<Vector2> best_p;
   double best_f = std::numeric_limits<double>::infinity();
   int sweeps_total = 0;
+  // Cap of every multiplier (an exact L1 penalty with weight mu: bounded even when a
+  // linearization is infeasible); raised when a converged round still misses rows.
+  double mu = 1.0;
+  bool last_ok = false;
+  double prev_ok_f = std::numeric_limits<double>::infinity();
   for (int k = 0; k < n; ++k) p_lin[k] = p[k];
   for (int round = 0; round < max_rounds; ++round) {
-    // Rows at the current layout, multipliers carried over.
+    if (round >= give_up_round && best_p.empty()) break;
+    // Rows at the current layout, multipliers carried over. While rounds fail, linearize
+    // half-way back to the previous point (the tangent of a convex separation is a valid
+    // bound anywhere; damping stops two linearizations from alternating).
+    if (round >= 2 && !last_ok) {
+      for (int k : model.movable) p[k] = 0.5 * (p[k] + p_lin[k]);
+    }
     rows.clear();
     for (int t = 0; t < nt; ++t) {
       Row r = static_rows[t];
@@ -261,7 +280,7 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
     bool converged = false;
     const int nr = static_cast<int>(rows.size());
     for (int sweep = 0; sweep < max_sweeps_round; ++sweep) {
-      double max_move = 0.0;
+      double max_move = 0.0, max_viol = 0.0;
       const bool fwd = sweep % 2 == 0;
       for (int q = 0; q < nr; ++q) {
         Row& r = rows[fwd ? q : nr - 1 - q];
@@ -269,8 +288,10 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
         const bool mi = bodies[r.i].movable, mj = r.j >= 0 && bodies[r.j].movable;
         if (mi) v += r.ai.dot(p[r.i]);
         if (mj) v += r.aj.dot(p[r.j]);
+        max_viol = std::max(max_viol, v);
         double delta = omega * v * r.inv_s;
         if (r.lambda + delta < 0.0) delta = -r.lambda;
+        if (r.lambda + delta > mu) delta = mu - r.lambda;
         if (delta == 0.0) continue;
         r.lambda += delta;
         if (mi) p[r.i] -= delta * r.ai;
@@ -278,7 +299,7 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
         max_move = std::max(max_move, std::abs(delta) / std::sqrt(r.inv_s));
       }
       ++sweeps_total;
-      if (max_move < move_tol) {
+      if (max_move < move_tol || (max_viol < viol_tol && max_move < loose_move_tol)) {
         converged = true;
         break;
       }
@@ -297,6 +318,14 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
     double moved = 0.0;
     for (int k : model.movable) moved = std::max(moved, (p[k] - p_lin[k]).norm());
     const bool ok = converged && holds(0.0);
+    if (converged && !ok) mu *= 4.0;
+    last_ok = ok;
+    if (std::getenv("FAST_DEBUG")) {
+      double lsum = 0;
+      for (const Row& r : rows) lsum += r.lambda;
+      std::fprintf(stderr, "round %d rows %d conv %d ok %d moved %.2e f %.4f lsum %.3f sweeps %d\n",
+                   round, nr, converged, ok, moved, objective(), lsum, sweeps_total);
+    }
     if (ok) {
       const double f = objective();
       const bool improved = f < best_f;
@@ -304,8 +333,10 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
         best_f = f;
         best_p = p;
       }
-      // Stop once the layout no longer moves between linearizations.
-      if (moved < 1e-5 || !improved) break;
+      // Stop once the layout no longer moves between linearizations or the objective gains
+      // less than 0.1 %.
+      if (moved < 1e-5 || !improved || f > (1.0 - 1e-3) * prev_ok_f) break;
+      prev_ok_f = f;
     }
   }
   stats->iterations += sweeps_total;
