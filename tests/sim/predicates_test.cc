@@ -116,6 +116,13 @@ TEST(PredicateTest, OnObjectAndOnTable) {
   EXPECT_TRUE(CheckPredicate(all, s).holds);
   all.subjects = {"saucer", "cup"};
   EXPECT_FALSE(CheckPredicate(all, s).holds);
+  // MakeOnTable builds the same predicate for several subjects.
+  const Predicate on_table = MakeOnTable({"saucer", "plate"});
+  EXPECT_EQ(on_table.relation, Relation::kOn);
+  EXPECT_EQ(on_table.reference, "table");
+  EXPECT_EQ(on_table.subjects, (std::vector<std::string>{"saucer", "plate"}));
+  EXPECT_TRUE(CheckPredicate(on_table, s).holds);
+  EXPECT_FALSE(CheckPredicate(MakeOnTable({"saucer", "cup"}), s).holds);
 }
 
 TEST(PredicateTest, InsideAndOutsideRegions) {
