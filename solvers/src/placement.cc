@@ -100,11 +100,14 @@ double NumericExcursion(const ObjInfo& o, const Polygon2& region, const Vector2&
 }
 
 // Terms keeping object k inside a region (polygon CCW).
-void AddInsideTerms(const Model& m, int k, const Polygon2& ccw, const std::string& kind,
-                    std::vector<Term>* out) {
+// `halfplanes`: the polygon's half-planes when it is convex (computed once by the caller), else
+// empty.
+void AddInsideTerms(const Model& m, int k, const Polygon2& ccw,
+                    const std::vector<std::pair<Vector2, double>>& halfplanes,
+                    const std::string& kind, std::vector<Term>* out) {
   const ObjInfo& o = m.objs[k];
-  if (IsConvexCcw(ccw)) {
-    for (const auto& [n, b] : HalfPlanes(ccw)) {
+  if (!halfplanes.empty()) {
+    for (const auto& [n, b] : halfplanes) {
       Term t;
       t.type = TermType::kLinear;
       t.kind = kind;
@@ -405,7 +408,10 @@ Result<Model> BuildModel(const PlacementProblem& problem) {
   const Polygon2 region = MakeCounterClockwise(problem.region);
   m.region_convex = IsConvexCcw(region);
   if (m.region_convex) m.region_halfplanes = HalfPlanes(region);
-  for (int k : m.movable) AddInsideTerms(m, k, region, "region", &m.static_terms);
+  m.static_terms.reserve(4 * m.movable.size() + 2 * problem.constraints.size());
+  for (int k : m.movable) {
+    AddInsideTerms(m, k, region, m.region_halfplanes, "region", &m.static_terms);
+  }
 
   auto subjects_of = [&](const Predicate& pred) {
     std::vector<int> s;
@@ -498,8 +504,10 @@ Result<Model> BuildModel(const PlacementProblem& problem) {
       }
       case Relation::kInside: {
         const Polygon2 r = MakeCounterClockwise(pred.region_T);
+        const std::vector<std::pair<Vector2, double>> hp =
+            IsConvexCcw(r) ? HalfPlanes(r) : std::vector<std::pair<Vector2, double>>{};
         for (int k : subjects) {
-          if (m.objs[k].movable) AddInsideTerms(m, k, r, "inside", &m.static_terms);
+          if (m.objs[k].movable) AddInsideTerms(m, k, r, hp, "inside", &m.static_terms);
         }
         break;
       }
@@ -1057,11 +1065,12 @@ namespace {
 
 // Reasons a problem is infeasible that can be seen without solving. Empty when none.
 std::string ObviousInfeasibility(const PlacementProblem& problem, const internal::Model& model) {
-  std::ostringstream os;
+  // (A string stream is only built for a message: constructing one costs more than the checks.)
   const double region_area = std::abs(SignedArea(problem.region));
   double area = 0.0;
   for (const auto& o : problem.objects) area += o.footprint.Area();
   if (area > region_area) {
+    std::ostringstream os;
     os << "total footprint area " << area << " m^2 exceeds the region area " << region_area
        << " m^2";
     return os.str();
@@ -1071,6 +1080,7 @@ std::string ObviousInfeasibility(const PlacementProblem& problem, const internal
     if (!info.movable) continue;
     if (2 * info.half_aabb.x() > hi.x() - lo.x() + 1e-12 ||
         2 * info.half_aabb.y() > hi.y() - lo.y() + 1e-12) {
+      std::ostringstream os;
       os << "object '" << info.id << "' (" << 2 * info.half_aabb.x() << " x "
          << 2 * info.half_aabb.y() << " m at its yaw) does not fit in the region ("
          << hi.x() - lo.x() << " x " << hi.y() - lo.y() << " m)";
@@ -1089,6 +1099,7 @@ std::string ObviousInfeasibility(const PlacementProblem& problem, const internal
         if (axis == 1 && p.relation == Relation::kBehind) before[p.reference].insert(s);
       }
     }
+    if (before.empty()) continue;
     std::map<std::string, int> state;
     std::vector<std::string> stack;
     std::string cycle;
@@ -1110,6 +1121,7 @@ std::string ObviousInfeasibility(const PlacementProblem& problem, const internal
     };
     for (const auto& [u, vs] : before) {
       if (state[u] == 0 && dfs(u)) {
+        std::ostringstream os;
         os << "contradictory relations: " << (axis == 0 ? "left-of" : "in-front-of") << " cycle "
            << cycle;
         return os.str();
@@ -1119,6 +1131,7 @@ std::string ObviousInfeasibility(const PlacementProblem& problem, const internal
   for (const auto& p : problem.constraints) {
     if (p.relation != Relation::kNear) continue;
     if (p.min_m > p.max_m) {
+      std::ostringstream os;
       os << "near: min_m " << p.min_m << " > max_m " << p.max_m;
       return os.str();
     }
@@ -1134,6 +1147,7 @@ std::string ObviousInfeasibility(const PlacementProblem& problem, const internal
       };
       const double min_dist = inner(k) + inner(r) + problem.clearance_m;
       if (p.max_m < min_dist) {
+        std::ostringstream os;
         os << "near " << s << " / " << p.reference << ": max_m " << p.max_m
            << " m is below the smallest collision-free centre distance " << min_dist << " m";
         return os.str();
@@ -1187,9 +1201,15 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
     if (!found) {
       // Jammed from the candidates: build a feasible layout object by object, then let the
       // fast stage move it back towards the candidates (every round stays feasible from there).
+      // A 1 cm search grid first (the polish moves the objects off it), 5 mm when that fails.
       std::vector<Vector2> q = p0;
       internal::SolveStats cstats;
-      if (internal::GreedyConstruct(model, &q, options, rng, 0.0, 0.005, &cstats)) {
+      bool built = internal::GreedyConstruct(model, &q, options, rng, 0.0, 0.01, &cstats);
+      if (!built) {
+        q = p0;
+        built = internal::GreedyConstruct(model, &q, options, rng, 0.0, 0.005, &cstats);
+      }
+      if (built) {
         internal::SolveStats pstats;
         std::vector<Vector2> polished = q;
         if (internal::SolveFast(model, &polished, options, &pstats)) q = polished;

@@ -13,8 +13,6 @@
 // QP converged, and the objective does not increase from round to round.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "placement_internal.h"
 
@@ -90,6 +88,7 @@ struct Row {
   Vector2 ai = Vector2::Zero(), aj = Vector2::Zero();
   double b = 0.0;
   double inv_s = 0.0;  // 1 / |a|^2 over the movable parts
+  double norm = 0.0;   // |a|
   double lambda = 0.0;
   int term = -1;  // static term index, -1 for a pair row
 };
@@ -139,6 +138,7 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
     if (bodies[r->i].movable) s += r->ai.squaredNorm();
     if (r->j >= 0 && bodies[r->j].movable) s += r->aj.squaredNorm();
     r->inv_s = s > 1e-18 ? 1.0 / s : 0.0;
+    r->norm = std::sqrt(s);
   };
   // Linearizes static term t at p into a row (g(p) + grad . (q - p) <= -margin).
   auto linearize_static = [&](int t, Row* r) {
@@ -208,10 +208,13 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
 
   const double slack = 0.03;
   const int max_rounds = 40;
-  const int max_sweeps_round =
-      std::getenv("FAST_SWEEPS") ? std::atoi(std::getenv("FAST_SWEEPS")) : 100;
-  const int give_up_round = std::getenv("FAST_GIVEUP") ? std::atoi(std::getenv("FAST_GIVEUP")) : 40;
+  const int max_sweeps_round = 100;
+  const int give_up_round = 12;  // rounds without a feasible one before giving up
   const double omega = 1.0;
+  constexpr int kFullEvery = 4;
+  constexpr double kActiveSlack = 0.02;
+  std::vector<int> active;
+  active.reserve(rows.capacity());
   const double move_tol = 1e-7;
   // Rows aim at the margin, so a sweep that misses no row by more than a third of it is
   // feasible; it is converged when the multipliers also barely change.
@@ -276,33 +279,47 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
     }
     for (int k = 0; k < n; ++k) p_lin[k] = p[k];
     positions_from_lambda();
-    // Dual coordinate ascent, forward and backward sweeps.
+    // Dual coordinate ascent, forward and backward sweeps. Every kFullEvery-th sweep visits all
+    // rows and collects the active ones (positive multiplier or within kActiveSlack of binding);
+    // the sweeps in between visit only those. Convergence is decided on full sweeps.
     bool converged = false;
     const int nr = static_cast<int>(rows.size());
+    for (Row& r : rows) {
+      if (r.j < 0) r.j = r.i;  // unary: a_j = 0, the update of p[j] is a no-op
+    }
     for (int sweep = 0; sweep < max_sweeps_round; ++sweep) {
+      const bool full = sweep % kFullEvery == 0;
       double max_move = 0.0, max_viol = 0.0;
-      const bool fwd = sweep % 2 == 0;
-      for (int q = 0; q < nr; ++q) {
-        Row& r = rows[fwd ? q : nr - 1 - q];
-        double v = -r.b;
-        const bool mi = bodies[r.i].movable, mj = r.j >= 0 && bodies[r.j].movable;
-        if (mi) v += r.ai.dot(p[r.i]);
-        if (mj) v += r.aj.dot(p[r.j]);
-        max_viol = std::max(max_viol, v);
+      const bool fwd = (sweep / kFullEvery) % 2 == 0;
+      const int count = full ? nr : static_cast<int>(active.size());
+      if (full) active.clear();
+      for (int q = 0; q < count; ++q) {
+        const int idx = full ? (fwd ? q : nr - 1 - q) : active[fwd ? q : count - 1 - q];
+        Row& r = rows[idx];
+        Vector2& pi = p[r.i];
+        Vector2& pj = p[r.j];
+        const double v = r.ai.dot(pi) + r.aj.dot(pj) - r.b;
+        if (full) {
+          max_viol = std::max(max_viol, v);
+          if (r.lambda > 0.0 || v > -kActiveSlack) active.push_back(idx);
+        }
         double delta = omega * v * r.inv_s;
         if (r.lambda + delta < 0.0) delta = -r.lambda;
         if (r.lambda + delta > mu) delta = mu - r.lambda;
         if (delta == 0.0) continue;
         r.lambda += delta;
-        if (mi) p[r.i] -= delta * r.ai;
-        if (mj) p[r.j] -= delta * r.aj;
-        max_move = std::max(max_move, std::abs(delta) / std::sqrt(r.inv_s));
+        pi -= delta * r.ai;
+        pj -= delta * r.aj;
+        max_move = std::max(max_move, std::abs(delta) * r.norm);
       }
       ++sweeps_total;
-      if (max_move < move_tol || (max_viol < viol_tol && max_move < loose_move_tol)) {
+      if (full && (max_move < move_tol || (max_viol < viol_tol && max_move < loose_move_tol))) {
         converged = true;
         break;
       }
+    }
+    for (Row& r : rows) {
+      if (r.j == r.i) r.j = -1;
     }
     // Keep the multipliers for the next round.
     for (size_t q = 0; q < rows.size(); ++q) {
@@ -320,12 +337,6 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
     const bool ok = converged && holds(0.0);
     if (converged && !ok) mu *= 4.0;
     last_ok = ok;
-    if (std::getenv("FAST_DEBUG")) {
-      double lsum = 0;
-      for (const Row& r : rows) lsum += r.lambda;
-      std::fprintf(stderr, "round %d rows %d conv %d ok %d moved %.2e f %.4f lsum %.3f sweeps %d\n",
-                   round, nr, converged, ok, moved, objective(), lsum, sweeps_total);
-    }
     if (ok) {
       const double f = objective();
       const bool improved = f < best_f;

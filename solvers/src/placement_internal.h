@@ -2,7 +2,9 @@
 // positions of one or two objects, with its gradient.
 #pragma once
 
+#include <cstdlib>
 #include <functional>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -33,12 +35,30 @@ enum class TermType {
   kGeneric,     // anything else (non-convex region): linearized locally
 };
 
+/// The one or two object indices of a term (no allocation).
+class ObjList {
+ public:
+  ObjList() = default;
+  ObjList(std::initializer_list<int> ids) {
+    if (ids.size() > 2) std::abort();  // terms are over one or two objects
+    for (int id : ids) v_[n_++] = id;
+  }
+  size_t size() const { return static_cast<size_t>(n_); }
+  int operator[](size_t k) const { return v_[k]; }
+  const int* begin() const { return v_; }
+  const int* end() const { return v_ + n_; }
+
+ private:
+  int v_[2] = {-1, -1};
+  int n_ = 0;
+};
+
 struct Term {
   TermType type = TermType::kLinear;
   std::string kind;  // "overlap", "region", relation name
   std::string a, b;
   /// Object indices involved (1 or 2).
-  std::vector<int> objs;
+  ObjList objs;
   /// g(p) with p[k] the position of objs[k]; fills grad[k] = dg/dp_k.
   std::function<double(const Vector2* p, Vector2* grad)> eval;
   /// Extra requirement added on top of the solve margin (e.g. clearance is inside eval).
