@@ -1,5 +1,7 @@
 #include "spatialcot/core/scene_graph.h"
 
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace spatialcot {
@@ -59,6 +61,33 @@ Json ToJson(const SceneGraph& g) {
                 {"n_inliers", g.support.n_inliers}}},
               {"objects", objects},
               {"relations", relations}};
+}
+
+std::optional<Vector2> VisiblePointOf(const SceneGraph& graph, int object_id,
+                                      const Vector2& near_norm, int margin_px) {
+  const int w = graph.width, h = graph.height, m = std::max(0, margin_px);
+  if (w <= 0 || h <= 0 || graph.point_object.size() != size_t(w) * size_t(h)) return std::nullopt;
+  const Vector2 target(near_norm.x() * w, near_norm.y() * h);
+  std::optional<Vector2> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int v = m; v < h - m; ++v) {
+    for (int u = m; u < w - m; ++u) {
+      if (graph.point_object[size_t(v) * w + u] != object_id) continue;
+      const Vector2 c(u + 0.5, v + 0.5);
+      const double d = (c - target).squaredNorm();
+      if (d >= best_d) continue;
+      bool interior = true;
+      for (int dv = -m; dv <= m && interior; ++dv) {
+        for (int du = -m; du <= m && interior; ++du) {
+          interior = graph.point_object[size_t(v + dv) * w + (u + du)] == object_id;
+        }
+      }
+      if (!interior) continue;
+      best_d = d;
+      best = Vector2(c.x() / w, c.y() / h);
+    }
+  }
+  return best;
 }
 
 }  // namespace spatialcot

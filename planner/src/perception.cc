@@ -50,6 +50,32 @@ Polygon2 ErodeConvex(const Polygon2& polygon, double d) {
   return out;
 }
 
+void CompleteStacking(SceneGraph& graph) {
+  std::vector<std::optional<int>> support(graph.objects.size());
+  for (size_t i = 0; i < graph.objects.size(); ++i) {
+    const SceneObject& g = graph.objects[i];
+    if (g.on || g.bottom_m < 0.004) continue;
+    const SceneObject* best = nullptr;
+    for (size_t j = 0; j < graph.objects.size(); ++j) {
+      const SceneObject& s = graph.objects[j];
+      if (j == i || s.on == g.id) continue;
+      if (std::abs(s.height_m - g.bottom_m) > 0.015) continue;
+      if (!PolygonContains(s.footprint_S, g.footprint_pose_S.p(), 0.005)) continue;
+      if (best == nullptr || s.height_m > best->height_m) best = &s;
+    }
+    if (best != nullptr) support[i] = best->id;
+  }
+  for (size_t i = 0; i < graph.objects.size(); ++i) {
+    if (!support[i]) continue;
+    SceneObject& g = graph.objects[i];
+    // Two thin objects over each other's centres: keep the graph acyclic.
+    if (const SceneObject* s = graph.Find(*support[i]); s == nullptr || s->on == g.id) continue;
+    g.on = support[i];
+    graph.relations.push_back({g.id, "on", *support[i], 0.0});
+    graph.relations.push_back({*support[i], "supports", g.id, 0.0});
+  }
+}
+
 std::string PerceivedId(int id) { return "o" + std::to_string(id); }
 
 Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
@@ -88,22 +114,6 @@ Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
   // Drop supports that the graph lost (keeps the scene valid).
   for (auto& t : scene.objects) {
     if (t.on && !scene.Has(*t.on)) t.on.reset();
-  }
-  // An object raised off the table whose centre is over another object whose top is where its
-  // bottom is stands on that object, even when the graph did not say so (a fork on a plate).
-  for (size_t i = 0; i < scene.objects.size(); ++i) {
-    TableObject& t = scene.objects[i];
-    const SceneObject& g = graph.objects[i];
-    if (t.on || g.bottom_m < 0.004) continue;
-    const SceneObject* best = nullptr;
-    for (size_t j = 0; j < graph.objects.size(); ++j) {
-      if (j == i) continue;
-      const SceneObject& s = graph.objects[j];
-      if (std::abs(s.height_m - g.bottom_m) > 0.015) continue;
-      if (!PolygonContains(s.footprint_S, t.pose.p(), 0.005)) continue;
-      if (best == nullptr || s.height_m > best->height_m) best = &s;
-    }
-    if (best != nullptr) t.on = PerceivedId(best->id);
   }
   if (Status s = scene.Validate(); !s.ok()) return s.WithContext("perceived scene");
   return scene;

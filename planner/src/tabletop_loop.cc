@@ -61,42 +61,85 @@ bool CanHoldThings(const std::string& category) {
   return info == nullptr || info->can_support;
 }
 
-// What the world does with an end point, on the perceived scene: the ray's first hit. On the top
-// surface of an object that can hold things, that object is the support and the hit the centre;
-// on anything else (a side, or the top of a fork) or on nothing, the object goes where the ray
-// meets the table plane. The first hit is found by marching along the ray in 2 mm steps through
-// the objects' extruded footprints (the moved object ignored).
-std::pair<Vector2, std::optional<std::string>> ResolveEnd(const TabletopScene& scene,
-                                                          const PinholeCamera& camera,
-                                                          const Vector2& end_norm,
-                                                          const std::string& moved_id) {
-  const Ray ray = camera.RayThroughNormalized(end_norm);
+// The first object a ray through an image point meets in the perceived scene (objects are their
+// footprints extruded from their base to their top), found by marching along the ray in 2 mm
+// steps; `ignore_id` is left out. `through_top`: the ray entered through the top face.
+struct RayHit {
+  const TableObject* object = nullptr;
+  bool through_top = false;
+  Vector3 point = Vector3::Zero();
+  /// Where the ray meets the table plane; NaN when it does not.
+  Vector2 table_xy = Vector2::Constant(std::nan(""));
+};
+
+RayHit FirstHit(const TabletopScene& scene, const PinholeCamera& camera, const Vector2& norm,
+                const std::string& ignore_id) {
+  RayHit hit;
+  const Ray ray = camera.RayThroughNormalized(norm);
   const auto table_hit =
       IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, 0}, Vector3::UnitZ()));
-  if (!table_hit.ok()) return {Vector2(std::nan(""), std::nan("")), std::nullopt};
+  if (!table_hit.ok()) return hit;
+  hit.table_xy = table_hit->head<2>();
   const double t_table = (*table_hit - ray.origin).norm();
   const Footprint point = Footprint::Disc(1e-6);
   constexpr double kStep = 0.002;
   for (double t = 0.0; t < t_table; t += kStep) {
     const Vector3 p = ray.origin + t * ray.direction;
     for (const TableObject& o : scene.objects) {
-      if (o.id == moved_id) continue;
+      if (o.id == ignore_id) continue;
       const double base = scene.BaseHeight(o.id), top = base + o.height_m();
       if (p.z() > top || p.z() < base) continue;
       if (FootprintSignedDistance(o.footprint(), o.pose, point, Pose2{p.x(), p.y(), 0}) > 0.0)
         continue;
-      // Entered o: through its top when the previous sample was above the top plane.
       const Vector3 prev = ray.origin + std::max(0.0, t - kStep) * ray.direction;
-      const bool through_top = prev.z() > top;
-      if (through_top && CanHoldThings(o.category)) {
+      hit.object = &o;
+      hit.through_top = prev.z() > top;
+      hit.point = p;
+      if (hit.through_top) {
         const auto on_top =
             IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, top}, Vector3::UnitZ()));
-        return {on_top.ok() ? Vector2(on_top->head<2>()) : Vector2(p.head<2>()), o.id};
+        if (on_top.ok()) hit.point = *on_top;
       }
-      return {table_hit->head<2>(), std::nullopt};
+      return hit;
     }
   }
-  return {table_hit->head<2>(), std::nullopt};
+  return hit;
+}
+
+// What the world does with an end point, on the perceived scene: the ray's first hit. On the top
+// surface of an object that can hold things, that object is the support and the hit the centre;
+// on anything else (a side, or the top of a fork) or on nothing, the object goes where the ray
+// meets the table plane (the moved object ignored).
+std::pair<Vector2, std::optional<std::string>> ResolveEnd(const TabletopScene& scene,
+                                                          const PinholeCamera& camera,
+                                                          const Vector2& end_norm,
+                                                          const std::string& moved_id) {
+  const RayHit hit = FirstHit(scene, camera, end_norm, moved_id);
+  if (hit.object != nullptr && hit.through_top && CanHoldThings(hit.object->category)) {
+    return {hit.point.head<2>(), hit.object->id};
+  }
+  return {hit.table_xy, std::nullopt};
+}
+
+// Perception: the cloud in the table frame (W = T in the world; the robot knows where its table
+// is), without what lies below the table top, then the scene graph, its stacking completed.
+Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception) {
+  scenegraph::BuilderOptions builder;
+  builder.segment_by_labels = perception == Perception::kLabels;
+  // Thin objects (a phone, a napkin) stand only millimetres above the table: keep the support
+  // band tight so that their points are not taken for the table.
+  builder.plane_distance_threshold_m = 0.004;
+  builder.min_object_height_m = 0.003;
+  // A fork at the back of the table shows only ~300 pixels: keep every pixel and small objects.
+  builder.organized_stride = 1;
+  builder.min_object_points = 30;
+  for (const sim::LabelInfo& l : obs.labels) builder.label_categories[l.label] = l.category;
+  builder.viewpoint_F = obs.camera.X_WC().translation();
+  builder.up_hint_F = Vector3::UnitZ();
+  Result<SceneGraph> graph =
+      scenegraph::BuildSceneGraph(TransformCloud(obs.cloud, obs.camera.X_WC(), -0.03), builder);
+  if (graph.ok()) CompleteStacking(*graph);
+  return graph;
 }
 
 // Image points of a planned move, the way the world casts rays: start = the top-face centre of
@@ -153,36 +196,6 @@ const TableObject* MatchObject(const TabletopScene& scene, const Vector2& expect
   return best;
 }
 
-// A pixel of `object_id` that the world's ray will hit on that object: among its pixels whose
-// 5x5 neighbourhood all belong to it, the one nearest `near_norm`; nullopt when the object shows
-// no such pixel (or the graph is not organized).
-std::optional<Vector2> VisiblePixel(const SceneGraph& graph, int object_id,
-                                    const Vector2& near_norm) {
-  if (graph.width <= 0 || graph.height <= 0 || graph.point_object.empty()) return std::nullopt;
-  const int w = graph.width, h = graph.height;
-  const Vector2 target(near_norm.x() * w, near_norm.y() * h);
-  std::optional<Vector2> best;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (int v = 2; v < h - 2; ++v) {
-    for (int u = 2; u < w - 2; ++u) {
-      if (graph.point_object[size_t(v) * w + u] != object_id) continue;
-      const Vector2 c(u + 0.5, v + 0.5);
-      const double d = (c - target).squaredNorm();
-      if (d >= best_d) continue;
-      bool interior = true;
-      for (int dv = -2; dv <= 2 && interior; ++dv) {
-        for (int du = -2; du <= 2 && interior; ++du) {
-          interior = graph.point_object[size_t(v + dv) * w + (u + du)] == object_id;
-        }
-      }
-      if (!interior) continue;
-      best_d = d;
-      best = Vector2(c.x() / w, c.y() / h);
-    }
-  }
-  return best;
-}
-
 // Re-derives a planned move on a (fresh) observation: finds the moved object and its target
 // support again by their expected places, checks the move against the perceived scene with
 // `clearance_m`, and returns image points the world will interpret as intended: the start on a
@@ -226,7 +239,8 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
   for (const SceneObject& so : graph.objects) {
     if (PerceivedId(so.id) == o->id) graph_id = so.id;
   }
-  if (const auto pixel = VisiblePixel(graph, graph_id, image.start_norm)) image.start_norm = *pixel;
+  if (const auto pixel = VisiblePointOf(graph, graph_id, image.start_norm))
+    image.start_norm = *pixel;
   return image;
 }
 
@@ -239,12 +253,24 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   if (plan.empty() && out.move) plan.push_back(*out.move);
   if (plan.empty()) return InvalidArgumentError("the answer has no move to refine");
 
-  // 1. Resolve each proposed move to an object and a target.
+  // 1. Resolve each proposed move to an object and a target. A plan is a sequence: each move is
+  // read on the scene the earlier ones leave (an object moved away uncovers what was under or
+  // behind it; its old place is free for later ends).
   std::vector<ResolvedMove> resolved;
   std::set<std::string> moved;
+  TabletopScene state = perceived;
   for (size_t i = 0; i < plan.size(); ++i) {
     const SceneObject* picked = ObjectUnder(graph, camera, plan[i].start_norm);
-    if (picked == nullptr) {
+    std::optional<std::string> id;
+    if (picked != nullptr) id = PerceivedId(picked->id);
+    if (!resolved.empty()) {
+      const RayHit hit = FirstHit(state, camera, plan[i].start_norm, "");
+      if ((id && moved.count(*id)) || (hit.object != nullptr && moved.count(hit.object->id))) {
+        id.reset();
+        if (hit.object != nullptr) id = hit.object->id;
+      }
+    }
+    if (!id) {
       if (i == 0) {
         return InvalidArgumentError("the move's start " +
                                     FormatPoint(ClampToImage(plan[i].start_norm)) +
@@ -252,12 +278,35 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
       }
       continue;
     }
-    const std::string id = PerceivedId(picked->id);
-    if (moved.count(id)) continue;  // the first mention of an object wins
-    auto [xy, onto] = ResolveEnd(perceived, camera, plan[i].end_norm, id);
+    // As the world does: picking an object that has something on it picks the top of that
+    // stack (the one over the picked point, else the nearest).
+    const Vector2 pick_xy = FirstHit(state, camera, plan[i].start_norm, "").point.head<2>();
+    for (size_t guard = 0; guard <= state.objects.size(); ++guard) {
+      const std::vector<std::string> above = state.ObjectsOn(*id);
+      if (above.empty()) break;
+      double best = std::numeric_limits<double>::infinity();
+      for (const std::string& a : above) {
+        const TableObject& t = state.Get(a);
+        const double d =
+            sim::FootprintContainsPoint(t, pick_xy) ? -1.0 : (t.pose.p() - pick_xy).norm();
+        if (d < best) best = d, id = a;
+      }
+    }
+    if (moved.count(*id)) continue;  // the first mention of an object wins
+    auto [xy, onto] = ResolveEnd(state, camera, plan[i].end_norm, *id);
     if (!std::isfinite(xy.x())) continue;
-    moved.insert(id);
-    resolved.push_back({id, xy, onto});
+    for (std::optional<std::string> s = onto; s; s = state.Get(*s).on) {
+      if (*s == *id) {  // never onto what stands on the moved object
+        onto.reset();
+        break;
+      }
+    }
+    moved.insert(*id);
+    resolved.push_back({*id, xy, onto});
+    TableObject& o = state.Get(*id);
+    o.on = onto;
+    o.pose.x = onto ? state.Get(*onto).pose.x : xy.x();
+    o.pose.y = onto ? state.Get(*onto).pose.y : xy.y();
   }
   if (resolved.empty())
     return InvalidArgumentError("no proposed move could be resolved to an object");
@@ -370,7 +419,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   if (moves.empty())
     return FailedPreconditionError("the proposed layout is already reached; nothing to move");
   Refined refined;
-  TabletopScene state = perceived;
+  state = perceived;
   for (const solvers::PlannedMove& m : moves) {
     SPATIALCOT_RETURN_IF_ERROR(solvers::CheckMove(state, m, options.clearance_m)
                                    .WithContext("validation of " + m.object_id));
@@ -462,22 +511,7 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
     step.prompt_id = prompt_id;
     const sim::Observation& obs = world.Observe();
 
-    // Perception: the cloud in the table frame (W = T in the world; the robot knows where its
-    // table is), without what lies below the table top, then the scene graph.
-    scenegraph::BuilderOptions builder;
-    builder.segment_by_labels = options.perception == Perception::kLabels;
-    // Thin objects (a phone, a napkin) stand only millimetres above the table: keep the support
-    // band tight so that their points are not taken for the table.
-    builder.plane_distance_threshold_m = 0.004;
-    builder.min_object_height_m = 0.003;
-    // A fork at the back of the table shows only ~300 pixels: keep every pixel and small objects.
-    builder.organized_stride = 1;
-    builder.min_object_points = 30;
-    for (const sim::LabelInfo& l : obs.labels) builder.label_categories[l.label] = l.category;
-    builder.viewpoint_F = obs.camera.X_WC().translation();
-    builder.up_hint_F = Vector3::UnitZ();
-    const Result<SceneGraph> graph =
-        scenegraph::BuildSceneGraph(TransformCloud(obs.cloud, obs.camera.X_WC(), -0.03), builder);
+    const Result<SceneGraph> graph = Perceive(obs, options.perception);
     if (!graph.ok()) {
       record.message = "perception failed: " + graph.status().message();
       step.result = record.message;
@@ -561,8 +595,7 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
         // Close the loop at every move: perceive again and re-check the next planned move; when
         // it no longer holds, ask the reasoner again instead of executing it.
         const sim::Observation& fresh = world.Observe();
-        const Result<SceneGraph> fresh_graph = scenegraph::BuildSceneGraph(
-            TransformCloud(fresh.cloud, fresh.camera.X_WC(), -0.03), builder);
+        const Result<SceneGraph> fresh_graph = Perceive(fresh, options.perception);
         if (!fresh_graph.ok()) break;
         const Result<vlm::ImageMove> again =
             RevalidateMove(*fresh_graph, fresh.camera, planned_moves[k], 0.5 * options.clearance_m);

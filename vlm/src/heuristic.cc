@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "spatialcot/core/coord_text.h"
@@ -84,11 +85,25 @@ class HeuristicReasoner final : public Reasoner {
       out.thought = plan.intent + " Everything is already in place, so I am done.";
     } else {
       out.action = ActionKind::kMove;
+      // Point at an object where it is seen (not at a centre covered by what stands on it or
+      // hidden behind a taller object), as long as the earlier moves of the plan leave its view
+      // unchanged: it has not moved, nothing was taken off it.
+      std::set<int> moved_before;
       for (const HeuristicMove& m : plan.moves) {
         ImageMove im;
         SPATIALCOT_ASSIGN_OR_RETURN(im.start_norm, project(m.start_S));
+        bool view_unchanged = !moved_before.count(m.object_id);
+        for (const SceneObject& o : graph.objects) {
+          if (o.on == m.object_id && moved_before.count(o.id)) view_unchanged = false;
+        }
+        if (view_unchanged) {
+          if (const auto seen = VisiblePointOf(graph, m.object_id, im.start_norm)) {
+            im.start_norm = *seen;
+          }
+        }
         SPATIALCOT_ASSIGN_OR_RETURN(im.end_norm, project(m.end_S));
         out.layout.push_back(im);
+        moved_before.insert(m.object_id);
       }
       out.move = out.layout.front();
       std::string thought = plan.intent + " " + plan.moves.front().reason;
@@ -104,7 +119,7 @@ class HeuristicReasoner final : public Reasoner {
         thought += ".";
       }
       out.thought = thought;
-      // Relations name objects by where they are now: their top-face centres.
+      // Relations name objects by where they are now: a seen point nearest their top-face centres.
       for (const HeuristicRelation& r : plan.relations) {
         const SceneObject* a = graph.Find(r.subject);
         const SceneObject* b = graph.Find(r.reference);
@@ -118,6 +133,11 @@ class HeuristicReasoner final : public Reasoner {
         SPATIALCOT_ASSIGN_OR_RETURN(
             ir.reference_norm,
             project({b->footprint_pose_S.x, b->footprint_pose_S.y, b->height_m}));
+        if (const auto seen = VisiblePointOf(graph, a->id, ir.subject_norm))
+          ir.subject_norm = *seen;
+        if (const auto seen = VisiblePointOf(graph, b->id, ir.reference_norm)) {
+          ir.reference_norm = *seen;
+        }
         out.relations.push_back(ir);
       }
       if (!options_.emit_plan) {

@@ -77,6 +77,13 @@ struct SceneGraph {
   const SceneObject& Get(int id) const;
 };
 
+/// A point of the image where `object_id` is seen, for pointing at it: among the object's pixels
+/// whose (2 margin_px + 1)^2 neighbourhood all belong to it (a ray through it meets the object,
+/// not an edge or what covers it), the one nearest `near_norm`; normalized image coordinates
+/// (pixel centres). nullopt when the graph is not organized or the object shows no such pixel.
+std::optional<Vector2> VisiblePointOf(const SceneGraph& graph, int object_id,
+                                      const Vector2& near_norm, int margin_px = 2);
+
 /// The JSON of `spatialcot scenegraph --json` (docs/formats.md).
 Json ToJson(const SceneGraph& graph);
 

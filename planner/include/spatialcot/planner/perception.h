@@ -20,6 +20,12 @@ namespace spatialcot::planner {
 PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC,
                           double min_z_T = -std::numeric_limits<double>::infinity());
 
+/// Completes the graph's stacking where the builder's height rule misses thin objects (a napkin
+/// on a plate): an object raised off the support (bottom >= 4 mm) whose footprint centre lies
+/// over another object whose top is within 15 mm of its bottom stands on the highest such object;
+/// the `on` and `supports` relations are added. Objects with a support keep it.
+void CompleteStacking(SceneGraph& graph);
+
 /// The scene graph object id as a perceived-scene object id: 7 -> "o7".
 std::string PerceivedId(int scene_object_id);
 

@@ -1,0 +1,60 @@
+#include "spatialcot/planner/perception.h"
+
+#include <gtest/gtest.h>
+
+namespace spatialcot::planner {
+namespace {
+
+SceneObject Square(int id, const Vector2& c, double side, double bottom_m, double height_m) {
+  SceneObject o;
+  o.id = id;
+  o.footprint_pose_S = Pose2{c.x(), c.y(), 0.0};
+  o.footprint_size_m = Vector2(side, side);
+  const double h = 0.5 * side;
+  o.footprint_S = {c + Vector2(-h, -h), c + Vector2(h, -h), c + Vector2(h, h), c + Vector2(-h, h)};
+  o.bottom_m = bottom_m;
+  o.height_m = height_m;
+  return o;
+}
+
+TEST(PerceptionTest, CompleteStackingFindsThinObjectsOnOthers) {
+  SceneGraph g;
+  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
+  g.objects.push_back(Square(0, {0.0, 0.0}, 0.25, 0.0, 0.022));      // a plate
+  g.objects.push_back(Square(1, {0.02, 0.01}, 0.16, 0.029, 0.031));  // a napkin on it
+  g.objects.push_back(Square(2, {0.3, 0.0}, 0.05, 0.012, 0.013));    // a fork beside it
+  g.objects.push_back(Square(3, {-0.3, 0.2}, 0.1, 0.0, 0.09));       // a box on the table
+  CompleteStacking(g);
+  ASSERT_TRUE(g.objects[1].on.has_value());
+  EXPECT_EQ(*g.objects[1].on, 0);
+  EXPECT_FALSE(g.objects[0].on.has_value());
+  EXPECT_FALSE(g.objects[2].on.has_value());  // its centre is not over the plate
+  EXPECT_FALSE(g.objects[3].on.has_value());
+  int on = 0, supports = 0;
+  for (const SceneRelation& r : g.relations) {
+    on += r.relation == "on" && r.subject == 1 && r.object == 0;
+    supports += r.relation == "supports" && r.subject == 0 && r.object == 1;
+  }
+  EXPECT_EQ(on, 1);
+  EXPECT_EQ(supports, 1);
+  // The perceived scene agrees, and completing twice changes nothing.
+  const auto scene = PerceivedScene(g);
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  EXPECT_EQ(scene->Get("o1").on, std::optional<std::string>("o0"));
+  CompleteStacking(g);
+  EXPECT_EQ(g.relations.size(), 2u);
+}
+
+TEST(PerceptionTest, CompleteStackingNeverMakesACycle) {
+  SceneGraph g;
+  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
+  // Two thin, equally high objects over each other's centres: at most one stands on the other.
+  g.objects.push_back(Square(0, {0.0, 0.0}, 0.2, 0.009, 0.01));
+  g.objects.push_back(Square(1, {0.01, 0.0}, 0.2, 0.009, 0.01));
+  CompleteStacking(g);
+  EXPECT_FALSE(g.objects[0].on && g.objects[1].on);
+  EXPECT_TRUE(PerceivedScene(g).ok());
+}
+
+}  // namespace
+}  // namespace spatialcot::planner
