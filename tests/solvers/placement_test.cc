@@ -46,7 +46,8 @@ TEST(CheckPlacement, FindsOverlapRegionAndRelations) {
 
 TEST(Refine, SeparatesOverlappingCandidatesWithEverySolver) {
   const PlacementProblem p = TwoBoxes();
-  for (SolverKind kind : {SolverKind::kCeres, SolverKind::kIpopt, SolverKind::kAuto}) {
+  for (SolverKind kind :
+       {SolverKind::kCeres, SolverKind::kIpopt, SolverKind::kAuto, SolverKind::kFast}) {
     RefineOptions o;
     o.solver = kind;
     const auto r = Refine(p, o);
@@ -178,6 +179,173 @@ TEST(Refine, GeneratedProblems) {
     }
     EXPECT_GE(solved, feasible - 1) << "size " << size;
     EXPECT_LE(solved, feasible);
+  }
+}
+
+// The broad phase of CheckPlacement (enclosing circles) must not hide a violation: random
+// pairs compared with the exact signed distance directly.
+TEST(CheckPlacement, BroadPhaseAgreesWithExactDistance) {
+  RandomGenerator rng(7);
+  for (int trial = 0; trial < 2000; ++trial) {
+    PlacementProblem p;
+    p.region = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    p.clearance_m = rng.Uniform(0.0, 0.05);
+    for (int k = 0; k < 2; ++k) {
+      PlacementObject o;
+      o.id = "o" + std::to_string(k);
+      o.footprint = rng.Bernoulli(0.5)
+                        ? Footprint::Disc(rng.Uniform(0.05, 0.3))
+                        : Footprint::Box(rng.Uniform(0.05, 0.4), rng.Uniform(0.05, 0.4));
+      o.candidate_pose = o.current_pose = {rng.Uniform(-0.3, 0.3), rng.Uniform(-0.3, 0.3),
+                                           rng.Uniform(-M_PI, M_PI)};
+      p.objects.push_back(o);
+    }
+    const std::vector<Pose2> poses = {p.objects[0].candidate_pose, p.objects[1].candidate_pose};
+    const double sd =
+        FootprintSignedDistance(p.objects[0].footprint, poses[0], p.objects[1].footprint, poses[1]);
+    bool reported = false;
+    for (const auto& v : CheckPlacement(p, poses)) reported = reported || v.kind == "overlap";
+    EXPECT_EQ(reported, p.clearance_m - sd > 1e-6) << "trial " << trial << " sd " << sd;
+  }
+}
+
+TEST(Refine, ParsesFastSolverKind) {
+  const auto kind = ParseSolverKind("fast");
+  ASSERT_TRUE(kind.ok());
+  EXPECT_EQ(*kind, SolverKind::kFast);
+  EXPECT_EQ(SolverKindName(SolverKind::kFast), "fast");
+  EXPECT_FALSE(ParseSolverKind("slsqp").ok());
+}
+
+// Six discs (2 rows x 3 columns fit with 2 cm to spare) all proposed at the table centre: the
+// fast stage alone (no construction, no Ceres / Ipopt) must untangle them exactly.
+TEST(FastStage, SolvesDenseJamFromOneSpot) {
+  PlacementProblem p;
+  p.region = {{-0.33, -0.22}, {0.33, -0.22}, {0.33, 0.22}, {-0.33, 0.22}};
+  RandomGenerator rng(3);
+  for (int k = 0; k < 6; ++k) {
+    PlacementObject o;
+    o.id = "d" + std::to_string(k);
+    o.footprint = Footprint::Disc(0.2);
+    o.candidate_pose = o.current_pose = {rng.Uniform(-0.02, 0.02), rng.Uniform(-0.02, 0.02), 0};
+    p.objects.push_back(o);
+  }
+  RefineOptions o;
+  o.solver = SolverKind::kFast;
+  const auto r = Refine(p, o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->summary.solver_used, "fast") << r->summary.BriefReport();
+  EXPECT_TRUE(CheckPlacement(p, r->poses).empty());
+}
+
+// Boxes and discs with a fixed obstacle and relations, each candidate overlapping: the fast
+// stage keeps the relations and the obstacle, and the answer stays near the candidates.
+TEST(FastStage, RespectsRelationsAndObstacle) {
+  PlacementProblem p = TwoBoxes();
+  p.objects.push_back({"wall", Footprint::Box(0.1, 0.6), {0.2, 0.0, 0.0}, {0.2, 0.0, 0.0}, false});
+  p.objects.push_back({"c", Footprint::Box(0.12, 0.08), {}, {0.02, 0.01, 0.4}, true});
+  Predicate right;
+  right.relation = Relation::kRightOf;
+  right.subjects = {"b"};
+  right.reference = "a";
+  right.margin_m = 0.01;
+  Predicate near;
+  near.relation = Relation::kNear;
+  near.subjects = {"b"};
+  near.reference = "a";
+  near.max_m = 0.3;
+  Predicate front;
+  front.relation = Relation::kInFrontOf;
+  front.subjects = {"c"};
+  front.reference = "b";
+  front.margin_m = 0.02;
+  p.constraints = {right, near, front};
+  RefineOptions o;
+  o.solver = SolverKind::kFast;
+  const auto r = Refine(p, o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_TRUE(CheckPlacement(p, r->poses).empty());
+  EXPECT_EQ(r->poses[2], p.objects[2].current_pose);
+  for (int k : {0, 1, 3}) {
+    EXPECT_LT((r->poses[k].p() - p.objects[k].candidate_pose.p()).norm(), 0.35) << k;
+    EXPECT_DOUBLE_EQ(r->poses[k].yaw_rad, p.objects[k].candidate_pose.yaw_rad);
+  }
+}
+
+// A non-convex (L-shaped) region: its terms are only linearized locally, so whatever the fast
+// stage reports must still pass the exact check.
+TEST(FastStage, NonConvexRegionAnswersAreExact) {
+  PlacementProblem p;
+  p.region = {{0, 0}, {1.0, 0}, {1.0, 0.4}, {0.4, 0.4}, {0.4, 1.0}, {0, 1.0}};
+  RandomGenerator rng(5);
+  for (int k = 0; k < 5; ++k) {
+    PlacementObject o;
+    o.id = "o" + std::to_string(k);
+    o.footprint = k % 2 ? Footprint::Disc(0.15) : Footprint::Box(0.16, 0.12);
+    o.candidate_pose = o.current_pose = {rng.Uniform(0.1, 0.5), rng.Uniform(0.1, 0.5), 0.0};
+    p.objects.push_back(o);
+  }
+  for (SolverKind kind : {SolverKind::kFast, SolverKind::kAuto}) {
+    RefineOptions o;
+    o.solver = kind;
+    const auto r = Refine(p, o);
+    if (kind == SolverKind::kAuto) {
+      ASSERT_TRUE(r.ok()) << r.status();
+    }
+    if (r.ok()) {
+      EXPECT_TRUE(CheckPlacement(p, r->poses).empty()) << SolverKindName(kind);
+    }
+  }
+}
+
+TEST(FastStage, InfeasibleStaysInfeasible) {
+  // Three boxes wider than half the table and deeper than a third of it (no simple bound).
+  PlacementProblem p = TwoBoxes();
+  p.objects.clear();
+  for (int i = 0; i < 3; ++i) {
+    p.objects.push_back(
+        {"w" + std::to_string(i), Footprint::Box(0.55, 0.21), {}, {0.0, 0.1 * i, 0.0}, true});
+  }
+  RefineOptions o;
+  o.solver = SolverKind::kFast;
+  const auto r = Refine(p, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInfeasible);
+  EXPECT_NE(r.status().message().find("fast stage"), std::string::npos) << r.status();
+}
+
+// Random dense problems (45-50 % covered, candidates 10-15 cm off, some infeasible by
+// construction): every answer the fast stage reports passes the exact check, none of the
+// infeasible ones is reported feasible, and it solves (nearly) all feasible ones by itself.
+TEST(FastStage, RandomDenseProblems) {
+  for (int size : {5, 10, 20, 40}) {
+    int feasible = 0, solved = 0;
+    const int count = size >= 20 ? 20 : 40;
+    for (int i = 0; i < count; ++i) {
+      RandomGenerator rng = RandomGenerator(2024).Fork(size * 1000 + i);
+      PlacementGeneratorOptions g;
+      g.num_objects = size;
+      g.coverage = rng.Uniform(0.45, 0.5);
+      g.candidate_offset_min_m = 0.10;
+      g.candidate_offset_max_m = 0.15;
+      g.num_relations = std::max(1, size / 5);
+      g.infeasible_probability = 0.15;
+      const auto gen = GeneratePlacementProblem(g, rng);
+      RefineOptions o;
+      o.solver = SolverKind::kFast;
+      const auto r = Refine(gen.problem, o);
+      if (r.ok()) {
+        EXPECT_TRUE(gen.feasible) << "size " << size << " problem " << i << " ("
+                                  << gen.infeasible_kind << ") reported feasible";
+        EXPECT_TRUE(CheckPlacement(gen.problem, r->poses).empty())
+            << "size " << size << " problem " << i;
+        ++solved;
+      } else {
+        EXPECT_EQ(r.status().code(), StatusCode::kInfeasible) << r.status();
+      }
+      feasible += gen.feasible ? 1 : 0;
+    }
+    EXPECT_GE(solved, feasible * 9 / 10) << "size " << size;
   }
 }
 
