@@ -4,6 +4,7 @@
 //
 //   placement_bench [--sizes 3,5,10,20,40] [--count 1000] [--seed 1]
 //                   [--solvers ceres,ipopt,auto,fast,auto-nofast] [--set normal|hard] [--verbose]
+//                   [--subset slsqp_results.jsonl] (only the problems SLSQP solved)
 //                   [--dump problems.jsonl] [--check-slsqp slsqp_results.jsonl]
 #include <algorithm>
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -95,6 +97,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> solvers = {"ceres", "ipopt", "auto"};
   std::string dump, check_slsqp;
   bool verbose = false;
+  std::string subset;      // solve only the (size, index) pairs listed in this JSON-lines file
   std::string set_filter;  // "normal" / "hard" / "" (both)
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -110,6 +113,8 @@ int main(int argc, char** argv) {
       solvers = Split(next());
     } else if (arg == "--dump") {
       dump = next();
+    } else if (arg == "--subset") {
+      subset = next();
     } else if (arg == "--verbose") {
       verbose = true;
     } else if (arg == "--set") {
@@ -175,6 +180,15 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  std::set<std::pair<int, int>> only;
+  if (!subset.empty()) {
+    std::ifstream in(subset);
+    std::string line;
+    while (std::getline(in, line)) {
+      const Json j = Json::parse(line);
+      only.insert({j["size"].get<int>(), j["index"].get<int>()});
+    }
+  }
   std::printf(
       "| solver | objects | set | feasible problems | exactly feasible | infeasible problems | "
       "reported infeasible | wrong | median CPU ms | p90 CPU ms | max CPU ms | mean moved mm |\n");
@@ -191,6 +205,7 @@ int main(int argc, char** argv) {
         if ((set_filter == "normal" && i % 2 == 1) || (set_filter == "hard" && i % 2 == 0)) {
           continue;
         }
+        if (!only.empty() && !only.count({size, i})) continue;
         const auto g = MakeProblem(size, i, seed);
         Stats& s = by_set[i % 2];
         const double t0 = CpuMs();
