@@ -5,6 +5,7 @@
 //   placement_bench [--sizes 3,5,10,20,40] [--count 1000] [--seed 1]
 //                   [--solvers ceres,ipopt,auto,fast,auto-nofast] [--set normal|hard] [--verbose]
 //                   [--subset slsqp_results.jsonl] (only the problems SLSQP solved)
+//                   [--repeat N] (solve each problem N times: profiling)
 //                   [--dump problems.jsonl] [--check-slsqp slsqp_results.jsonl]
 #include <algorithm>
 #include <chrono>
@@ -97,6 +98,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> solvers = {"ceres", "ipopt", "auto"};
   std::string dump, check_slsqp;
   bool verbose = false;
+  int repeat = 1;          // solves per problem (profiling; the time reported is per solve)
   std::string subset;      // solve only the (size, index) pairs listed in this JSON-lines file
   std::string set_filter;  // "normal" / "hard" / "" (both)
   for (int a = 1; a < argc; ++a) {
@@ -115,6 +117,8 @@ int main(int argc, char** argv) {
       dump = next();
     } else if (arg == "--subset") {
       subset = next();
+    } else if (arg == "--repeat") {
+      repeat = std::max(1, std::stoi(next()));
     } else if (arg == "--verbose") {
       verbose = true;
     } else if (arg == "--set") {
@@ -209,8 +213,9 @@ int main(int argc, char** argv) {
         const auto g = MakeProblem(size, i, seed);
         Stats& s = by_set[i % 2];
         const double t0 = CpuMs();
-        const auto r = Refine(g.problem, options);
-        const double ms = CpuMs() - t0;
+        auto r = Refine(g.problem, options);
+        for (int rep = 1; rep < repeat; ++rep) r = Refine(g.problem, options);
+        const double ms = (CpuMs() - t0) / repeat;
         const bool claims = r.ok();
         const bool exact = claims && CheckPlacement(g.problem, r->poses).empty();
         if (claims && !exact) ++s.wrong;

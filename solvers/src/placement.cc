@@ -63,8 +63,8 @@ double PolygonSeparation(const ObjInfo& o, const Polygon2& ccw, const Vector2& p
   }
   std::vector<Vector2> axes;
   for (const auto& [n, b] : HalfPlanes(ccw)) axes.push_back(n);
-  axes.emplace_back(std::cos(o.yaw_rad), std::sin(o.yaw_rad));
-  axes.emplace_back(-std::sin(o.yaw_rad), std::cos(o.yaw_rad));
+  axes.emplace_back(o.cos_yaw, o.sin_yaw);
+  axes.emplace_back(-o.sin_yaw, o.cos_yaw);
   double best = -kInf;
   for (const Vector2& u : axes) {
     double lo = kInf, hi = -kInf;
@@ -268,7 +268,7 @@ Term BinaryTerm(const Model& m, const Predicate& pred, int si, int ri) {
 
 double ObjInfo::ProjectionRadius(const Vector2& u) const {
   if (footprint.shape == ShapeType::kCylinder) return footprint.radius_m();
-  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  const double c = cos_yaw, s = sin_yaw;
   return 0.5 * (footprint.size_m.x() * std::abs(u.x() * c + u.y() * s) +
                 footprint.size_m.y() * std::abs(-u.x() * s + u.y() * c));
 }
@@ -286,7 +286,7 @@ double PairSeparation(const ObjInfo& a, const ObjInfo& b, const Vector2& d, Vect
     const ObjInfo& box = da ? b : a;
     const ObjInfo& disc = da ? a : b;
     const Vector2 dd = da ? Vector2(-d) : d;  // disc centre relative to box centre
-    const double c = std::cos(box.yaw_rad), s = std::sin(box.yaw_rad);
+    const double c = box.cos_yaw, s = box.sin_yaw;
     const Vector2 q(c * dd.x() + s * dd.y(), -s * dd.x() + c * dd.y());
     const Vector2 h = 0.5 * box.footprint.size_m;
     const Vector2 e = q.cwiseAbs() - h;
@@ -309,16 +309,16 @@ double PairSeparation(const ObjInfo& a, const ObjInfo& b, const Vector2& d, Vect
     return dist - disc.footprint.radius_m();
   }
   double best = -kInf;
-  for (const double yaw : {a.yaw_rad, b.yaw_rad}) {
-    for (int k = 0; k < 2; ++k) {
-      const double ang = yaw + k * M_PI / 2;
-      const Vector2 u(std::cos(ang), std::sin(ang));
-      const double proj = u.dot(d);
-      const double sep = std::abs(proj) - a.ProjectionRadius(u) - b.ProjectionRadius(u);
-      if (sep > best) {
-        best = sep;
-        if (grad_d) *grad_d = proj >= 0 ? u : Vector2(-u);
-      }
+  const Vector2 axes[4] = {{a.cos_yaw, a.sin_yaw},
+                           {-a.sin_yaw, a.cos_yaw},
+                           {b.cos_yaw, b.sin_yaw},
+                           {-b.sin_yaw, b.cos_yaw}};
+  for (const Vector2& u : axes) {
+    const double proj = u.dot(d);
+    const double sep = std::abs(proj) - a.ProjectionRadius(u) - b.ProjectionRadius(u);
+    if (sep > best) {
+      best = sep;
+      if (grad_d) *grad_d = proj >= 0 ? u : Vector2(-u);
     }
   }
   return best;
@@ -395,6 +395,8 @@ Result<Model> BuildModel(const PlacementProblem& problem) {
     info.movable = o.movable;
     const Pose2& pose = o.movable ? o.candidate_pose : o.current_pose;
     info.yaw_rad = pose.yaw_rad;
+    info.cos_yaw = std::cos(info.yaw_rad);
+    info.sin_yaw = std::sin(info.yaw_rad);
     info.fixed_p = o.current_pose.p();
     info.candidate_p = o.movable ? o.candidate_pose.p() : o.current_pose.p();
     info.half_aabb = AabbHalf(o.footprint, info.yaw_rad);

@@ -9,8 +9,13 @@
 // constraint anywhere). With an identity Hessian the QP's dual coordinate ascent is one
 // projection per row: p = c - sum lambda_r a_r, lambda_r >= 0, each row update a closed form.
 // The rows are re-linearized at the new layout (multipliers warm-started by pair) until the
-// layout stops moving; each round's QP solution is feasible for the true constraints when the
-// QP converged, and the objective does not increase from round to round.
+// layout stops moving or the objective gains less than 0.1 %. A converged round's layout holds
+// the true pair constraints (the rows are conservative; pairs beyond the broad phase's slack
+// are re-collected and checked each round); from a feasible linearization point the QP is
+// feasible and the objective cannot increase. From jammed candidates a linearization can be
+// infeasible: the multipliers are capped (an exact L1 penalty, cap raised while rows stay
+// violated) and failing rounds re-linearize half-way back, and after 12 rounds without a
+// feasible one the stage gives up (the caller then constructs a layout and polishes it here).
 #include <algorithm>
 #include <cmath>
 
@@ -110,8 +115,8 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
     b.disc = o.footprint.shape == ShapeType::kCylinder;
     b.hx = b.disc ? o.footprint.radius_m() : 0.5 * o.footprint.size_m.x();
     b.hy = b.disc ? o.footprint.radius_m() : 0.5 * o.footprint.size_m.y();
-    b.c = std::cos(o.yaw_rad);
-    b.s = std::sin(o.yaw_rad);
+    b.c = o.cos_yaw;
+    b.s = o.sin_yaw;
     b.half_aabb = o.half_aabb;
     b.cand = o.candidate_p;
     if (!o.movable) p[k] = o.fixed_p;
@@ -194,6 +199,14 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
       }
     }
     for (int t = 0; t < nt; ++t) {
+      if (static_linear[t]) {
+        // A linear term is its row: g(p) = a . p - b - margin.
+        const Row& r = static_rows[t];
+        double g = r.ai.dot(p[r.i]) - r.b - margin;
+        if (r.j >= 0) g += r.aj.dot(p[r.j]);
+        if (g > tol) return false;
+        continue;
+      }
       const Term& term = model.static_terms[t];
       for (size_t k = 0; k < term.objs.size(); ++k) pp[k] = p[term.objs[k]];
       if (term.eval(pp, nullptr) > tol) return false;

@@ -16,6 +16,8 @@ struct ObjInfo {
   std::string id;
   Footprint footprint;
   double yaw_rad = 0.0;
+  /// cos / sin of yaw_rad (computed once by BuildModel).
+  double cos_yaw = 1.0, sin_yaw = 0.0;
   bool movable = true;
   /// Index into the movable positions, -1 for fixed objects.
   int var = -1;
