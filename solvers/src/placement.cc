@@ -1176,72 +1176,60 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
   double best_violation = kInf;
   std::string best_worst;
   if (kind == SolverKind::kFast || (kind == SolverKind::kAuto && options.fast_stage)) {
+    // Exact check of a fast-stage layout; fills the solution when it passes.
+    auto accept_fast = [&](const std::vector<Vector2>& q, const char* name,
+                           const std::string& termination) {
+      std::string worst;
+      const std::vector<Pose2> poses = model.Poses(q);
+      const double v =
+          internal::MaxViolation(problem, poses, options.feasibility_tolerance_m, &worst);
+      if (v < best_violation) {
+        best_violation = v;
+        best_worst = worst;
+      }
+      if (v > 0.0) return false;
+      sol.poses = poses;
+      for (size_t k = 0; k < problem.objects.size(); ++k) {
+        if (!problem.objects[k].movable) sol.poses[k] = problem.objects[k].current_pose;
+      }
+      sum.feasible = true;
+      sum.solver_used = name;
+      sum.termination = termination;
+      sum.time_ms = NowMs() - t0;
+      sum.message = "exact check passed";
+      return true;
+    };
     std::vector<Vector2> p = p0;
     internal::SolveStats stats;
     const bool found = internal::SolveFast(model, &p, options, &stats);
     sum.iterations += stats.iterations;
-    if (found) {
-      std::string worst;
-      const std::vector<Pose2> poses = model.Poses(p);
-      const double v =
-          internal::MaxViolation(problem, poses, options.feasibility_tolerance_m, &worst);
-      best_violation = v;
-      best_worst = worst;
-      if (v <= 0.0) {
-        sol.poses = poses;
-        for (size_t k = 0; k < problem.objects.size(); ++k) {
-          if (!problem.objects[k].movable) sol.poses[k] = problem.objects[k].current_pose;
-        }
-        sum.feasible = true;
-        sum.solver_used = "fast";
-        sum.termination = stats.termination;
-        sum.time_ms = NowMs() - t0;
-        sum.message = "exact check passed";
+    if (found && accept_fast(p, "fast", stats.termination)) return sol;
+    // Jammed from the candidates: build a feasible layout object by object, then let the fast
+    // stage move it back towards the candidates (linearized at a feasible layout every round
+    // stays feasible). A 1 cm search grid first (the polish moves the objects off it), 5 mm
+    // when that fails.
+    std::vector<Vector2> q = p0;
+    internal::SolveStats cstats;
+    bool built = internal::GreedyConstruct(model, &q, options, rng, 0.0, 0.01, &cstats);
+    if (!built) {
+      q = p0;
+      built = internal::GreedyConstruct(model, &q, options, rng, 0.0, 0.005, &cstats);
+    }
+    sum.iterations += cstats.iterations;
+    if (built) {
+      internal::SolveStats pstats;
+      std::vector<Vector2> polished = q;
+      const bool polished_ok = internal::SolveFast(model, &polished, options, &pstats);
+      sum.iterations += pstats.iterations;
+      if (polished_ok && accept_fast(polished, "construction+fast", pstats.termination)) {
         return sol;
       }
-    }
-    if (!found) {
-      // Jammed from the candidates: build a feasible layout object by object, then let the
-      // fast stage move it back towards the candidates (every round stays feasible from there).
-      // A 1 cm search grid first (the polish moves the objects off it), 5 mm when that fails.
-      std::vector<Vector2> q = p0;
-      internal::SolveStats cstats;
-      bool built = internal::GreedyConstruct(model, &q, options, rng, 0.0, 0.01, &cstats);
-      if (!built) {
-        q = p0;
-        built = internal::GreedyConstruct(model, &q, options, rng, 0.0, 0.005, &cstats);
-      }
-      if (built) {
-        internal::SolveStats pstats;
-        std::vector<Vector2> polished = q;
-        if (internal::SolveFast(model, &polished, options, &pstats)) q = polished;
-        sum.iterations += cstats.iterations + pstats.iterations;
-        const std::vector<Pose2> poses = model.Poses(q);
-        std::string worst;
-        const double v =
-            internal::MaxViolation(problem, poses, options.feasibility_tolerance_m, &worst);
-        if (v < best_violation) {
-          best_violation = v;
-          best_worst = worst;
-        }
-        if (v <= 0.0) {
-          sol.poses = poses;
-          for (size_t k = 0; k < problem.objects.size(); ++k) {
-            if (!problem.objects[k].movable) sol.poses[k] = problem.objects[k].current_pose;
-          }
-          sum.feasible = true;
-          sum.solver_used = "construction+fast";
-          sum.termination = pstats.termination;
-          sum.time_ms = NowMs() - t0;
-          sum.message = "exact check passed";
-          return sol;
-        }
-      }
+      if (accept_fast(q, "construction", cstats.termination)) return sol;
     }
     if (kind == SolverKind::kFast) {
       std::ostringstream os;
       os << "infeasible placement: no feasible layout found by the fast stage ("
-         << stats.termination << ")";
+         << stats.termination << "; construction: " << cstats.termination << ")";
       if (std::isfinite(best_violation)) {
         os << "; largest violation " << best_violation << " m: " << best_worst;
       }
