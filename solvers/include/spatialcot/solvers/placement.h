@@ -43,6 +43,9 @@ struct PlacementProblem {
   int FindIndex(const std::string& id) const;
 };
 
+/// kCeres / kIpopt: that solver from the candidates (with restarts); kFast: the fast stage only
+/// (our sequential linearization + dual coordinate ascent, then construction + the same polish;
+/// no Ceres or Ipopt); kAuto: kFast first, the Ceres / Ipopt path when it finds nothing.
 enum class SolverKind { kCeres, kIpopt, kAuto, kFast };
 std::string SolverKindName(SolverKind kind);
 /// "ceres", "ipopt", "auto", "fast"; kInvalidArgument otherwise.
@@ -93,7 +96,8 @@ struct RefineSummary {
   int iterations = 0;
   int restarts = 0;
   double time_ms = 0.0;
-  /// "fast", "ceres", "ipopt", "ceres+ipopt" or "ceres+construction".
+  /// "fast", "construction+fast", "construction" (fast stage), "ceres", "ipopt", "ceres+ipopt"
+  /// or "ceres+construction".
   std::string solver_used;
   /// "converged", "infeasible", "iteration_limit", ...
   std::string termination;
