@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "spatialcot/core/random.h"
 
@@ -347,6 +348,69 @@ TEST(FastStage, RandomDenseProblems) {
     }
     EXPECT_GE(solved, feasible * 9 / 10) << "size " << size;
   }
+}
+
+// aligned / inside / outside / near-min and matched references (not drawn by the generator)
+// added to generated problems: every answer reported feasible, by the fast stage or auto, passes
+// the exact check, and most are solved.
+TEST(FastStage, OtherRelationsAnswersAreExact) {
+  int tried = 0, solved_fast = 0, solved_auto = 0;
+  for (int i = 0; i < 40; ++i) {
+    RandomGenerator rng = RandomGenerator(77).Fork(i);
+    PlacementGeneratorOptions g;
+    g.num_objects = 8;
+    g.coverage = 0.2;
+    g.num_relations = 1;
+    g.fixed_fraction = 0.0;
+    auto gen = GeneratePlacementProblem(g, rng);
+    if (!gen.feasible) continue;
+    PlacementProblem& p = gen.problem;
+    const auto [lo, hi] = PolygonBounds(p.region);
+    Predicate row;
+    row.relation = Relation::kAligned;
+    row.axis = i % 3 == 0 ? "x" : (i % 3 == 1 ? "y" : "any");
+    row.subjects = {p.objects[0].id, p.objects[1].id, p.objects[2].id};
+    row.tolerance_m = 0.03;
+    Predicate in_left;
+    in_left.relation = Relation::kInside;
+    in_left.subjects = {p.objects[3].id};
+    in_left.region_T = {{lo.x(), lo.y()}, {0.0, lo.y()}, {0.0, hi.y()}, {lo.x(), hi.y()}};
+    Predicate keep_out;
+    keep_out.relation = Relation::kOutside;  // all movable objects
+    keep_out.region_T = {{-0.05, -0.05}, {0.05, -0.05}, {0.05, 0.05}, {-0.05, 0.05}};
+    Predicate apart;
+    apart.relation = Relation::kNear;
+    apart.subjects = {p.objects[4].id};
+    apart.reference = p.objects[5].id;
+    apart.min_m = 0.3;
+    Predicate matched;
+    matched.relation = Relation::kLeftOf;
+    matched.subjects = {p.objects[6].id};
+    matched.references = {p.objects[7].id, p.objects[5].id};
+    matched.margin_m = 0.01;
+    p.constraints.insert(p.constraints.end(), {row, in_left, keep_out, apart, matched});
+    ++tried;
+    for (SolverKind kind : {SolverKind::kFast, SolverKind::kAuto}) {
+      RefineOptions o;
+      o.solver = kind;
+      o.max_restarts = 2;
+      const auto r = Refine(p, o);
+      if (!r.ok()) {
+        EXPECT_EQ(r.status().code(), StatusCode::kInfeasible) << r.status();
+        continue;
+      }
+      const auto v = CheckPlacement(p, r->poses);
+      EXPECT_TRUE(v.empty()) << SolverKindName(kind) << " problem " << i << ": "
+                             << v.front().ToString();
+      if (v.empty()) ++(kind == SolverKind::kFast ? solved_fast : solved_auto);
+    }
+  }
+  ASSERT_GT(tried, 20);
+  // Not every combination is feasible (none is guaranteed); most are.
+  EXPECT_GE(solved_auto, tried / 2);
+  EXPECT_GE(solved_fast, solved_auto * 9 / 10);
+  std::printf("other relations: %d problems, fast solved %d, auto solved %d\n", tried, solved_fast,
+              solved_auto);
 }
 
 }  // namespace
