@@ -1224,6 +1224,13 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
       if (polished_ok && accept_fast(polished, "construction+fast", pstats.termination)) {
         return sol;
       }
+      // Travelling back from the constructed layout the objects can meet pairs that were not
+      // near there: once more with rows for every pair within 30 cm more.
+      polished = q;
+      pstats = {};
+      const bool wide_ok = internal::SolveFast(model, &polished, options, &pstats, 0.3);
+      sum.iterations += pstats.iterations;
+      if (wide_ok && accept_fast(polished, "construction+fast", pstats.termination)) return sol;
       if (accept_fast(q, "construction", cstats.termination)) return sol;
     }
     if (kind == SolverKind::kFast) {

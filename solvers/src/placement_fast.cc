@@ -101,7 +101,7 @@ struct Row {
 }  // namespace
 
 bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptions& options,
-               SolveStats* stats) {
+               SolveStats* stats, double extra_slack_m) {
   const int n = static_cast<int>(model.objs.size());
   const double clearance = model.problem->clearance_m;
   const double margin = options.solve_margin_m;
@@ -219,7 +219,7 @@ bool SolveFast(const Model& model, std::vector<Vector2>* p_io, const RefineOptio
     return f;
   };
 
-  const double slack = 0.03;
+  const double slack = 0.03 + extra_slack_m;
   const int max_rounds = 40;
   const int max_sweeps_round = 100;
   const int give_up_round = 12;  // rounds without a feasible one before giving up

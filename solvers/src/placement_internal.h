@@ -109,8 +109,10 @@ std::vector<Vector2> SolveIpopt(const Model& model, const std::vector<Vector2>& 
 /// convex), each QP solved by dual coordinate ascent (identity Hessian), rows re-linearized until
 /// the layout stops moving. p holds all positions (fixed ones are reset to theirs); true when the
 /// layout found satisfies every term (SAT separation, static terms) with the margin.
+/// Pairs get rows when their axis-aligned boxes come within clearance + 3 cm + extra_slack_m
+/// (a pair left out can only be caught one round later, re-linearized while overlapping).
 bool SolveFast(const Model& model, std::vector<Vector2>* p, const RefineOptions& options,
-               SolveStats* stats);
+               SolveStats* stats, double extra_slack_m = 0.0);
 
 /// Alternating projections onto the violated terms (push-apart): each sweep moves the movable
 /// objects of every violated term along its gradient until the term holds with the margin.
