@@ -1,5 +1,6 @@
 #include "spatialcot/planner/perception.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace spatialcot::planner {
@@ -63,6 +64,15 @@ void CompleteStacking(SceneGraph& graph) {
       if (!PolygonContains(s.footprint_S, g.footprint_pose_S.p(), 0.005)) continue;
       if (best == nullptr || s.height_m > best->height_m) best = &s;
     }
+    // Partly hidden supports (the lower plates of a stack show a crescent): an object clearly
+    // raised off the table whose bottom is at another's top, their footprints touching.
+    for (size_t j = 0; j < graph.objects.size() && best == nullptr && g.bottom_m >= 0.015; ++j) {
+      const SceneObject& s = graph.objects[j];
+      if (j == i || s.on == g.id || s.footprint_S.size() < 3 || g.footprint_S.size() < 3) continue;
+      if (std::abs(s.height_m - g.bottom_m) > 0.015) continue;
+      if (ConvexPolygonSeparation(s.footprint_S, g.footprint_S) > 0.01) continue;
+      if (best == nullptr || s.height_m > best->height_m) best = &s;
+    }
     if (best != nullptr) support[i] = best->id;
   }
   for (size_t i = 0; i < graph.objects.size(); ++i) {
@@ -73,6 +83,66 @@ void CompleteStacking(SceneGraph& graph) {
     g.on = support[i];
     graph.relations.push_back({g.id, "on", *support[i], 0.0});
     graph.relations.push_back({*support[i], "supports", g.id, 0.0});
+  }
+  // What stands on a support hides part of it: the support extends at least under it (its hull
+  // with theirs), from the top of each stack down.
+  const std::vector<SceneObject> seen = graph.objects;
+  for (size_t pass = 0; pass < graph.objects.size(); ++pass) {
+    bool changed = false;
+    for (size_t i = 0; i < graph.objects.size(); ++i) {
+      std::vector<Vector2> points = seen[i].footprint_S;
+      bool supports = false;
+      for (const SceneObject& a : graph.objects) {
+        if (a.on != graph.objects[i].id) continue;
+        supports = true;
+        points.insert(points.end(), a.footprint_S.begin(), a.footprint_S.end());
+      }
+      if (!supports) continue;
+      Polygon2 hull = ConvexHull(std::move(points));
+      if (hull.size() < 3 || hull == graph.objects[i].footprint_S) continue;
+      SceneObject& o = graph.objects[i];
+      const OrientedRectangle rect = MinAreaRectangle(hull);
+      o.footprint_S = std::move(hull);
+      o.footprint_pose_S = rect.pose;
+      o.footprint_size_m = rect.size_m;
+      changed = true;
+    }
+    if (!changed) break;
+  }
+}
+
+void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous) {
+  int next_id = 0;
+  for (const SceneObject& o : graph.objects) next_id = std::max(next_id, o.id + 1);
+  const size_t n_seen = graph.objects.size();
+  for (const SceneObject& p : previous) {
+    const Vector2 c = p.footprint_pose_S.p();
+    bool seen = false;
+    const SceneObject* cover = nullptr;
+    for (size_t i = 0; i < n_seen; ++i) {
+      const SceneObject& o = graph.objects[i];
+      if (o.category == p.category && (o.footprint_pose_S.p() - c).norm() < 0.05) seen = true;
+      // A cover stands on it: its bottom is at the hidden object's top.
+      if (o.height_m > p.height_m && o.bottom_m >= std::max(0.004, p.height_m - 0.01) &&
+          o.footprint_S.size() >= 3 && PolygonContains(o.footprint_S, c, 0.01) &&
+          (cover == nullptr || o.height_m < cover->height_m)) {
+        cover = &o;
+      }
+    }
+    if (seen || cover == nullptr) continue;
+    SceneObject hidden = p;
+    hidden.id = next_id++;
+    hidden.on.reset();
+    hidden.n_points = 0;
+    const int cover_id = cover->id;
+    graph.objects.push_back(std::move(hidden));
+    SceneObject& c_obj = *std::find_if(graph.objects.begin(), graph.objects.end(),
+                                       [&](const SceneObject& o) { return o.id == cover_id; });
+    if (!c_obj.on) {
+      c_obj.on = graph.objects.back().id;
+      graph.relations.push_back({cover_id, "on", graph.objects.back().id, 0.0});
+      graph.relations.push_back({graph.objects.back().id, "supports", cover_id, 0.0});
+    }
   }
 }
 
@@ -96,11 +166,17 @@ Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
     const double hull_area = std::abs(SignedArea(o.footprint_S));
     const double aspect = std::max(size.x(), size.y()) / std::min(size.x(), size.y());
     // A disc fills pi/4 ~ 0.785 of its bounding square, a box all of it.
-    const bool round = aspect < 1.15 && box_area > 0.0 && hull_area / box_area < 0.88;
+    // The disc must cover the hull (radius to its farthest vertex), and be the smaller cover.
+    double radius = 0.5 * std::max(size.x(), size.y());
+    for (const Vector2& v : o.footprint_S) {
+      radius = std::max(radius, (v - o.footprint_pose_S.p()).norm());
+    }
+    const bool round = aspect < 1.15 && box_area > 0.0 && hull_area / box_area < 0.88 &&
+                       M_PI * radius * radius < box_area;
     const double own_height = std::max(0.005, o.height_m - o.bottom_m);
     if (round) {
       t.shape = ShapeType::kCylinder;
-      const double d = std::max(size.x(), size.y());
+      const double d = 2.0 * radius;
       t.size_m = Vector3(d, d, own_height);
       t.pose = Pose2{o.footprint_pose_S.x, o.footprint_pose_S.y, 0.0};
     } else {

@@ -122,8 +122,10 @@ std::pair<Vector2, std::optional<std::string>> ResolveEnd(const TabletopScene& s
 }
 
 // Perception: the cloud in the table frame (W = T in the world; the robot knows where its table
-// is), without what lies below the table top, then the scene graph, its stacking completed.
-Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception) {
+// is), without what lies below the table top, then the scene graph with what the last
+// observation (`memory`) saw and is now covered, its stacking completed.
+Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
+                            std::vector<SceneObject>* memory) {
   scenegraph::BuilderOptions builder;
   builder.segment_by_labels = perception == Perception::kLabels;
   // Thin objects (a phone, a napkin) stand only millimetres above the table: keep the support
@@ -138,7 +140,10 @@ Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception) 
   builder.up_hint_F = Vector3::UnitZ();
   Result<SceneGraph> graph =
       scenegraph::BuildSceneGraph(TransformCloud(obs.cloud, obs.camera.X_WC(), -0.03), builder);
-  if (graph.ok()) CompleteStacking(*graph);
+  if (!graph.ok()) return graph;
+  RecallHidden(*graph, *memory);
+  CompleteStacking(*graph);
+  *memory = graph->objects;
   return graph;
 }
 
@@ -235,6 +240,12 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
         "the place for the " + planned.category +
         " is not reachable from this view (its end point is hidden or caught by another object)");
   }
+  // The world puts the object where the end ray lands (on a support: the hit on its top, not its
+  // centre): check that placement too.
+  solvers::PlannedMove landed = m;
+  landed.to = Pose2{landing.x(), landing.y(), m.to.yaw_rad};
+  SPATIALCOT_RETURN_IF_ERROR(
+      solvers::CheckMove(perceived, landed, clearance_m).WithContext("where the end point lands"));
   int graph_id = -1;
   for (const SceneObject& so : graph.objects) {
     if (PerceivedId(so.id) == o->id) graph_id = so.id;
@@ -503,6 +514,7 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
   const std::string prompt_id =
       options.rationale ? vlm::kPromptManipulationCotPlan : vlm::kPromptManipulationDirect;
   std::vector<std::string> history;
+  std::vector<SceneObject> memory;  // the objects of the last observation
   const int max_calls = task.step_limit + options.extra_reasoner_calls;
 
   for (int call = 0; call < max_calls && !world.finished(); ++call) {
@@ -511,7 +523,7 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
     step.prompt_id = prompt_id;
     const sim::Observation& obs = world.Observe();
 
-    const Result<SceneGraph> graph = Perceive(obs, options.perception);
+    const Result<SceneGraph> graph = Perceive(obs, options.perception, &memory);
     if (!graph.ok()) {
       record.message = "perception failed: " + graph.status().message();
       step.result = record.message;
@@ -595,7 +607,7 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
         // Close the loop at every move: perceive again and re-check the next planned move; when
         // it no longer holds, ask the reasoner again instead of executing it.
         const sim::Observation& fresh = world.Observe();
-        const Result<SceneGraph> fresh_graph = Perceive(fresh, options.perception);
+        const Result<SceneGraph> fresh_graph = Perceive(fresh, options.perception, &memory);
         if (!fresh_graph.ok()) break;
         const Result<vlm::ImageMove> again =
             RevalidateMove(*fresh_graph, fresh.camera, planned_moves[k], 0.5 * options.clearance_m);

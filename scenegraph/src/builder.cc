@@ -152,6 +152,32 @@ class Builder {
   int n_work_valid_ = 0;  // working points
   int n_inliers_ = 0;
   Vector3 vp_;  // the viewpoint in F (see FindPlane)
+
+  // Point i moved along its ray from the viewpoint to the median range of the points of the same
+  // segment within footprint_depth_filter_px pixels of it.
+  Vector3 FilteredAlongRay(int i, int segment, const std::vector<int>& seg_of_point) const {
+    const auto& p = cloud_.points[size_t(i)];
+    const Vector3 q(p.x, p.y, p.z);
+    const Vector3 ray = q - o_.viewpoint_F;
+    const double range = ray.norm();
+    if (!(range > 0.0)) return q;
+    const int W = static_cast<int>(cloud_.width), H = static_cast<int>(cloud_.height);
+    const int u0 = i % W, v0 = i / W, r = o_.footprint_depth_filter_px;
+    ranges_.clear();
+    for (int v = std::max(0, v0 - r); v <= std::min(H - 1, v0 + r); ++v) {
+      for (int u = std::max(0, u0 - r); u <= std::min(W - 1, u0 + r); ++u) {
+        const int k = v * W + u;
+        if (seg_of_point[size_t(k)] != segment) continue;
+        const auto& n = cloud_.points[size_t(k)];
+        ranges_.push_back((Vector3(n.x, n.y, n.z) - o_.viewpoint_F).norm());
+      }
+    }
+    if (ranges_.size() < 3) return q;
+    auto mid = ranges_.begin() + ranges_.size() / 2;
+    std::nth_element(ranges_.begin(), mid, ranges_.end());
+    return o_.viewpoint_F + ray * (*mid / range);
+  }
+  mutable std::vector<double> ranges_;
   Isometry3 X_FS_ = Isometry3::Identity();
   Isometry3 X_SF_ = Isometry3::Identity();
   Polygon2 hull_S_;
@@ -814,6 +840,11 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
   g.support.n_inliers = n_inliers_;
   s.n_support_inliers = n_inliers_;
   std::vector<int> obj_id_of_seg(segs.size(), -2);
+  // Footprints from ranges median-filtered within each object (organized clouds
+  // seen from a real viewpoint): depth noise moves points along their rays, and a hull of
+  // thousands of them grows by about three sigma per side.
+  const bool filter_depth = w_.organized && o_.footprint_depth_filter_px > 0 &&
+                            std::abs(n_.dot(o_.viewpoint_F) + d_) >= 0.02;
   for (size_t si = 0; si < segs.size(); ++si) {
     const auto& pts = orig[si];
     if (static_cast<int>(pts.size()) < (o_.segment_by_labels ? 1 : o_.min_object_points)) continue;
@@ -834,7 +865,8 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
       hi = hi.cwiseMax(q);
       rgb += Vector3(p.r, p.g, p.b);
       const Vector3 qs = X_SF_ * q;
-      xy.emplace_back(qs.x(), qs.y());
+      const Vector3 qf = filter_depth ? Vector3(X_SF_ * FilteredAlongRay(i, si, orig_seg)) : qs;
+      xy.emplace_back(qf.x(), qf.y());
       hs.push_back(static_cast<float>(qs.z()));
       if (p.label != 0) ++votes[p.label];
     }
@@ -845,7 +877,9 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
     obj.mean_rgb = rgb / cnt;
     obj.n_points = static_cast<int>(pts.size());
     obj.footprint_S = internal::ConvexHullBinned(xy, 0.001);
-    internal::MinAreaRectangle(obj.footprint_S, &obj.footprint_pose_S, &obj.footprint_size_m);
+    const OrientedRectangle rect = MinAreaRectangle(obj.footprint_S);
+    obj.footprint_pose_S = rect.pose;
+    obj.footprint_size_m = rect.size_m;
     // Robust bottom and top: the 2nd and 99th percentiles of the heights.
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 50, hs.end());
     obj.bottom_m = std::max(0.0, static_cast<double>(hs[hs.size() / 50]));
@@ -967,6 +1001,8 @@ void BuilderOptions::Validate() const {
   require(horizontal_surface_angle_deg > 0 && horizontal_surface_angle_deg < 90,
           "horizontal_surface_angle_deg must be in (0, 90)");
   require(viewpoint_F.allFinite(), "viewpoint_F must be finite");
+  require(footprint_depth_filter_px >= 0 && footprint_depth_filter_px <= 10,
+          "footprint_depth_filter_px must be in [0, 10]");
   require(!up_hint_F || (up_hint_F->allFinite() && up_hint_F->norm() > 1e-9),
           "up_hint_F must be a finite non-zero vector");
   require(near_distance_m >= 0 && direction_margin_m >= 0,

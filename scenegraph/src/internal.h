@@ -8,9 +8,7 @@
 
 namespace spatialcot::scenegraph::internal {
 
-/// Convex hull (CCW, no repeated vertex) of 2-D points; fewer than 3 distinct points give what
-/// there is.
-Polygon2 ConvexHull(std::vector<Vector2> points);
+using spatialcot::ConvexHull;
 
 /// Hull of the leftmost and rightmost point of each `bin_m` row of the points: the convex hull
 /// up to the row quantization, in linear time.
@@ -18,10 +16,6 @@ Polygon2 ConvexHullBinned(const std::vector<Vector2>& points, double bin_m);
 
 /// True when p lies inside the convex CCW polygon with every edge moved outwards by margin.
 bool InsideConvexGrown(const Polygon2& hull, const Vector2& p, double margin);
-
-/// Minimum-area enclosing rectangle of a convex polygon: centre pose (yaw of its first axis) and
-/// size.
-void MinAreaRectangle(const Polygon2& hull, Pose2* pose, Vector2* size_m);
 
 /// Indices of the neighbours within `radius_m` of each point (kd-tree, PCL), self excluded.
 std::vector<std::vector<int>> RadiusNeighbours(const std::vector<Eigen::Vector3f>& points,

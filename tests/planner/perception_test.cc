@@ -56,5 +56,39 @@ TEST(PerceptionTest, CompleteStackingNeverMakesACycle) {
   EXPECT_TRUE(PerceivedScene(g).ok());
 }
 
+TEST(PerceptionTest, RecallHiddenKeepsWhatIsCoveredNow) {
+  SceneObject napkin = Square(3, {0.0, 0.0}, 0.16, 0.0, 0.009);
+  napkin.category = "napkin";
+  SceneObject box = Square(4, {0.3, 0.1}, 0.2, 0.0, 0.15);
+  box.category = "box";
+  const std::vector<SceneObject> previous = {napkin, box};
+  SceneGraph g;
+  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
+  SceneObject plate = Square(0, {0.01, 0.0}, 0.26, 0.008, 0.032);  // now on the napkin
+  plate.category = "plate";
+  SceneObject moved_box = Square(1, {0.35, 0.1}, 0.2, 0.0, 0.151);  // moved by 5 cm: seen
+  moved_box.category = "box";
+  SceneObject far_box = Square(2, {-0.3, 0.1}, 0.2, 0.0, 0.16);  // another one
+  far_box.category = "box";
+  g.objects = {plate, moved_box, far_box};
+  RecallHidden(g, previous);
+  ASSERT_EQ(g.objects.size(), 4u);
+  const SceneObject& hidden = g.objects.back();
+  EXPECT_EQ(hidden.category, "napkin");
+  EXPECT_EQ(hidden.id, 3);
+  EXPECT_EQ(g.objects[0].on, std::optional<int>(3));
+
+  // A box moved 30 cm: its old centre lies in no raised object's footprint; not recalled, and
+  // never recalled under itself (its bottom is on the table).
+  SceneGraph h;
+  h.support = g.support;
+  SceneObject big_box = Square(0, {0.25, 0.1}, 0.3, 0.0, 0.16);
+  big_box.category = "box";
+  h.objects = {big_box};
+  RecallHidden(h, {box});
+  EXPECT_EQ(h.objects.size(), 1u);
+  EXPECT_FALSE(h.objects[0].on.has_value());
+}
+
 }  // namespace
 }  // namespace spatialcot::planner

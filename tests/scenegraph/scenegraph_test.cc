@@ -509,6 +509,32 @@ TEST(BuildSceneGraph, GeometricModeIgnoresLabelsAndNeedsHeight) {
   }
 }
 
+TEST(BuildSceneGraph, DepthFilterKeepsFootprintsTight) {
+  // Depth noise moves points along their rays; a hull of them grows by about three sigma per
+  // side unless ranges are median-filtered first.
+  double err_on = 0, err_off = 0;
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const Synthetic s = MakeScene(seed);
+    BuilderOptions on;
+    on.segment_by_labels = true;
+    BuilderOptions off = on;
+    off.footprint_depth_filter_px = 0;
+    const auto g_on = BuildSceneGraph(s.cloud_C, on);
+    const auto g_off = BuildSceneGraph(s.cloud_C, off);
+    ASSERT_TRUE(g_on.ok() && g_off.ok());
+    for (const SceneGraph* g : {&*g_on, &*g_off}) {
+      // The left box, 0.12 x 0.12 m, unoccluded.
+      const Isometry3 X_CW = s.camera.X_WC().inverse();
+      const SceneObject* o = ObjectNear(*g, X_CW * Vector3(-0.19, 0.01, 0.05), 0.05);
+      ASSERT_NE(o, nullptr);
+      const double err = (o->footprint_size_m - Vector2(0.12, 0.12)).cwiseAbs().maxCoeff();
+      (g == &*g_on ? err_on : err_off) = std::max(g == &*g_on ? err_on : err_off, err);
+    }
+  }
+  EXPECT_LT(err_on, 0.005);
+  EXPECT_LT(err_on, err_off);
+}
+
 TEST(BuildSceneGraph, OptionsValidate) {
   BuilderOptions o;
   EXPECT_NO_THROW(o.Validate());

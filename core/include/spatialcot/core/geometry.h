@@ -78,4 +78,18 @@ double SeparationAlongAxis(const Polygon2& a, const Polygon2& b, const Vector2& 
 /// when they overlap. -infinity when neither polygon has an edge.
 double ConvexPolygonSeparation(const Polygon2& a, const Polygon2& b);
 
+/// Convex hull (CCW, no repeated vertex) of 2-D points (Andrew's monotone chain); fewer than 3
+/// distinct points give what there is.
+Polygon2 ConvexHull(std::vector<Vector2> points);
+
+/// A rectangle: centre pose (yaw of its first axis, in (-pi/2, pi/2]) and side lengths.
+struct OrientedRectangle {
+  Pose2 pose;
+  Vector2 size_m = Vector2::Zero();
+};
+
+/// Minimum-area enclosing rectangle of a convex polygon (one of its sides lies on a hull edge);
+/// the empty polygon gives a zero rectangle.
+OrientedRectangle MinAreaRectangle(const Polygon2& convex_hull);
+
 }  // namespace spatialcot

@@ -23,15 +23,26 @@ PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC,
 /// Completes the graph's stacking where the builder's height rule misses thin objects (a napkin
 /// on a plate): an object raised off the support (bottom >= 4 mm) whose footprint centre lies
 /// over another object whose top is within 15 mm of its bottom stands on the highest such object;
-/// the `on` and `supports` relations are added. Objects with a support keep it.
+/// so does an object clearly raised (bottom >= 15 mm) whose footprint touches (within 1 cm) such
+/// an object's (a support partly hidden under it shows only a sliver). The `on` and `supports`
+/// relations are added. Objects with a support keep it. A support's footprint then grows to the
+/// hull of its own and of the footprints of what stands on it (what covers it hides its extent).
 void CompleteStacking(SceneGraph& graph);
+
+/// Object permanence: every object of the `previous` observation's graph that is not seen again
+/// (no object of its category within 5 cm) while an object whose bottom is at its top (within
+/// 1 cm) now covers its footprint centre is added back (new id, no pixels), and the covering
+/// object stands on it (unless it stands on something else already). Call before
+/// CompleteStacking.
+void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous);
 
 /// The scene graph object id as a perceived-scene object id: 7 -> "o7".
 std::string PerceivedId(int scene_object_id);
 
 /// A TabletopScene estimated from a scene graph whose support frame is the table frame: the
-/// table outline from the support hull, each object's footprint from its points (a disc when the
-/// footprint is round — hull area close to pi/4 of its box —, else its oriented box), its own
+/// table outline from the support hull, each object's footprint covering its hull (a disc — to
+/// the hull's farthest vertex — when the hull is round, area close to pi/4 of its box, and that
+/// disc is smaller than the box; else the oriented box), its own
 /// height (top minus bottom) and its support. kFailedPrecondition when the graph has no support
 /// outline.
 Result<TabletopScene> PerceivedScene(const SceneGraph& graph);

@@ -92,6 +92,11 @@ struct BuilderOptions {
   std::vector<uint32_t> support_labels;
   std::map<uint32_t, std::string> label_categories;
 
+  /// Organized clouds: radius in pixels of the median filter of ranges (along the rays from
+  /// viewpoint_F, within each object) applied before footprints are measured; 0 =
+  /// off. Not applied when viewpoint_F lies on the support plane (no sensor position known).
+  int footprint_depth_filter_px = 2;
+
   // --- relations ---
   /// Sensor position in the cloud frame F (orients the normal, defines left/right/front/behind).
   Vector3 viewpoint_F = Vector3::Zero();
