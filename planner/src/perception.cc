@@ -52,37 +52,51 @@ Polygon2 ErodeConvex(const Polygon2& polygon, double d) {
 }
 
 void CompleteStacking(SceneGraph& graph) {
-  std::vector<std::optional<int>> support(graph.objects.size());
-  for (size_t i = 0; i < graph.objects.size(); ++i) {
+  const size_t n = graph.objects.size();
+  std::vector<std::optional<int>> support(n);
+  for (size_t i = 0; i < n; ++i) {
     const SceneObject& g = graph.objects[i];
-    if (g.on || g.bottom_m < 0.004) continue;
+    support[i] = g.on;
+    if (g.footprint_S.size() < 3) continue;
+    // Objects on one support never overlap: footprints that overlap (by more than 1 cm, or one
+    // over the other's centre) are a stack, and an object stands on the highest one under it.
+    // This overrides the builder's choice, made from noisy bottoms.
     const SceneObject* best = nullptr;
-    for (size_t j = 0; j < graph.objects.size(); ++j) {
+    for (size_t j = 0; j < n; ++j) {
       const SceneObject& s = graph.objects[j];
-      if (j == i || s.on == g.id) continue;
-      if (std::abs(s.height_m - g.bottom_m) > 0.015) continue;
-      if (!PolygonContains(s.footprint_S, g.footprint_pose_S.p(), 0.005)) continue;
-      if (best == nullptr || s.height_m > best->height_m) best = &s;
+      if (j == i || s.footprint_S.size() < 3 || s.height_m > g.height_m - 0.005) continue;
+      const bool overlap = ConvexPolygonSeparation(s.footprint_S, g.footprint_S) < -0.01 ||
+                           PolygonContains(s.footprint_S, g.footprint_pose_S.p(), 0.005);
+      if (overlap && (best == nullptr || s.height_m > best->height_m)) best = &s;
     }
     // Partly hidden supports (the lower plates of a stack show a crescent): an object clearly
     // raised off the table whose bottom is at another's top, their footprints touching.
-    for (size_t j = 0; j < graph.objects.size() && best == nullptr && g.bottom_m >= 0.015; ++j) {
+    for (size_t j = 0; j < n && best == nullptr && !g.on && g.bottom_m >= 0.015; ++j) {
       const SceneObject& s = graph.objects[j];
-      if (j == i || s.on == g.id || s.footprint_S.size() < 3 || g.footprint_S.size() < 3) continue;
-      if (std::abs(s.height_m - g.bottom_m) > 0.015) continue;
+      if (j == i || s.footprint_S.size() < 3) continue;
+      if (std::abs(s.height_m - g.bottom_m) > 0.015 || s.height_m > g.height_m - 0.005) continue;
       if (ConvexPolygonSeparation(s.footprint_S, g.footprint_S) > 0.01) continue;
       if (best == nullptr || s.height_m > best->height_m) best = &s;
     }
     if (best != nullptr) support[i] = best->id;
   }
-  for (size_t i = 0; i < graph.objects.size(); ++i) {
-    if (!support[i]) continue;
-    SceneObject& g = graph.objects[i];
-    // Two thin objects over each other's centres: keep the graph acyclic.
-    if (const SceneObject* s = graph.Find(*support[i]); s == nullptr || s->on == g.id) continue;
-    g.on = support[i];
-    graph.relations.push_back({g.id, "on", *support[i], 0.0});
-    graph.relations.push_back({*support[i], "supports", g.id, 0.0});
+  // Apply, never closing a cycle; the "on" / "supports" relations follow.
+  for (SceneObject& g : graph.objects) g.on.reset();
+  for (size_t i = 0; i < n; ++i) {
+    if (!support[i] || !graph.Has(*support[i]) || *support[i] == graph.objects[i].id) continue;
+    bool cycle = false;
+    for (std::optional<int> s = support[i]; s && !cycle; s = graph.Get(*s).on) {
+      cycle = *s == graph.objects[i].id;
+    }
+    if (!cycle) graph.objects[i].on = support[i];
+  }
+  std::erase_if(graph.relations, [](const SceneRelation& r) {
+    return r.relation == "on" || r.relation == "supports";
+  });
+  for (const SceneObject& g : graph.objects) {
+    if (!g.on) continue;
+    graph.relations.push_back({g.id, "on", *g.on, 0.0});
+    graph.relations.push_back({*g.on, "supports", g.id, 0.0});
   }
   // What stands on a support hides part of it: the support extends at least under it (its hull
   // with theirs), from the top of each stack down.

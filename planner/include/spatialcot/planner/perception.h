@@ -20,13 +20,14 @@ namespace spatialcot::planner {
 PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC,
                           double min_z_T = -std::numeric_limits<double>::infinity());
 
-/// Completes the graph's stacking where the builder's height rule misses thin objects (a napkin
-/// on a plate): an object raised off the support (bottom >= 4 mm) whose footprint centre lies
-/// over another object whose top is within 15 mm of its bottom stands on the highest such object;
-/// so does an object clearly raised (bottom >= 15 mm) whose footprint touches (within 1 cm) such
-/// an object's (a support partly hidden under it shows only a sliver). The `on` and `supports`
-/// relations are added. Objects with a support keep it. A support's footprint then grows to the
-/// hull of its own and of the footprints of what stands on it (what covers it hides its extent).
+/// Re-derives the graph's stacking from footprints, robust to noisy bottoms and thin objects:
+/// objects on one support never overlap, so an object whose footprint overlaps (by more than
+/// 1 cm, or covers the centre of) lower objects stands on the highest of them (overriding the
+/// builder); one clearly raised (bottom >= 15 mm) and touching (within 1 cm) an object whose top
+/// is at its bottom stands on it (a support partly hidden under it shows only a sliver); else
+/// the builder's support stays. Never closes a cycle; `on` / `supports` relations follow. A
+/// support's footprint then grows to the hull of its own and of the footprints of what stands on
+/// it (what covers it hides its extent).
 void CompleteStacking(SceneGraph& graph);
 
 /// Object permanence: every object of the `previous` observation's graph that is not seen again
