@@ -51,7 +51,9 @@ struct ResolvedMove {
 const SceneObject* ObjectUnder(const SceneGraph& graph, const PinholeCamera& camera,
                                const Vector2& xy) {
   if (const SceneObject* o = scenegraph::ObjectAtPixel(graph, xy, 8.0)) return o;
-  return scenegraph::ObjectAt(graph, camera, xy);
+  if (const SceneObject* o = scenegraph::ObjectAt(graph, camera, xy)) return o;
+  // A point that misses every object: the nearest object seen within 48 pixels.
+  return scenegraph::ObjectAtPixel(graph, xy, 48.0);
 }
 
 // Object knowledge: whether things can be put on an object of this category (a plate, a book, a
@@ -266,7 +268,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
 
   // 1. Resolve each proposed move to an object and a target. A plan is a sequence: each move is
   // read on the scene the earlier ones leave (an object moved away uncovers what was under or
-  // behind it; its old place is free for later ends).
+  // behind it; its old place is free for later ends, its new place may receive them).
   std::vector<ResolvedMove> resolved;
   std::set<std::string> moved;
   TabletopScene state = perceived;
@@ -274,12 +276,12 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     const SceneObject* picked = ObjectUnder(graph, camera, plan[i].start_norm);
     std::optional<std::string> id;
     if (picked != nullptr) id = PerceivedId(picked->id);
-    if (!resolved.empty()) {
+    // The seen object at the start, unless an earlier move took it away: then what its ray
+    // meets now (what was under or behind it).
+    if (id && moved.count(*id)) {
       const RayHit hit = FirstHit(state, camera, plan[i].start_norm, "");
-      if ((id && moved.count(*id)) || (hit.object != nullptr && moved.count(hit.object->id))) {
-        id.reset();
-        if (hit.object != nullptr) id = hit.object->id;
-      }
+      id.reset();
+      if (hit.object != nullptr) id = hit.object->id;
     }
     if (!id) {
       if (i == 0) {

@@ -346,6 +346,11 @@ Result<TabletopInstruction> ParseTabletopInstruction(std::string_view text) {
 namespace {
 
 constexpr double kRelationMargin = 0.01;  // docs/tasks.md binary-relation margin
+// Relations are stated with room to spare (a refiner projects noisy proposals onto their
+// boundary, and footprints are perceived to a few millimetres), and checked with a little.
+constexpr double kStatedMargin = kRelationMargin + 0.01;
+constexpr double kStatedNearSlack = 0.02;
+constexpr double kCheckSlack = 0.004;
 constexpr double kNearBase = 0.15;        // "next to": 0.15 m plus both bounding radii
 constexpr double kDiningNear = 0.25;      // fork/knife to plate
 constexpr double kGlassNear = 0.35;       // glass/cup to plate
@@ -840,23 +845,30 @@ std::vector<std::string> Check(const TabletopInstruction& in, const World& w) {
       };
       const auto forks = on_table(OfCategory(w, "fork"));
       const auto knives = on_table(OfCategory(w, "knife"));
-      if (!MatchAll(forks, plates, rel(Relation::kLeftOf, kRelationMargin, kDiningNear))) {
+      if (!MatchAll(
+              forks, plates,
+              rel(Relation::kLeftOf, kRelationMargin + kCheckSlack, kDiningNear - kCheckSlack))) {
         unmet.push_back("not every fork is left of and next to its own plate");
       }
-      if (!MatchAll(knives, plates, rel(Relation::kRightOf, kRelationMargin, kDiningNear))) {
+      if (!MatchAll(
+              knives, plates,
+              rel(Relation::kRightOf, kRelationMargin + kCheckSlack, kDiningNear - kCheckSlack))) {
         unmet.push_back("not every knife is right of and next to its own plate");
       }
       if (!MatchAll(OfCategory(w, "spoon"), knives,
-                    rel(Relation::kRightOf, kRelationMargin, inf))) {
+                    rel(Relation::kRightOf, kRelationMargin + kCheckSlack, inf))) {
         unmet.push_back("not every spoon is right of its own knife");
       }
       std::vector<const Item*> drinks = OfCategory(w, "glass");
       for (const Item* c : OfCategory(w, "cup")) drinks.push_back(c);
       if (drinks.size() > plates.size()) drinks.resize(plates.size());
-      if (!MatchAll(drinks, plates, rel(Relation::kBehind, kRelationMargin, kGlassNear))) {
+      if (!MatchAll(
+              drinks, plates,
+              rel(Relation::kBehind, kRelationMargin + kCheckSlack, kGlassNear - kCheckSlack))) {
         unmet.push_back("not every glass or cup is behind and near its own plate");
       }
-      if (!MatchAll(OfCategory(w, "napkin"), forks, rel(Relation::kLeftOf, kRelationMargin, inf))) {
+      if (!MatchAll(OfCategory(w, "napkin"), forks,
+                    rel(Relation::kLeftOf, kRelationMargin + kCheckSlack, inf))) {
         unmet.push_back("not every napkin is left of its own fork");
       }
       break;
@@ -904,7 +916,8 @@ std::vector<std::string> Check(const TabletopInstruction& in, const World& w) {
         ymin = std::min(ymin, it->pose.y);
         ymax = std::max(ymax, it->pose.y);
       }
-      if (ymax - ymin > kAlignTolerance) unmet.push_back("the objects are not in one row");
+      if (ymax - ymin > kAlignTolerance - kCheckSlack)
+        unmet.push_back("the objects are not in one row");
       std::sort(items.begin(), items.end(),
                 [](const Item* a, const Item* b) { return a->pose.x < b->pose.x; });
       for (size_t k = 0; k + 1 < items.size(); ++k) {
@@ -912,7 +925,7 @@ std::vector<std::string> Check(const TabletopInstruction& in, const World& w) {
         const Item& b = *items[k + 1];
         if (Area(a) > Area(b) + 1e-9) {
           unmet.push_back("the " + Name(a) + " is larger than the " + Name(b) + " on its right");
-        } else if (!LeftOf(a, a.pose, b, b.pose, kRelationMargin)) {
+        } else if (!LeftOf(a, a.pose, b, b.pose, kRelationMargin + kCheckSlack)) {
           unmet.push_back("the " + Name(a) + " is not clearly left of the " + Name(b));
         }
       }
@@ -947,8 +960,9 @@ std::vector<std::string> Check(const TabletopInstruction& in, const World& w) {
       const auto a = OfCategory(w, in.category_a), b = OfCategory(w, in.category_b);
       if (a.empty() || b.empty()) {
         unmet.push_back("a named object is missing");
-      } else if (!RelationHolds(in.relation, *a[0], a[0]->pose, *b[0], b[0]->pose, kRelationMargin,
-                                NearMax(*a[0], *b[0]))) {
+      } else if (!RelationHolds(in.relation, *a[0], a[0]->pose, *b[0], b[0]->pose,
+                                kRelationMargin + kCheckSlack,
+                                NearMax(*a[0], *b[0]) - kCheckSlack)) {
         unmet.push_back("the " + in.category_a + " is not " + RelationName(in.relation) + " the " +
                         in.category_b);
       }
@@ -1254,9 +1268,9 @@ Status DiningLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
                                seat);
       }
       L.SetTarget(it.id, {*spot, std::nullopt, reason});
-      plan.relations.push_back({r.rel, it.id, ref.id, kRelationMargin, 0.0});
+      plan.relations.push_back({r.rel, it.id, ref.id, kStatedMargin, 0.0});
       if (std::isfinite(r.max_m)) {
-        plan.relations.push_back({Relation::kNear, it.id, ref.id, 0.0, r.max_m});
+        plan.relations.push_back({Relation::kNear, it.id, ref.id, 0.0, r.max_m - kStatedNearSlack});
       }
     }
   }
@@ -1449,7 +1463,7 @@ Status LineUpLayout(Layout& L, Plan& plan) {
   for (size_t k = 0; k < items.size(); ++k) {
     const Item& it = *items[k];
     if (k + 1 < items.size()) {
-      plan.relations.push_back({Relation::kLeftOf, it.id, items[k + 1]->id, kRelationMargin, 0.0});
+      plan.relations.push_back({Relation::kLeftOf, it.id, items[k + 1]->id, kStatedMargin, 0.0});
     }
     if (!it.on && (it.pose.p() - (*best)[k].p()).norm() < kRowTolerance) continue;
     std::string why = Capital(The(it)) + " is number " + std::to_string(k + 1) + " of " +
@@ -1548,8 +1562,8 @@ Status SingleRelationLayout(const TabletopInstruction& in, Layout& L, Plan& plan
   plan.intent = "The " + in.category_a + " has to be " + rel_words + " the " + in.category_b + ".";
   const double near_max = NearMax(*a, *b);
   plan.relations.push_back({in.relation, a->id, b->id,
-                            in.relation == Relation::kNear ? 0.0 : kRelationMargin,
-                            in.relation == Relation::kNear ? near_max : 0.0});
+                            in.relation == Relation::kNear ? 0.0 : kStatedMargin,
+                            in.relation == Relation::kNear ? near_max - kStatedNearSlack : 0.0});
   if (b->on && *b->on == a->id) {
     SPATIALCOT_RETURN_IF_ERROR(L.PlaceOnTable(b->id, b->pose.p(),
                                               "The " + in.category_b + " stands on the " +
@@ -1557,7 +1571,8 @@ Status SingleRelationLayout(const TabletopInstruction& in, Layout& L, Plan& plan
                                                   in.category_b + " on the table."));
   }
   const Pose2 bp = L.FinalPose(b->id);
-  if (!a->on && RelationHolds(in.relation, *a, a->pose, *b, bp, kRelationMargin, near_max)) {
+  if (!a->on &&
+      RelationHolds(in.relation, *a, a->pose, *b, bp, kRelationMargin + 0.005, near_max - 0.01)) {
     return Status::Ok();
   }
   const Vector2 ha = HalfExtents(a->fp, a->pose.yaw_rad);
