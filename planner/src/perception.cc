@@ -205,6 +205,16 @@ Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
   for (auto& t : scene.objects) {
     if (t.on && !scene.Has(*t.on)) t.on.reset();
   }
+  // A stacked object's own height is its measured top minus its support's measured top, so
+  // that heights along a stack add up to the measured tops (where end rays land), not to a sum
+  // of noisy thicknesses.
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    TableObject& t = scene.objects[i];
+    if (!t.on || !graph.objects[i].on) continue;
+    const SceneObject* support = graph.Find(*graph.objects[i].on);
+    if (support == nullptr) continue;
+    t.size_m.z() = std::max(0.005, graph.objects[i].height_m - support->height_m);
+  }
   if (Status s = scene.Validate(); !s.ok()) return s.WithContext("perceived scene");
   return scene;
 }

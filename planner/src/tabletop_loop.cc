@@ -149,6 +149,24 @@ Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
   return graph;
 }
 
+// Where an object stacked on `support` goes: the support's centre, moved towards the table's
+// centre while its footprint would stick out of the table there (the world counts that as leaving
+// the table), as long as its centre stays 1 cm inside the support.
+Vector2 StackedSpot(const TabletopScene& scene, const TableObject& o, const TableObject& support) {
+  Vector2 p = support.pose.p();
+  const Vector2 centre = PolygonCentroid(scene.table.polygon_T);
+  for (int k = 0; k < 10; ++k) {
+    const double e = FootprintExcursion(o.footprint(), Pose2{p.x(), p.y(), o.pose.yaw_rad},
+                                        scene.table.polygon_T);
+    const Vector2 d = centre - p;
+    if (e <= -0.003 || d.norm() < 1e-6) break;
+    const Vector2 q = p + d.normalized() * std::min(d.norm(), e + 0.005);
+    if (FootprintPointSignedDistance(support.footprint(), support.pose, q) > -0.01) break;
+    p = q;
+  }
+  return p;
+}
+
 // Image points of a planned move, the way the world casts rays: start = the top-face centre of
 // the object, end = the target footprint centre at its support's top height.
 Result<vlm::ImageMove> ToImage(const solvers::PlannedMove& move, const TabletopScene& before,
@@ -229,7 +247,8 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
     if (s == nullptr || s->id == o->id)
       return FailedPreconditionError("the planned support is no longer there");
     m.to_on = s->id;
-    m.to = Pose2{s->pose.x, s->pose.y, o->pose.yaw_rad};
+    const Vector2 spot = StackedSpot(perceived, *o, *s);
+    m.to = Pose2{spot.x(), spot.y(), o->pose.yaw_rad};
   }
   SPATIALCOT_RETURN_IF_ERROR(solvers::CheckMove(perceived, m, clearance_m));
   SPATIALCOT_ASSIGN_OR_RETURN(vlm::ImageMove image, ToImage(m, perceived, camera));
@@ -410,11 +429,14 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     shift = std::max(shift, (solution->poses[i].p() - o.pose.p()).norm());
     o.pose = solution->poses[i];
   }
-  for (TableObject& o : target.objects) {  // stacked objects follow their refined supports
-    if (o.on && moved.count(o.id)) {
-      const TableObject& s = target.Get(*o.on);
-      o.pose.x = s.pose.x;
-      o.pose.y = s.pose.y;
+  // Stacked objects follow their refined supports (bottom-up along chains).
+  for (size_t pass = 0; pass < target.objects.size(); ++pass) {
+    for (TableObject& o : target.objects) {
+      if (o.on && moved.count(o.id)) {
+        const Vector2 spot = StackedSpot(target, o, target.Get(*o.on));
+        o.pose.x = spot.x();
+        o.pose.y = spot.y();
+      }
     }
   }
   std::ostringstream ns;
@@ -427,6 +449,14 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   solvers::SequencerOptions seq;
   seq.clearance_m = options.clearance_m;
   seq.position_tolerance_m = 0.01;
+  if (getenv("SPATIALCOT_DEBUG")) {
+    for (const auto& t : target.objects) {
+      const auto& p = perceived.Get(t.id);
+      fprintf(stderr, "  SEQ %s %s %.3f %.3f on %s -> %.3f %.3f on %s size %.3f %.3f\n",
+              t.id.c_str(), t.category.c_str(), p.pose.x, p.pose.y, p.on ? p.on->c_str() : "-",
+              t.pose.x, t.pose.y, t.on ? t.on->c_str() : "-", t.size_m.x(), t.size_m.y());
+    }
+  }
   SPATIALCOT_ASSIGN_OR_RETURN(const auto moves,
                               solvers::SequenceRearrangement(perceived, target, seq));
   if (moves.empty())
@@ -577,7 +607,22 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
     std::vector<vlm::ImageMove> to_execute;
     std::vector<RefinedMove> planned_moves;
     if (options.refine) {
-      const Result<Refined> refined = RefineProposal(*graph, obs.camera, *out, options);
+      Result<Refined> refined = RefineProposal(*graph, obs.camera, *out, options);
+      if (!refined.ok() && out->layout.size() > 1) {
+        // The whole plan cannot be made valid: refine its first move alone.
+        vlm::ReasonerOutput first = *out;
+        first.layout.clear();
+        Result<Refined> alone = RefineProposal(*graph, obs.camera, first, options);
+        if (alone.ok()) {
+          alone->note = "whole plan not valid (" + refined.status().message() +
+                        "); the first move alone: " + alone->note;
+          refined = std::move(alone);
+        } else {
+          refined = Status(
+              refined.status().code(),
+              refined.status().message() + "; the first move alone: " + alone.status().message());
+        }
+      }
       if (!refined.ok()) {
         step.refinement = "not executed: " + refined.status().message();
         step.result = "skipped";
