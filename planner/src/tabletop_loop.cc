@@ -449,14 +449,6 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   solvers::SequencerOptions seq;
   seq.clearance_m = options.clearance_m;
   seq.position_tolerance_m = 0.01;
-  if (getenv("SPATIALCOT_DEBUG")) {
-    for (const auto& t : target.objects) {
-      const auto& p = perceived.Get(t.id);
-      fprintf(stderr, "  SEQ %s %s %.3f %.3f on %s -> %.3f %.3f on %s size %.3f %.3f\n",
-              t.id.c_str(), t.category.c_str(), p.pose.x, p.pose.y, p.on ? p.on->c_str() : "-",
-              t.pose.x, t.pose.y, t.on ? t.on->c_str() : "-", t.size_m.x(), t.size_m.y());
-    }
-  }
   SPATIALCOT_ASSIGN_OR_RETURN(const auto moves,
                               solvers::SequenceRearrangement(perceived, target, seq));
   if (moves.empty())
