@@ -147,8 +147,8 @@ void RegisterSolverCommands(CLI::App& app) {
   auto refine_args = std::make_shared<RefineArgs>();
   CLI::App* refine = app.add_subcommand("refine", "Refine a placement problem (docs/solvers.md)");
   refine->add_option("problem", refine_args->problem_path, "Placement problem JSON")->required();
-  refine->add_option("--solver", refine_args->solver, "ceres, ipopt or auto")
-      ->check(CLI::IsMember({"ceres", "ipopt", "auto"}));
+  refine->add_option("--solver", refine_args->solver, "auto (default), fast, ceres or ipopt")
+      ->check(CLI::IsMember({"ceres", "ipopt", "auto", "fast"}));
   refine->add_option("--seed", refine_args->seed, "Seed of the restarts");
   refine->add_option("--json", refine_args->json_out, "Output JSON")->required();
   refine->callback([refine_args] { RunRefine(*refine_args); });
