@@ -135,7 +135,14 @@ void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous) {
     const SceneObject* cover = nullptr;
     for (size_t i = 0; i < n_seen; ++i) {
       const SceneObject& o = graph.objects[i];
-      if (o.category == p.category && (o.footprint_pose_S.p() - c).norm() < 0.05) seen = true;
+      // Seen again: an object of its category near its centre, or over its old footprint (a
+      // part of it still shows).
+      if (o.category == p.category &&
+          ((o.footprint_pose_S.p() - c).norm() < 0.05 ||
+           (o.footprint_S.size() >= 3 && p.footprint_S.size() >= 3 &&
+            ConvexPolygonSeparation(o.footprint_S, p.footprint_S) < -0.01))) {
+        seen = true;
+      }
       // A cover stands on it: its bottom is at the hidden object's top.
       if (o.height_m > p.height_m && o.bottom_m >= std::max(0.004, p.height_m - 0.01) &&
           o.footprint_S.size() >= 3 && PolygonContains(o.footprint_S, c, 0.01) &&

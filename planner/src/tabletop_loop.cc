@@ -236,6 +236,17 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
   if (!perceived.ObjectsOn(o->id).empty()) {
     return FailedPreconditionError("something stands on the " + planned.category + " to move");
   }
+  // The world picks the top of a stack: refuse when anything higher overlaps the object, even if
+  // perception did not find it standing on it.
+  for (const TableObject& other : perceived.objects) {
+    if (other.id == o->id || TopHeight(perceived, other) <= TopHeight(perceived, *o) + 0.005) {
+      continue;
+    }
+    if (FootprintSignedDistance(o->footprint(), o->pose, other.footprint(), other.pose) < -0.01) {
+      return FailedPreconditionError("the " + other.category + " may stand on the " +
+                                     planned.category + " to move");
+    }
+  }
   solvers::PlannedMove m;
   m.object_id = o->id;
   m.from = o->pose;

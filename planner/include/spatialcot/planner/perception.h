@@ -31,10 +31,10 @@ PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC,
 void CompleteStacking(SceneGraph& graph);
 
 /// Object permanence: every object of the `previous` observation's graph that is not seen again
-/// (no object of its category within 5 cm) while an object whose bottom is at its top (within
-/// 1 cm) now covers its footprint centre is added back (new id, no pixels), and the covering
-/// object stands on it (unless it stands on something else already). Call before
-/// CompleteStacking.
+/// (no object of its category within 5 cm or overlapping its old footprint) while an object whose
+/// bottom is at its top (within 1 cm) now covers its footprint centre is added back (new id, no
+/// pixels), and the covering object stands on it (unless it stands on something else already). Call
+/// before CompleteStacking.
 void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous);
 
 /// The scene graph object id as a perceived-scene object id: 7 -> "o7".
