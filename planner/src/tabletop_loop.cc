@@ -13,6 +13,7 @@
 #include "spatialcot/scenegraph/queries.h"
 #include "spatialcot/sim/categories.h"
 #include "spatialcot/sim/overlay.h"
+#include "spatialcot/sim/render.h"
 #include "spatialcot/sim/world.h"
 #include "spatialcot/solvers/placement.h"
 #include "spatialcot/solvers/sequencer.h"
@@ -63,9 +64,9 @@ bool CanHoldThings(const std::string& category) {
   return info == nullptr || info->can_support;
 }
 
-// The first object a ray through an image point meets in the perceived scene (objects are their
-// footprints extruded from their base to their top), found by marching along the ray in 2 mm
-// steps; `ignore_id` is left out. `through_top`: the ray entered through the top face.
+// The first object a ray through an image point meets in the perceived scene, cast exactly as
+// the world casts its rays (sim::CastRay: footprints extruded from their base to their top);
+// `ignore_id` is left out. `through_top`: the ray entered through the top face.
 struct RayHit {
   const TableObject* object = nullptr;
   bool through_top = false;
@@ -82,28 +83,15 @@ RayHit FirstHit(const TabletopScene& scene, const PinholeCamera& camera, const V
       IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, 0}, Vector3::UnitZ()));
   if (!table_hit.ok()) return hit;
   hit.table_xy = table_hit->head<2>();
-  const double t_table = (*table_hit - ray.origin).norm();
-  const Footprint point = Footprint::Disc(1e-6);
-  constexpr double kStep = 0.002;
-  for (double t = 0.0; t < t_table; t += kStep) {
-    const Vector3 p = ray.origin + t * ray.direction;
-    for (const TableObject& o : scene.objects) {
-      if (o.id == ignore_id) continue;
-      const double base = scene.BaseHeight(o.id), top = base + o.height_m();
-      if (p.z() > top || p.z() < base) continue;
-      if (FootprintSignedDistance(o.footprint(), o.pose, point, Pose2{p.x(), p.y(), 0}) > 0.0)
-        continue;
-      const Vector3 prev = ray.origin + std::max(0.0, t - kStep) * ray.direction;
-      hit.object = &o;
-      hit.through_top = prev.z() > top;
-      hit.point = p;
-      if (hit.through_top) {
-        const auto on_top =
-            IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, top}, Vector3::UnitZ()));
-        if (on_top.ok()) hit.point = *on_top;
-      }
-      return hit;
-    }
+  int ignore = -1;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    if (scene.objects[i].id == ignore_id) ignore = static_cast<int>(i);
+  }
+  const std::optional<sim::SceneHit> h = sim::CastRay(scene, ray, ignore, /*floor=*/false);
+  if (h && h->kind == sim::SceneHit::Kind::kObject) {
+    hit.object = &scene.objects[static_cast<size_t>(h->object_index)];
+    hit.through_top = h->top_surface;
+    hit.point = h->p_W;
   }
   return hit;
 }
@@ -323,15 +311,16 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     }
     // As the world does: picking an object that has something on it picks the top of that
     // stack (the one over the picked point, else the nearest).
-    const Vector2 pick_xy = FirstHit(state, camera, plan[i].start_norm, "").point.head<2>();
+    std::optional<Vector2> pick_xy;
     for (size_t guard = 0; guard <= state.objects.size(); ++guard) {
       const std::vector<std::string> above = state.ObjectsOn(*id);
       if (above.empty()) break;
+      if (!pick_xy) pick_xy = FirstHit(state, camera, plan[i].start_norm, "").point.head<2>();
       double best = std::numeric_limits<double>::infinity();
       for (const std::string& a : above) {
         const TableObject& t = state.Get(a);
         const double d =
-            sim::FootprintContainsPoint(t, pick_xy) ? -1.0 : (t.pose.p() - pick_xy).norm();
+            sim::FootprintContainsPoint(t, *pick_xy) ? -1.0 : (t.pose.p() - *pick_xy).norm();
         if (d < best) best = d, id = a;
       }
     }
@@ -354,9 +343,9 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   if (resolved.empty())
     return InvalidArgumentError("no proposed move could be resolved to an object");
 
-  // 2. The target scene: moved objects at their proposed spots (stacked ones centred on their
-  // support), the rest where they are. A proposal that puts two objects onto the same support
-  // means a stack: the later one goes on top of the earlier one.
+  // 2. The target scene: moved objects at their proposed spots (stacked ones placed on their
+  // support after the table level is refined), the rest where they are. A proposal that puts two
+  // objects onto the same support means a stack: the later one goes on top of the earlier one.
   TabletopScene target = perceived;
   for (const ResolvedMove& r : resolved) {
     TableObject& o = target.Get(r.object_id);
@@ -378,14 +367,6 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   // cycle: drop such stacking.
   if (!target.Validate().ok()) {
     for (const ResolvedMove& r : resolved) target.Get(r.object_id).on.reset();
-  }
-  for (const ResolvedMove& r : resolved) {
-    TableObject& o = target.Get(r.object_id);
-    if (o.on) {
-      const TableObject& s = target.Get(*o.on);
-      o.pose.x = s.pose.x;
-      o.pose.y = s.pose.y;
-    }
   }
 
   // 3. Refine the table level: moved objects are free, the others fixed obstacles.
