@@ -311,18 +311,9 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     }
     // As the world does: picking an object that has something on it picks the top of that
     // stack (the one over the picked point, else the nearest).
-    std::optional<Vector2> pick_xy;
-    for (size_t guard = 0; guard <= state.objects.size(); ++guard) {
-      const std::vector<std::string> above = state.ObjectsOn(*id);
-      if (above.empty()) break;
-      if (!pick_xy) pick_xy = FirstHit(state, camera, plan[i].start_norm, "").point.head<2>();
-      double best = std::numeric_limits<double>::infinity();
-      for (const std::string& a : above) {
-        const TableObject& t = state.Get(a);
-        const double d =
-            sim::FootprintContainsPoint(t, *pick_xy) ? -1.0 : (t.pose.p() - *pick_xy).norm();
-        if (d < best) best = d, id = a;
-      }
+    if (!state.ObjectsOn(*id).empty()) {
+      id = sim::TopOfStack(state, *id,
+                           FirstHit(state, camera, plan[i].start_norm, "").point.head<2>());
     }
     if (moved.count(*id)) continue;  // the first mention of an object wins
     auto [xy, onto] = ResolveEnd(state, camera, plan[i].end_norm, *id);

@@ -30,6 +30,26 @@ void WorldOptions::Validate() const {
     throw std::invalid_argument("WorldOptions: image must be at least 16 x 16 pixels");
 }
 
+std::string TopOfStack(const TabletopScene& scene, std::string picked, const Vector2& hit_xy_T) {
+  for (size_t guard = 0; guard <= scene.objects.size(); ++guard) {
+    const auto above = scene.ObjectsOn(picked);
+    if (above.empty()) break;
+    // Several objects on one support: follow the one whose footprint is nearest the hit point.
+    std::string next = above.front();
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& id : above) {
+      const TableObject& o = scene.Get(id);
+      const double d = FootprintContainsPoint(o, hit_xy_T) ? -1.0 : (o.pose.p() - hit_xy_T).norm();
+      if (d < best) {
+        best = d;
+        next = id;
+      }
+    }
+    picked = next;
+  }
+  return picked;
+}
+
 std::string MoveStatusName(MoveStatus status) {
   switch (status) {
     case MoveStatus::kOk:
@@ -93,24 +113,9 @@ MoveOutcome TabletopWorld::Move(const Vector2& start_norm, const Vector2& end_no
     finish_if_limit();
     return out;
   }
-  std::string picked = scene_.objects[static_cast<size_t>(start_hit->object_index)].id;
-  const Vector2 hit_xy = start_hit->p_W.head<2>();
-  for (size_t guard = 0; guard <= scene_.objects.size(); ++guard) {
-    const auto above = scene_.ObjectsOn(picked);
-    if (above.empty()) break;
-    // Several objects on one support: follow the one whose footprint is nearest the hit point.
-    std::string next = above.front();
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& id : above) {
-      const TableObject& o = scene_.Get(id);
-      const double d = FootprintContainsPoint(o, hit_xy) ? -1.0 : (o.pose.p() - hit_xy).norm();
-      if (d < best) {
-        best = d;
-        next = id;
-      }
-    }
-    picked = next;
-  }
+  const std::string picked =
+      TopOfStack(scene_, scene_.objects[static_cast<size_t>(start_hit->object_index)].id,
+                 start_hit->p_W.head<2>());
   out.object_id = picked;
   int picked_index = -1;
   for (size_t i = 0; i < scene_.objects.size(); ++i)

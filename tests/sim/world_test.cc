@@ -94,6 +94,22 @@ TEST(WorldTest, PicksTheTopObjectOfAStack) {
   EXPECT_EQ(m.object_id, "mug_1");
 }
 
+TEST(WorldTest, TopOfStackFollowsTheObjectOverTheHitPoint) {
+  // A tray-like book holding two cups side by side; a saucer on the right cup.
+  TableObject left = Make("cup_1", "cup", -0.1, 0.0);
+  left.on = "book_1";
+  TableObject right = Make("cup_2", "cup", 0.1, 0.0);
+  right.on = "book_1";
+  TableObject top = Make("saucer_1", "saucer", 0.1, 0.0);
+  top.on = "cup_2";
+  const TabletopScene scene = Task({Make("book_1", "book", 0.0, 0.0), left, right, top}).scene;
+  EXPECT_EQ(TopOfStack(scene, "book_1", Vector2(-0.1, 0.0)), "cup_1");
+  EXPECT_EQ(TopOfStack(scene, "book_1", Vector2(0.1, 0.01)), "saucer_1");
+  // Over neither cup: the nearest one.
+  EXPECT_EQ(TopOfStack(scene, "book_1", Vector2(0.3, 0.0)), "saucer_1");
+  EXPECT_EQ(TopOfStack(scene, "cup_1", Vector2(0.1, 0.0)), "cup_1");
+}
+
 TEST(WorldTest, PlacesOnASupporterAtTheProjectedCentreWithinAMillimetre) {
   Goal goal;
   Predicate on;

@@ -30,6 +30,11 @@ enum class MoveStatus {
 
 std::string MoveStatusName(MoveStatus status);
 
+/// What a pick of `picked` takes, as the world does it: up its stack to the top object,
+/// following at each level the object whose footprint holds `hit_xy_T` (the pick ray's hit, table
+/// frame), else the nearest one.
+std::string TopOfStack(const TabletopScene& scene, std::string picked, const Vector2& hit_xy_T);
+
 struct MoveOutcome {
   MoveStatus status = MoveStatus::kOk;
   /// The picked object (empty for kInvalidStart / kStepLimit / kFinished).
