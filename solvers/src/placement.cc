@@ -1175,35 +1175,38 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
   for (size_t k = 0; k < model.objs.size(); ++k) p0[k] = model.objs[k].candidate_p;
   double best_violation = kInf;
   std::string best_worst;
+  // The exact check of a layout; fills the solution (found after `restarts` restarts) when it
+  // passes, else keeps the least violating one for the message.
+  auto accept = [&](const std::vector<Vector2>& q, const std::string& name,
+                    const std::string& termination, int restarts) {
+    std::string worst;
+    const std::vector<Pose2> poses = model.Poses(q);
+    const double v =
+        internal::MaxViolation(problem, poses, options.feasibility_tolerance_m, &worst);
+    if (v < best_violation) {
+      best_violation = v;
+      best_worst = worst;
+    }
+    if (v > 0.0) return false;
+    sol.poses = poses;
+    for (size_t k = 0; k < problem.objects.size(); ++k) {
+      if (!problem.objects[k].movable) sol.poses[k] = problem.objects[k].current_pose;
+    }
+    sum.feasible = true;
+    sum.max_violation_m = 0.0;
+    sum.restarts = restarts;
+    sum.solver_used = name;
+    sum.termination = termination;
+    sum.time_ms = NowMs() - t0;
+    sum.message = "exact check passed";
+    return true;
+  };
   if (kind == SolverKind::kFast || (kind == SolverKind::kAuto && options.fast_stage)) {
-    // Exact check of a fast-stage layout; fills the solution when it passes.
-    auto accept_fast = [&](const std::vector<Vector2>& q, const char* name,
-                           const std::string& termination) {
-      std::string worst;
-      const std::vector<Pose2> poses = model.Poses(q);
-      const double v =
-          internal::MaxViolation(problem, poses, options.feasibility_tolerance_m, &worst);
-      if (v < best_violation) {
-        best_violation = v;
-        best_worst = worst;
-      }
-      if (v > 0.0) return false;
-      sol.poses = poses;
-      for (size_t k = 0; k < problem.objects.size(); ++k) {
-        if (!problem.objects[k].movable) sol.poses[k] = problem.objects[k].current_pose;
-      }
-      sum.feasible = true;
-      sum.solver_used = name;
-      sum.termination = termination;
-      sum.time_ms = NowMs() - t0;
-      sum.message = "exact check passed";
-      return true;
-    };
     std::vector<Vector2> p = p0;
     internal::SolveStats stats;
     const bool found = internal::SolveFast(model, &p, options, &stats);
     sum.iterations += stats.iterations;
-    if (found && accept_fast(p, "fast", stats.termination)) return sol;
+    if (found && accept(p, "fast", stats.termination, 0)) return sol;
     // Jammed from the candidates: build a feasible layout object by object, then let the fast
     // stage move it back towards the candidates (linearized at a feasible layout every round
     // stays feasible). A 1 cm search grid first (the polish moves the objects off it), 5 mm
@@ -1221,7 +1224,7 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
       std::vector<Vector2> polished = q;
       const bool polished_ok = internal::SolveFast(model, &polished, options, &pstats);
       sum.iterations += pstats.iterations;
-      if (polished_ok && accept_fast(polished, "construction+fast", pstats.termination)) {
+      if (polished_ok && accept(polished, "construction+fast", pstats.termination, 0)) {
         return sol;
       }
       // Travelling back from the constructed layout the objects can meet pairs that were not
@@ -1230,8 +1233,8 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
       pstats = {};
       const bool wide_ok = internal::SolveFast(model, &polished, options, &pstats, 0.3);
       sum.iterations += pstats.iterations;
-      if (wide_ok && accept_fast(polished, "construction+fast", pstats.termination)) return sol;
-      if (accept_fast(q, "construction", cstats.termination)) return sol;
+      if (wide_ok && accept(polished, "construction+fast", pstats.termination, 0)) return sol;
+      if (accept(q, "construction", cstats.termination, 0)) return sol;
     }
     if (kind == SolverKind::kFast) {
       std::ostringstream os;
@@ -1249,42 +1252,18 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
       const double sigma = options.restart_sigma_m * start;
       for (int k : model.movable) p[k] += Vector2(rng.Normal(0, sigma), rng.Normal(0, sigma));
     }
-    auto accept = [&](const std::vector<Vector2>& q, const std::string& name,
-                      const std::string& termination) {
-      std::string worst;
-      const std::vector<Pose2> poses = model.Poses(q);
-      const double v =
-          internal::MaxViolation(problem, poses, options.feasibility_tolerance_m, &worst);
-      if (v < best_violation) {
-        best_violation = v;
-        best_worst = worst;
-      }
-      if (v > 0.0) return false;
-      sol.poses = poses;
-      for (size_t k = 0; k < problem.objects.size(); ++k) {
-        if (!problem.objects[k].movable) sol.poses[k] = problem.objects[k].current_pose;
-      }
-      sum.feasible = true;
-      sum.max_violation_m = 0.0;
-      sum.restarts = start;
-      sum.solver_used = name;
-      sum.termination = termination;
-      sum.time_ms = NowMs() - t0;
-      sum.message = "exact check passed";
-      return true;
-    };
     internal::SolveStats stats;
     if (kind == SolverKind::kIpopt) {
       p = internal::SolveIpopt(model, p, options, &stats);
       sum.iterations += stats.iterations;
-      if (accept(p, "ipopt", stats.termination)) return sol;
+      if (accept(p, "ipopt", stats.termination, start)) return sol;
       continue;
     }
     // auto restarts skip Ceres: a jammed layout is better rebuilt object by object.
     if (kind == SolverKind::kCeres || start == 0) {
       p = internal::SolveCeres(model, p, options, &stats);
       sum.iterations += stats.iterations;
-      if (accept(p, "ceres", stats.termination)) return sol;
+      if (accept(p, "ceres", stats.termination, start)) return sol;
       if (kind == SolverKind::kCeres) continue;
     }
     // auto: push the Ceres layout apart until every term holds, then let Ipopt move it back
@@ -1306,8 +1285,8 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
     internal::SolveStats istats;
     const std::vector<Vector2> q = internal::SolveIpopt(model, p, polish, &istats);
     sum.iterations += istats.iterations;
-    if (accept(q, "ceres+ipopt", istats.termination)) return sol;
-    if (accept(p, "ceres+construction", pstats.termination)) return sol;
+    if (accept(q, "ceres+ipopt", istats.termination, start)) return sol;
+    if (accept(p, "ceres+construction", pstats.termination, start)) return sol;
   }
   std::ostringstream os;
   os << "infeasible placement: no feasible layout found after " << options.max_restarts
