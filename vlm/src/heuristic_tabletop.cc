@@ -1571,10 +1571,14 @@ Status SingleRelationLayout(const TabletopInstruction& in, Layout& L, Plan& plan
                                                   in.category_b + " on the table."));
   }
   const Pose2 bp = L.FinalPose(b->id);
-  if (!a->on &&
-      RelationHolds(in.relation, *a, a->pose, *b, bp, kRelationMargin + 0.005, near_max - 0.01)) {
-    return Status::Ok();
-  }
+  // The relation with a little room, for where the object stands now and for a new spot.
+  auto accept_at = [&](const Pose2& ref_pose) {
+    return [&, ref_pose](const Pose2& pose) {
+      return RelationHolds(in.relation, *a, pose, *b, ref_pose, kRelationMargin + 0.005,
+                           near_max - 0.01);
+    };
+  };
+  if (!a->on && accept_at(bp)(a->pose)) return Status::Ok();
   const Vector2 ha = HalfExtents(a->fp, a->pose.yaw_rad);
   const Vector2 hb = HalfExtents(b->fp, b->pose.yaw_rad);
   const double g = L.options().clearance_m;
@@ -1601,12 +1605,6 @@ Status SingleRelationLayout(const TabletopInstruction& in, Layout& L, Plan& plan
   const std::string reason = "The " + in.category_a + " has to be " + rel_words + " the " +
                              in.category_b + "; it is now " + Describe(w, *a) +
                              ", so I move it there.";
-  auto accept_at = [&](const Pose2& ref_pose) {
-    return [&, ref_pose](const Pose2& pose) {
-      return RelationHolds(in.relation, *a, pose, *b, ref_pose, kRelationMargin + 0.005,
-                           near_max - 0.01);
-    };
-  };
   if (L.PlaceOnTable(a->id, desired, reason, accept_at(bp)).ok()) return Status::Ok();
   // No room on that side of the reference: move the reference too, to the nearest spot that
   // leaves room (coarse search around it).
