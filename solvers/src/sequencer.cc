@@ -219,59 +219,47 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     return p;
   };
   // A table spot for `id` away from the other table-level objects and (when possible) from the
-  // targets of the objects still to be placed, nearest to its current position.
-  auto buffer_spot = [&](const std::string& id) -> Result<Pose2> {
+  // targets of the objects still to be placed: the free cell of a 1 cm grid over the table
+  // nearest to its current position, checked exactly. (A search, not a solve: with one free
+  // object it is exact and bounded, where a failing Refine per start took seconds on a full
+  // table.)
+  auto buffer_spot = [&](const std::string& id,
+                         const std::optional<std::string>& freeing) -> Result<Pose2> {
     const TableObject& obj = state.Get(id);
-    for (int with_reservations = 1; with_reservations >= 0; --with_reservations) {
-      PlacementProblem pb;
-      pb.region = state.table.polygon_T;
-      pb.clearance_m = c + 1e-4;
-      PlacementObject me;
-      me.id = id;
-      me.footprint = obj.footprint();
-      me.current_pose = me.candidate_pose = obj.pose;
-      pb.objects.push_back(me);
-      for (const auto& o : state.objects) {
-        if (o.id == id || o.on) continue;
-        PlacementObject f;
-        f.id = o.id;
-        f.footprint = o.footprint();
-        f.current_pose = f.candidate_pose = o.pose;
-        f.movable = false;
-        pb.objects.push_back(f);
-      }
-      if (with_reservations) {
-        for (const auto& p : pending()) {
-          const TableObject& g = goal.Get(p);
-          if (p == id || g.on) continue;
-          PlacementObject f;
-          f.id = "target:" + p;
-          f.footprint = g.footprint();
-          f.current_pose = f.candidate_pose = g.pose;
-          f.movable = false;
-          pb.objects.push_back(f);
+    const Footprint fp = obj.footprint();
+    const auto [lo, hi] = PolygonBounds(state.table.polygon_T);
+    constexpr double kCell = 0.01;
+    std::vector<Vector2> cells;
+    for (double y = lo.y() + 0.5 * kCell; y < hi.y(); y += kCell)
+      for (double x = lo.x() + 0.5 * kCell; x < hi.x(); x += kCell) cells.emplace_back(x, y);
+    std::stable_sort(cells.begin(), cells.end(), [&](const Vector2& a, const Vector2& b) {
+      return (a - obj.pose.p()).squaredNorm() < (b - obj.pose.p()).squaredNorm();
+    });
+    std::vector<std::pair<Footprint, Pose2>> obstacles;
+    for (const auto& o : state.objects) {
+      if (o.id != id && !o.on) obstacles.emplace_back(o.footprint(), o.pose);
+    }
+    // The target the move must free stays reserved in every pass (else the object could land
+    // back in its way); the other pending targets only in the first.
+    if (freeing && !goal.Get(*freeing).on) {
+      obstacles.emplace_back(goal.Get(*freeing).footprint(), goal.Get(*freeing).pose);
+    }
+    const size_t required = obstacles.size();
+    for (const auto& p : pending()) {
+      const TableObject& g = goal.Get(p);
+      if (p != id && p != freeing && !g.on) obstacles.emplace_back(g.footprint(), g.pose);
+    }
+    for (const size_t n : {obstacles.size(), required}) {  // with reservations, then without
+      for (const Vector2& cell : cells) {
+        // A spot where the object already is would be no move at all.
+        if ((cell - obj.pose.p()).norm() <= options.position_tolerance_m) continue;
+        const Pose2 pose{cell.x(), cell.y(), obj.pose.yaw_rad};
+        if (FootprintExcursion(fp, pose, state.table.polygon_T) > 0.0) continue;
+        bool free = true;
+        for (size_t k = 0; k < n && free; ++k) {
+          free = !FootprintsOverlap(fp, pose, obstacles[k].first, obstacles[k].second, c + 1e-4);
         }
-      }
-      // Several starts over the table: the nearest free spot first, then a coarse grid.
-      std::vector<Vector2> starts = {obj.pose.p()};
-      const auto [lo, hi] = PolygonBounds(pb.region);
-      for (int gy = 0; gy < 4; ++gy) {
-        for (int gx = 0; gx < 5; ++gx) {
-          starts.emplace_back(lo.x() + (hi.x() - lo.x()) * (gx + 0.5) / 5,
-                              lo.y() + (hi.y() - lo.y()) * (gy + 0.5) / 4);
-        }
-      }
-      std::sort(starts.begin() + 1, starts.end(), [&](const Vector2& a, const Vector2& b) {
-        return (a - obj.pose.p()).norm() < (b - obj.pose.p()).norm();
-      });
-      RefineOptions ro;
-      ro.max_restarts = 1;
-      ro.seed = options.seed;
-      for (const Vector2& s : starts) {
-        pb.objects[0].candidate_pose.x = s.x();
-        pb.objects[0].candidate_pose.y = s.y();
-        const auto r = Refine(pb, ro);
-        if (r.ok()) return r->poses[0];
+        if (free) return pose;
       }
     }
     return InfeasibleError("no buffer spot on the table for " + id);
@@ -285,14 +273,15 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     return id;
   };
   // Moves `id` (free) to its target when possible, else to a buffer spot on the table.
-  auto clear_away = [&](const std::string& id, const std::string& why) -> Status {
+  auto clear_away = [&](const std::string& id, const std::optional<std::string>& freeing,
+                        const std::string& why) -> Status {
     const TableObject& g = goal.Get(id);
     const Pose2 tp{g.pose.x, g.pose.y, state.Get(id).pose.yaw_rad};
     const bool support_ready = !g.on || (at_target(*g.on) && *g.on != id);
     if (!at_target(id) && support_ready && placeable(id, tp, g.on)) {
       return do_move(id, tp, g.on, "target (" + why + ")");
     }
-    SPATIALCOT_ASSIGN_OR_RETURN(const Pose2 spot, buffer_spot(id));
+    SPATIALCOT_ASSIGN_OR_RETURN(const Pose2 spot, buffer_spot(id, freeing));
     return do_move(id, spot, std::nullopt, "buffer (" + why + ")");
   };
 
@@ -316,7 +305,7 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     // 2. Unstack: a pending object with something on it.
     for (const auto& id : todo) {
       if (state.ObjectsOn(id).empty()) continue;
-      SPATIALCOT_RETURN_IF_ERROR(clear_away(top_of(id), "unstack, frees " + id));
+      SPATIALCOT_RETURN_IF_ERROR(clear_away(top_of(id), std::nullopt, "unstack, frees " + id));
       moved = true;
       break;
     }
@@ -328,7 +317,7 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
       const Pose2 tp{g.pose.x, g.pose.y, state.Get(id).pose.yaw_rad};
       for (const auto& b : Blockers(state, id, tp, g.on, c)) {
         if (at_target(b) && !state.ObjectsOn(b).empty()) continue;
-        SPATIALCOT_RETURN_IF_ERROR(clear_away(top_of(b), "blocks " + id));
+        SPATIALCOT_RETURN_IF_ERROR(clear_away(top_of(b), id, "blocks " + id));
         moved = true;
         break;
       }

@@ -72,6 +72,44 @@ TEST(Sequencer, UnstacksBeforeMovingASupportAndStacksBottomUp) {
   EXPECT_EQ(moves->back().object_id, "mid");
 }
 
+// A swap on a table with no room left for a buffer spot: reported infeasible (the buffer search is
+// an exact, bounded grid search), never a colliding plan.
+TEST(Sequencer, SwapOnAFullTableIsInfeasible) {
+  TabletopScene cur = Table();
+  // Two 0.55 m boxes fill the 1.2 m x 0.8 m table (2 cm clearance between them, 1 cm at the edges).
+  cur.objects = {Obj("a", ShapeType::kBox, {0.58, 0.78, 0.1}, {-0.3, 0, 0}),
+                 Obj("b", ShapeType::kBox, {0.58, 0.78, 0.1}, {0.3, 0, 0})};
+  TabletopScene tgt = cur;
+  tgt.Get("a").pose = {0.3, 0, 0};
+  tgt.Get("b").pose = {-0.3, 0, 0};
+  SequencerOptions options;
+  options.clearance_m = 0.01;
+  const auto moves = SequenceRearrangement(cur, tgt, options);
+  ASSERT_FALSE(moves.ok());
+  EXPECT_EQ(moves.status().code(), StatusCode::kInfeasible) << moves.status();
+  EXPECT_NE(moves.status().message().find("no buffer spot"), std::string::npos) << moves.status();
+}
+
+// The buffer spot is the free spot nearest to the object, clear of the others by the clearance.
+TEST(Sequencer, BufferSpotIsTheNearestFreeSpot) {
+  TabletopScene cur = Table();
+  cur.objects = {Obj("a", ShapeType::kBox, {0.2, 0.2, 0.1}, {-0.2, 0, 0}),
+                 Obj("b", ShapeType::kBox, {0.2, 0.2, 0.1}, {0.2, 0, 0}),
+                 Obj("w", ShapeType::kBox, {0.2, 0.2, 0.1}, {0.0, 0.3, 0})};
+  TabletopScene tgt = cur;
+  tgt.Get("a").pose = {0.2, 0, 0};
+  tgt.Get("b").pose = {-0.2, 0, 0};
+  const auto moves = SequenceRearrangement(cur, tgt);
+  ASSERT_TRUE(moves.ok()) << moves.status();
+  ASSERT_EQ(moves->size(), 3u);
+  ExpectValidPlan(cur, tgt, *moves);
+  // The buffer move goes in front (y < 0), where the table is free, and no farther than needed:
+  // within 0.24 m of where the object was (its own size plus the clearance, on a 1 cm grid).
+  const PlannedMove& buffer = moves->front();
+  EXPECT_NE(buffer.reason.find("buffer"), std::string::npos) << buffer.reason;
+  EXPECT_LT((buffer.to.p() - buffer.from.p()).norm(), 0.24);
+}
+
 TEST(Sequencer, RejectsCollidingTarget) {
   TabletopScene cur = Table();
   cur.objects = {Obj("a", ShapeType::kBox, {0.2, 0.2, 0.1}, {-0.3, 0, 0}),

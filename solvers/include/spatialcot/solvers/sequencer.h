@@ -38,7 +38,6 @@ struct SequencerOptions {
   /// A stacked object must have its footprint centre over its support's footprint, shrunk by
   /// this margin (0 = anywhere over it).
   double support_margin_m = 0.0;
-  uint64_t seed = 1;
   void Validate() const;
 };
 
