@@ -1,6 +1,9 @@
 #include "spatialcot/core/geometry.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -228,6 +231,88 @@ OrientedRectangle MinAreaRectangle(const Polygon2& hull) {
     }
   }
   return r;
+}
+
+OrientedRectangle FitRectangleToOutline(const Polygon2& outline, const OrientedRectangle& rect,
+                                        double band_m, double max_inset_m) {
+  if (!(band_m > 0.0)) throw std::invalid_argument("FitRectangleToOutline: band_m must be > 0");
+  if (!(max_inset_m >= 0.0))
+    throw std::invalid_argument("FitRectangleToOutline: max_inset_m must be >= 0");
+  const double c = std::cos(rect.pose.yaw_rad), s = std::sin(rect.pose.yaw_rad);
+  const Vector2 half = 0.5 * rect.size_m;
+  // Sides: +u, -u, +v, -v; offsets inward from each side.
+  std::array<std::vector<double>, 4> inset;
+  for (const Vector2& p : outline) {
+    const Vector2 q = p - rect.pose.p();
+    const double u = c * q.x() + s * q.y(), v = -s * q.x() + c * q.y();
+    const std::array<double, 4> d = {half.x() - u, u + half.x(), half.y() - v, v + half.y()};
+    const size_t k = static_cast<size_t>(std::min_element(d.begin(), d.end()) - d.begin());
+    if (d[k] <= band_m) inset[k].push_back(std::max(0.0, d[k]));
+  }
+  std::array<double, 4> m = {0, 0, 0, 0};
+  for (size_t k = 0; k < 4; ++k) {
+    if (inset[k].empty()) continue;
+    auto mid = inset[k].begin() + static_cast<std::ptrdiff_t>(inset[k].size() / 2);
+    std::nth_element(inset[k].begin(), mid, inset[k].end());
+    m[k] = std::min(*mid, max_inset_m);
+  }
+  // Never shrink a side below a tenth of its length.
+  for (size_t axis = 0; axis < 2; ++axis) {
+    const double len = rect.size_m[static_cast<int>(axis)];
+    const double cut = m[2 * axis] + m[2 * axis + 1];
+    if (cut > 0.9 * len) {
+      const double f = 0.9 * len / cut;
+      m[2 * axis] *= f;
+      m[2 * axis + 1] *= f;
+    }
+  }
+  OrientedRectangle out = rect;
+  out.size_m = Vector2(rect.size_m.x() - m[0] - m[1], rect.size_m.y() - m[2] - m[3]);
+  const double du = 0.5 * (m[1] - m[0]), dv = 0.5 * (m[3] - m[2]);
+  out.pose.x = rect.pose.x + c * du - s * dv;
+  out.pose.y = rect.pose.y + s * du + c * dv;
+  return out;
+}
+
+Circle FitCircle(const std::vector<Vector2>& points) {
+  Circle circle;
+  if (points.size() < 3) return circle;
+  // Centre the data for conditioning; solve 2 a x + 2 b y + k = x^2 + y^2 in least squares.
+  Vector2 mean = Vector2::Zero();
+  for (const Vector2& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  for (const Vector2& p : points) {
+    const Vector2 q = p - mean;
+    const Eigen::Vector3d row(2.0 * q.x(), 2.0 * q.y(), 1.0);
+    ata += row * row.transpose();
+    atb += row * q.squaredNorm();
+  }
+  // (Nearly) collinear points: the spread across their main direction vanishes.
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Vector2& p : points) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> spread(cov);
+  if (!(spread.eigenvalues()(0) > 1e-6 * spread.eigenvalues()(1))) return circle;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
+  if (ldlt.info() != Eigen::Success) return circle;
+  const Eigen::Vector3d sol = ldlt.solve(atb);
+  const double r2 = sol.z() + sol.x() * sol.x() + sol.y() * sol.y();
+  if (!std::isfinite(r2) || r2 <= 0.0) return circle;
+  circle.centre = mean + Vector2(sol.x(), sol.y());
+  circle.radius_m = std::sqrt(r2);
+  return circle;
+}
+
+Circle FitCoveringCircle(const std::vector<Vector2>& points, double tolerance_m) {
+  if (!(tolerance_m >= 0.0))
+    throw std::invalid_argument("FitCoveringCircle: tolerance_m must be >= 0");
+  Circle circle = FitCircle(points);
+  if (circle.radius_m <= 0.0) return circle;
+  for (const Vector2& p : points) {
+    circle.radius_m = std::max(circle.radius_m, (p - circle.centre).norm() - tolerance_m);
+  }
+  return circle;
 }
 
 }  // namespace spatialcot

@@ -28,23 +28,26 @@ Json ToJson(const SceneGraph& g) {
   for (const auto& o : g.objects) {
     Json footprint = Json::array();
     for (const auto& p : o.footprint_S) footprint.push_back({p.x(), p.y()});
-    objects.push_back({{"id", o.id},
-                       {"category", o.category.empty() ? Json(nullptr) : Json(o.category)},
-                       {"label", o.label},
-                       {"centroid", Vec(o.centroid_F)},
-                       {"bbox_min", Vec(o.bbox_min_F)},
-                       {"bbox_max", Vec(o.bbox_max_F)},
-                       {"footprint_pose",
-                        {{"x", o.footprint_pose_S.x},
-                         {"y", o.footprint_pose_S.y},
-                         {"yaw", o.footprint_pose_S.yaw_rad}}},
-                       {"footprint_size_m", {o.footprint_size_m.x(), o.footprint_size_m.y()}},
-                       {"footprint", footprint},
-                       {"bottom_m", o.bottom_m},
-                       {"height_m", o.height_m},
-                       {"n_points", o.n_points},
-                       {"mean_rgb", Vec(o.mean_rgb)},
-                       {"on", o.on ? Json(*o.on) : Json("support")}});
+    objects.push_back(
+        {{"id", o.id},
+         {"category", o.category.empty() ? Json(nullptr) : Json(o.category)},
+         {"label", o.label},
+         {"centroid", Vec(o.centroid_F)},
+         {"bbox_min", Vec(o.bbox_min_F)},
+         {"bbox_max", Vec(o.bbox_max_F)},
+         {"footprint_pose",
+          {{"x", o.footprint_pose_S.x},
+           {"y", o.footprint_pose_S.y},
+           {"yaw", o.footprint_pose_S.yaw_rad}}},
+         {"footprint_size_m", {o.footprint_size_m.x(), o.footprint_size_m.y()}},
+         {"footprint", footprint},
+         {"disc",
+          {{"x", o.disc_centre_S.x()}, {"y", o.disc_centre_S.y()}, {"radius_m", o.disc_radius_m}}},
+         {"bottom_m", o.bottom_m},
+         {"height_m", o.height_m},
+         {"n_points", o.n_points},
+         {"mean_rgb", Vec(o.mean_rgb)},
+         {"on", o.on ? Json(*o.on) : Json("support")}});
   }
   Json relations = Json::array();
   for (const auto& r : g.relations) {

@@ -115,10 +115,13 @@ void CompleteStacking(SceneGraph& graph) {
       Polygon2 hull = ConvexHull(std::move(points));
       if (hull.size() < 3 || hull == graph.objects[i].footprint_S) continue;
       SceneObject& o = graph.objects[i];
-      const OrientedRectangle rect = MinAreaRectangle(hull);
+      const OrientedRectangle rect = FitRectangleToOutline(hull, MinAreaRectangle(hull));
+      const Circle disc = FitCoveringCircle(hull);
       o.footprint_S = std::move(hull);
       o.footprint_pose_S = rect.pose;
       o.footprint_size_m = rect.size_m;
+      o.disc_centre_S = disc.centre;
+      o.disc_radius_m = disc.radius_m;
       changed = true;
     }
     if (!changed) break;
@@ -182,25 +185,28 @@ Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
     TableObject t;
     t.id = PerceivedId(o.id);
     t.category = o.category.empty() ? "object" : o.category;
-    const Vector2 size = o.footprint_size_m.cwiseMax(0.005);
-    const double box_area = size.x() * size.y();
+    // Shape from the outline and its enclosing rectangle: a disc fills pi/4 ~ 0.785 of its
+    // bounding square, a box all of it; the disc covering the outline must be the smaller cover.
+    const OrientedRectangle cover = MinAreaRectangle(o.footprint_S);
+    const Vector2 cover_size = cover.size_m.cwiseMax(0.005);
+    const double box_area = cover_size.x() * cover_size.y();
     const double hull_area = std::abs(SignedArea(o.footprint_S));
-    const double aspect = std::max(size.x(), size.y()) / std::min(size.x(), size.y());
-    // A disc fills pi/4 ~ 0.785 of its bounding square, a box all of it.
-    // The disc must cover the hull (radius to its farthest vertex), and be the smaller cover.
-    double radius = 0.5 * std::max(size.x(), size.y());
-    for (const Vector2& v : o.footprint_S) {
-      radius = std::max(radius, (v - o.footprint_pose_S.p()).norm());
-    }
+    const double aspect = cover_size.maxCoeff() / cover_size.minCoeff();
+    double radius = 0.5 * cover_size.maxCoeff();
+    for (const Vector2& v : o.footprint_S) radius = std::max(radius, (v - cover.pose.p()).norm());
     const bool round = aspect < 1.15 && box_area > 0.0 && hull_area / box_area < 0.88 &&
                        M_PI * radius * radius < box_area;
     const double own_height = std::max(0.005, o.height_m - o.bottom_m);
     if (round) {
+      // Sized by the circle fitted to the outline (the covering radius grows with the noise).
       t.shape = ShapeType::kCylinder;
-      const double d = 2.0 * radius;
+      const bool fitted = o.disc_radius_m > 0.0 && o.disc_radius_m <= radius;
+      const double d = 2.0 * (fitted ? o.disc_radius_m : radius);
+      const Vector2 c = fitted ? o.disc_centre_S : cover.pose.p();
       t.size_m = Vector3(d, d, own_height);
-      t.pose = Pose2{o.footprint_pose_S.x, o.footprint_pose_S.y, 0.0};
+      t.pose = Pose2{c.x(), c.y(), 0.0};
     } else {
+      const Vector2 size = o.footprint_size_m.cwiseMax(0.005);
       t.shape = ShapeType::kBox;
       t.size_m = Vector3(size.x(), size.y(), own_height);
       t.pose = o.footprint_pose_S;

@@ -207,5 +207,85 @@ TEST(GeometryTest, ConvexPolygonSeparationAgreesWithBruteForce) {
               0.1, 1e-12);
 }
 
+// Points of a circle with outward noise (what a hull of noisy points looks like): the fitted
+// radius is within a fraction of the noise, the farthest point several times farther.
+TEST(FitCircle, RecoversANoisyCircleBetterThanTheFarthestPoint) {
+  RandomGenerator rng(7);
+  const Vector2 centre(0.3, -0.2);
+  const double r = 0.04;
+  std::vector<Vector2> pts;
+  double farthest = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    const double a = 2 * M_PI * k / 40.0;
+    const double rr = r + std::abs(rng.Normal(0.0, 0.0015));
+    pts.push_back(centre + rr * Vector2(std::cos(a), std::sin(a)));
+    farthest = std::max(farthest, rr);
+  }
+  const Circle c = FitCircle(pts);
+  EXPECT_NEAR(c.radius_m, r + 0.0015 * std::sqrt(2 / M_PI), 0.0005);
+  EXPECT_LT((c.centre - centre).norm(), 0.0005);
+  EXPECT_GT(farthest - r, 2 * (c.radius_m - r));
+}
+
+TEST(FitCircle, DegenerateInputGivesRadiusZero) {
+  EXPECT_EQ(FitCircle({}).radius_m, 0.0);
+  EXPECT_EQ(FitCircle({{0, 0}, {1, 0}}).radius_m, 0.0);
+  EXPECT_EQ(FitCircle({{0, 0}, {1, 0}, {2, 0}, {3, 0}}).radius_m, 0.0);
+}
+
+// A crescent joined with a smaller disc is not round: the covering fit still covers every point
+// to within the tolerance, where the plain fit leaves some centimetres out.
+TEST(FitCoveringCircle, CoversAnOutlineThatIsNotRound) {
+  std::vector<Vector2> pts;
+  for (int k = 0; k < 24; ++k) {
+    const double a = M_PI * (0.5 + k / 23.0);  // the left half of a 0.12 m plate
+    pts.push_back(0.12 * Vector2(std::cos(a), std::sin(a)));
+  }
+  for (int k = 0; k < 24; ++k) {
+    const double a = M_PI * (-0.5 + k / 23.0);  // the right half of a 0.08 m plate on it
+    pts.push_back(Vector2(0.03, 0) + 0.08 * Vector2(std::cos(a), std::sin(a)));
+  }
+  const Circle plain = FitCircle(pts);
+  const Circle covering = FitCoveringCircle(pts, 0.004);
+  double worst_plain = 0, worst_covering = 0;
+  for (const Vector2& p : pts) {
+    worst_plain = std::max(worst_plain, (p - plain.centre).norm() - plain.radius_m);
+    worst_covering = std::max(worst_covering, (p - covering.centre).norm() - covering.radius_m);
+  }
+  EXPECT_GT(worst_plain, 0.005);
+  EXPECT_LE(worst_covering, 0.004 + 1e-12);
+  EXPECT_THROW(FitCoveringCircle(pts, -1.0), std::invalid_argument);
+}
+
+// The hull of dense points scattered about the edges of a 0.10 x 0.04 box: the enclosing
+// rectangle reaches the farthest outliers, the fitted one the median of the hull's vertices.
+TEST(FitRectangleToOutline, MovesSidesTowardsTheTrueEdges) {
+  RandomGenerator rng(3);
+  const double hx = 0.05, hy = 0.02, sd = 0.0015;
+  std::vector<Vector2> pts;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = -1 + 0.01 * k;
+    pts.emplace_back(t * hx, hy + rng.Normal(0, sd));
+    pts.emplace_back(t * hx, -hy + rng.Normal(0, sd));
+    pts.emplace_back(hx + rng.Normal(0, sd), t * hy);
+    pts.emplace_back(-hx + rng.Normal(0, sd), t * hy);
+  }
+  const Polygon2 hull = ConvexHull(pts);
+  const OrientedRectangle enclosing = MinAreaRectangle(hull);
+  const OrientedRectangle fitted = FitRectangleToOutline(hull, enclosing);
+  auto error = [&](const OrientedRectangle& r) {
+    Vector2 v = r.size_m;
+    if (v.x() < v.y()) std::swap(v.x(), v.y());
+    return (v - Vector2(2 * hx, 2 * hy)).cwiseAbs().maxCoeff();
+  };
+  EXPECT_LT(error(fitted), error(enclosing) - 0.001)
+      << "enclosing " << enclosing.size_m.transpose() << " fitted " << fitted.size_m.transpose();
+  EXPECT_LT((fitted.pose.p() - Vector2::Zero()).norm(), 0.002);
+  // Never more than max_inset_m per side.
+  const OrientedRectangle capped = FitRectangleToOutline(hull, enclosing, 0.006, 0.0005);
+  EXPECT_GE(capped.size_m.minCoeff(), enclosing.size_m.minCoeff() - 0.001 - 1e-12);
+  EXPECT_THROW(FitRectangleToOutline(hull, enclosing, 0.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace spatialcot

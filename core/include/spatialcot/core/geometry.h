@@ -92,4 +92,32 @@ struct OrientedRectangle {
 /// the empty polygon gives a zero rectangle.
 OrientedRectangle MinAreaRectangle(const Polygon2& convex_hull);
 
+/// `rect` (a rectangle enclosing `outline`, e.g. MinAreaRectangle) with each side moved to the
+/// median offset of the outline vertices nearest to it and within `band_m` of it. The vertices
+/// of a hull of noisy points stand out of the true edge by the noise, and the enclosing rectangle
+/// touches the farthest of them; the median is closer to the edge (on the simulator's depth
+/// noise the rms side error of object footprints fell from 3.6 to 2.2 mm). The result may cut
+/// the outline by a few millimetres.
+/// No side moves by more than `max_inset_m`; sides with no vertex in the band stay. Throws
+/// std::invalid_argument for band_m <= 0 or max_inset_m < 0.
+OrientedRectangle FitRectangleToOutline(const Polygon2& outline, const OrientedRectangle& rect,
+                                        double band_m = 0.006, double max_inset_m = 0.004);
+
+/// A circle in the plane.
+struct Circle {
+  Vector2 centre = Vector2::Zero();
+  double radius_m = 0.0;
+};
+
+/// Least-squares (algebraic, Kasa) circle through points: for the vertices of a hull of noisy
+/// points around a round object, its radius exceeds the true one by a fraction of the noise,
+/// where the farthest vertex exceeds it by several times the noise. Fewer than 3 points or
+/// (nearly) collinear ones give radius 0.
+Circle FitCircle(const std::vector<Vector2>& points);
+
+/// FitCircle, its radius grown where needed so that every point lies within `tolerance_m` of
+/// the circle (an outline that is not round, e.g. a plate's visible crescent joined with what
+/// stands on it, is still covered). Throws std::invalid_argument for tolerance_m < 0.
+Circle FitCoveringCircle(const std::vector<Vector2>& points, double tolerance_m = 0.004);
+
 }  // namespace spatialcot

@@ -35,11 +35,17 @@ struct SceneObject {
   Vector3 centroid_F = Vector3::Zero();
   Vector3 bbox_min_F = Vector3::Zero();
   Vector3 bbox_max_F = Vector3::Zero();
-  /// Oriented footprint in S: centre, extents along its own axes and yaw.
+  /// Oriented footprint in S: centre, extents along its own axes and yaw. Fitted to the edges of
+  /// `footprint_S` (FitRectangleToOutline), so it may cut that outline by a few millimetres.
   Pose2 footprint_pose_S;
   Vector2 footprint_size_m = Vector2::Zero();
-  /// Convex footprint polygon in S (CCW).
+  /// Convex footprint polygon in S (CCW): the outline of the points seen, noise included.
   Polygon2 footprint_S;
+  /// The footprint as a disc, for round objects: the least-squares circle through the outline,
+  /// grown to cover it within 4 mm (FitCoveringCircle), S, metres; radius 0 when the outline
+  /// has fewer than 3 vertices.
+  Vector2 disc_centre_S = Vector2::Zero();
+  double disc_radius_m = 0.0;
   /// Lowest and highest point above the support plane.
   double bottom_m = 0.0;
   double height_m = 0.0;
