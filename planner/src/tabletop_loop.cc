@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -25,6 +27,9 @@ namespace spatialcot::planner {
 void LoopOptions::Validate() const {
   if (!(clearance_m >= 0.0) || clearance_m > 0.2) {
     throw std::invalid_argument("LoopOptions: clearance_m must be in [0, 0.2] m");
+  }
+  if (!(aligned_tolerance_m > 0.0) || aligned_tolerance_m > 0.2) {
+    throw std::invalid_argument("LoopOptions: aligned_tolerance_m must be in (0, 0.2] m");
   }
   if (extra_reasoner_calls < 0)
     throw std::invalid_argument("LoopOptions: extra_reasoner_calls must be >= 0");
@@ -240,39 +245,76 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
   m.from = o->pose;
   m.from_on = o->on;
   m.to = Pose2{planned.to.x, planned.to.y, o->pose.yaw_rad};
+  // Where the move may end: the planned table spot; on a support, its stacked spot first, then
+  // other spots on its top (the world puts the object where the end ray lands, so any spot on
+  // the top that this view reaches will do), nearest first.
+  std::vector<Vector2> spots = {m.to.p()};
   if (planned.support_pose) {
     const TableObject* s =
         MatchObject(perceived, planned.support_pose->p(), *planned.support_category);
     if (s == nullptr || s->id == o->id)
       return FailedPreconditionError("the planned support is no longer there");
     m.to_on = s->id;
-    const Vector2 spot = StackedSpot(perceived, *o, *s);
+    const Vector2 first = StackedSpot(perceived, *o, *s);
+    spots = {first};
+    const Vector2 half = FootprintHalfExtents(s->footprint(), s->pose);
+    const Vector2 lo = s->pose.p() - half, hi = s->pose.p() + half;
+    std::vector<Vector2> others;
+    for (double y = lo.y(); y <= hi.y(); y += 0.01)
+      for (double x = lo.x(); x <= hi.x(); x += 0.01)
+        if (FootprintPointSignedDistance(s->footprint(), s->pose, {x, y}) < -0.01)
+          others.emplace_back(x, y);
+    std::stable_sort(others.begin(), others.end(), [&](const Vector2& a, const Vector2& b) {
+      return (a - first).squaredNorm() < (b - first).squaredNorm();
+    });
+    spots.insert(spots.end(), others.begin(), others.end());
+  }
+  Status why = Status::Ok();
+  std::optional<vlm::ImageMove> image;
+  for (const Vector2& spot : spots) {
     m.to = Pose2{spot.x(), spot.y(), o->pose.yaw_rad};
+    Status checked = solvers::CheckMove(perceived, m, clearance_m);
+    if (!checked.ok()) {
+      if (why.ok()) why = checked;
+      continue;
+    }
+    Result<vlm::ImageMove> projected = ToImage(m, perceived, camera);
+    if (!projected.ok()) {
+      if (why.ok()) why = projected.status();
+      continue;
+    }
+    // The world interprets the end point by what its ray meets first: refuse an end that would
+    // land elsewhere (hidden behind another object from this view, or caught by a top).
+    const auto [landing, landing_on] = ResolveEnd(perceived, camera, projected->end_norm, o->id);
+    if (landing_on != m.to_on || !std::isfinite(landing.x()) ||
+        (landing - m.to.p()).norm() > 0.5 * clearance_m + 0.01) {
+      if (why.ok()) {
+        why = FailedPreconditionError("the place for the " + planned.category +
+                                      " is not reachable from this view (its end point is hidden "
+                                      "or caught by another object)");
+      }
+      continue;
+    }
+    // The world puts the object where the end ray lands (on a support: the hit on its top, not
+    // its centre): check that placement too.
+    solvers::PlannedMove landed = m;
+    landed.to = Pose2{landing.x(), landing.y(), m.to.yaw_rad};
+    checked = solvers::CheckMove(perceived, landed, clearance_m);
+    if (!checked.ok()) {
+      if (why.ok()) why = checked.WithContext("where the end point lands");
+      continue;
+    }
+    image = *projected;
+    break;
   }
-  SPATIALCOT_RETURN_IF_ERROR(solvers::CheckMove(perceived, m, clearance_m));
-  SPATIALCOT_ASSIGN_OR_RETURN(vlm::ImageMove image, ToImage(m, perceived, camera));
-  // The world interprets the end point by what its ray meets first: refuse a move whose end
-  // would land elsewhere (hidden behind another object from this view, or caught by a top).
-  const auto [landing, landing_on] = ResolveEnd(perceived, camera, image.end_norm, o->id);
-  if (landing_on != m.to_on || !std::isfinite(landing.x()) ||
-      (landing - m.to.p()).norm() > 0.5 * clearance_m + 0.01) {
-    return FailedPreconditionError(
-        "the place for the " + planned.category +
-        " is not reachable from this view (its end point is hidden or caught by another object)");
-  }
-  // The world puts the object where the end ray lands (on a support: the hit on its top, not its
-  // centre): check that placement too.
-  solvers::PlannedMove landed = m;
-  landed.to = Pose2{landing.x(), landing.y(), m.to.yaw_rad};
-  SPATIALCOT_RETURN_IF_ERROR(
-      solvers::CheckMove(perceived, landed, clearance_m).WithContext("where the end point lands"));
+  if (!image) return why;
   int graph_id = -1;
   for (const SceneObject& so : graph.objects) {
     if (PerceivedId(so.id) == o->id) graph_id = so.id;
   }
-  if (const auto pixel = VisiblePointOf(graph, graph_id, image.start_norm))
-    image.start_norm = *pixel;
-  return image;
+  if (const auto pixel = VisiblePointOf(graph, graph_id, image->start_norm))
+    image->start_norm = *pixel;
+  return *image;
 }
 
 // The geometric layer: the reasoner's plan -> a feasible target layout -> sequenced moves -> the
@@ -287,6 +329,14 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   // 1. Resolve each proposed move to an object and a target. A plan is a sequence: each move is
   // read on the scene the earlier ones leave (an object moved away uncovers what was under or
   // behind it; its old place is free for later ends, its new place may receive them).
+  std::map<std::string, std::string> stated_on;  // object -> the support an "on" relation names
+  for (const vlm::IntendedRelation& rel : out.relations) {
+    if (rel.relation != Relation::kOn) continue;
+    const SceneObject* s = ObjectUnder(graph, camera, rel.subject_norm);
+    const SceneObject* r = ObjectUnder(graph, camera, rel.reference_norm);
+    if (s == nullptr || r == nullptr || s == r || !CanHoldThings(r->category)) continue;
+    stated_on.emplace(PerceivedId(s->id), PerceivedId(r->id));
+  }
   std::vector<ResolvedMove> resolved;
   std::set<std::string> moved;
   TabletopScene state = perceived;
@@ -317,6 +367,12 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     }
     if (moved.count(*id)) continue;  // the first mention of an object wins
     auto [xy, onto] = ResolveEnd(state, camera, plan[i].end_norm, *id);
+    // A support the answer names by an "on" relation wins over where the end point happens to
+    // land (a coordinate a few pixels off misses a small support; the relation names it).
+    if (const auto it = stated_on.find(*id); it != stated_on.end() && it->second != *id) {
+      onto = it->second;
+      xy = state.Get(it->second).pose.p();
+    }
     if (!std::isfinite(xy.x())) continue;
     for (std::optional<std::string> s = onto; s; s = state.Get(*s).on) {
       if (*s == *id) {  // never onto what stands on the moved object
@@ -377,10 +433,18 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   // Relations the answer states, else those its proposed positions imply.
   const std::vector<vlm::IntendedRelation> relations =
       out.relations.empty() ? vlm::ImpliedRelations(out, graph, camera) : out.relations;
+  // "aligned" pairs join into rows (connected components), one predicate per row.
+  std::map<std::string, std::string> row_of;
+  std::function<std::string(const std::string&)> row = [&](const std::string& id) {
+    auto it = row_of.find(id);
+    if (it == row_of.end() || it->second == id) return id;
+    return it->second = row(it->second);
+  };
   for (const vlm::IntendedRelation& rel : relations) {
     if (rel.relation == Relation::kOn || rel.relation == Relation::kNoOverlap ||
-        rel.relation == Relation::kWithinTable) {
-      continue;
+        rel.relation == Relation::kWithinTable || rel.relation == Relation::kInside ||
+        rel.relation == Relation::kOutside) {
+      continue;  // "on" chose the supports above; regions have no image form
     }
     const SceneObject* s = ObjectUnder(graph, camera, rel.subject_norm);
     const SceneObject* r = ObjectUnder(graph, camera, rel.reference_norm);
@@ -388,6 +452,12 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     const std::string sid = PerceivedId(s->id), rid = PerceivedId(r->id);
     const int si = problem.FindIndex(sid), ri = problem.FindIndex(rid);
     if (si < 0 || ri < 0) continue;
+    if (rel.relation == Relation::kAligned) {
+      row_of.emplace(sid, sid);
+      row_of.emplace(rid, rid);
+      row_of[row(sid)] = row(rid);
+      continue;
+    }
     if (!problem.objects[si].movable && !problem.objects[ri].movable) continue;
     Predicate p;
     p.relation = rel.relation;
@@ -395,6 +465,21 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     p.reference = rid;
     p.margin_m = rel.margin_m;
     if (rel.relation == Relation::kNear) p.max_m = rel.max_m > 0.0 ? rel.max_m : 0.3;
+    problem.constraints.push_back(p);
+  }
+  std::map<std::string, std::vector<std::string>> rows;
+  for (const auto& [id, parent] : row_of) rows[row(id)].push_back(id);
+  for (const auto& [root, members] : rows) {
+    if (std::none_of(members.begin(), members.end(), [&](const std::string& id) {
+          return problem.objects[problem.FindIndex(id)].movable;
+        })) {
+      continue;
+    }
+    Predicate p;
+    p.relation = Relation::kAligned;
+    p.subjects = members;
+    p.axis = "x";  // a stated row runs left to right (the grammar's "aligned")
+    p.tolerance_m = options.aligned_tolerance_m;
     problem.constraints.push_back(p);
   }
   std::string note;

@@ -420,7 +420,10 @@ Vector2 HalfExtents(const Footprint& fp, double yaw) {
 
 ShapeType InferShape(const SceneObject& o) {
   if (const HeuristicCategory* c = FindHeuristicCategory(o.category)) return c->shape;
-  const Vector2 size = o.footprint_size_m.cwiseMax(0.005);
+  // The outline's enclosing rectangle (the fitted one may cut a disc's outline).
+  const Vector2 size = o.footprint_S.size() >= 3
+                           ? MinAreaRectangle(o.footprint_S).size_m.cwiseMax(0.005)
+                           : o.footprint_size_m.cwiseMax(0.005);
   const double box_area = size.x() * size.y();
   const double hull_area = o.footprint_S.size() >= 3 ? std::abs(SignedArea(o.footprint_S)) : 0;
   const double aspect = size.maxCoeff() / size.minCoeff();
@@ -443,8 +446,11 @@ Result<World> MakeWorld(const SceneGraph& graph) {
     const Vector2 size = o.footprint_size_m.cwiseMax(0.005);
     it.fp.shape = InferShape(o);
     if (it.fp.shape == ShapeType::kCylinder) {
-      it.fp.size_m = Vector2::Constant(size.maxCoeff());
-      it.pose = Pose2{o.footprint_pose_S.x, o.footprint_pose_S.y, 0.0};
+      // The circle fitted to the outline (the rectangle's sides carry more of the noise).
+      const bool fitted = o.disc_radius_m > 0.0;
+      it.fp.size_m = Vector2::Constant(fitted ? 2.0 * o.disc_radius_m : size.maxCoeff());
+      const Vector2 c = fitted ? o.disc_centre_S : o.footprint_pose_S.p();
+      it.pose = Pose2{c.x(), c.y(), 0.0};
     } else {
       it.fp.size_m = size;
       it.pose = o.footprint_pose_S;
@@ -1464,6 +1470,7 @@ Status LineUpLayout(Layout& L, Plan& plan) {
     const Item& it = *items[k];
     if (k + 1 < items.size()) {
       plan.relations.push_back({Relation::kLeftOf, it.id, items[k + 1]->id, kStatedMargin, 0.0});
+      plan.relations.push_back({Relation::kAligned, it.id, items[k + 1]->id, 0.0, 0.0});
     }
     if (!it.on && (it.pose.p() - (*best)[k].p()).norm() < kRowTolerance) continue;
     std::string why = Capital(The(it)) + " is number " + std::to_string(k + 1) + " of " +

@@ -33,6 +33,9 @@ struct LoopOptions {
   /// Clearance kept between footprints by the refiner and sequencer, metres. It absorbs the
   /// perception error of footprints estimated from points.
   double clearance_m = 0.02;
+  /// Half-width, metres, allowed to a row the answer states with "aligned" relations (a stated
+  /// relation is refined with room to spare, as the heuristic states its margins).
+  double aligned_tolerance_m = 0.01;
   /// Reasoner calls per episode at most = step_limit + this (answers that fail to parse count).
   int extra_reasoner_calls = 4;
   /// Keep the per-step images (observation with overlays) in the record.
