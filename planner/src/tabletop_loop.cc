@@ -1,6 +1,7 @@
 #include "spatialcot/planner/tabletop_loop.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -60,6 +61,45 @@ const SceneObject* ObjectUnder(const SceneGraph& graph, const PinholeCamera& cam
   if (const SceneObject* o = scenegraph::ObjectAt(graph, camera, xy)) return o;
   // A point that misses every object: the nearest object seen within 48 pixels.
   return scenegraph::ObjectAtPixel(graph, xy, 48.0);
+}
+
+std::string NormalizedName(const std::string& name) {
+  std::string out;
+  for (char c : name) {
+    const char l = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    out.push_back(l == '_' || l == '-' ? ' ' : l);
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+bool SameName(const std::string& category, const std::string& label) {
+  const std::string a = NormalizedName(category), b = NormalizedName(label);
+  if (a.empty() || b.empty()) return false;
+  return a == b || a + "s" == b || a + "es" == b;
+}
+
+// The object a point of the answer means. With a name ("fork"): the point's own object when it
+// has that category, else the seen object of that category nearest to the point (coordinates
+// from a VLM are often a few centimetres off, names rarely wrong). Without a name, or when no
+// object has it: the object under the point.
+const SceneObject* GroundObject(const SceneGraph& graph, const PinholeCamera& camera,
+                                const Vector2& xy, const std::string& label) {
+  const SceneObject* under = ObjectUnder(graph, camera, xy);
+  if (label.empty() || (under != nullptr && SameName(under->category, label))) return under;
+  const SceneObject* best = nullptr;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const SceneObject& o : graph.objects) {
+    if (!SameName(o.category, label)) continue;
+    const std::optional<Vector2> seen = VisiblePointOf(graph, o.id, xy, 0);
+    if (!seen) continue;
+    const double d = (*seen - xy).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = &o;
+    }
+  }
+  return best != nullptr ? best : under;
 }
 
 // Object knowledge: whether things can be put on an object of this category (a plate, a book, a
@@ -332,8 +372,8 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   std::map<std::string, std::string> stated_on;  // object -> the support an "on" relation names
   for (const vlm::IntendedRelation& rel : out.relations) {
     if (rel.relation != Relation::kOn) continue;
-    const SceneObject* s = ObjectUnder(graph, camera, rel.subject_norm);
-    const SceneObject* r = ObjectUnder(graph, camera, rel.reference_norm);
+    const SceneObject* s = GroundObject(graph, camera, rel.subject_norm, rel.subject_label);
+    const SceneObject* r = GroundObject(graph, camera, rel.reference_norm, rel.reference_label);
     if (s == nullptr || r == nullptr || s == r || !CanHoldThings(r->category)) continue;
     stated_on.emplace(PerceivedId(s->id), PerceivedId(r->id));
   }
@@ -341,7 +381,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   std::set<std::string> moved;
   TabletopScene state = perceived;
   for (size_t i = 0; i < plan.size(); ++i) {
-    const SceneObject* picked = ObjectUnder(graph, camera, plan[i].start_norm);
+    const SceneObject* picked = GroundObject(graph, camera, plan[i].start_norm, plan[i].label);
     std::optional<std::string> id;
     if (picked != nullptr) id = PerceivedId(picked->id);
     // The seen object at the start, unless an earlier move took it away: then what its ray
@@ -446,8 +486,8 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
         rel.relation == Relation::kOutside) {
       continue;  // "on" chose the supports above; regions have no image form
     }
-    const SceneObject* s = ObjectUnder(graph, camera, rel.subject_norm);
-    const SceneObject* r = ObjectUnder(graph, camera, rel.reference_norm);
+    const SceneObject* s = GroundObject(graph, camera, rel.subject_norm, rel.subject_label);
+    const SceneObject* r = GroundObject(graph, camera, rel.reference_norm, rel.reference_label);
     if (s == nullptr || r == nullptr || s == r) continue;
     const std::string sid = PerceivedId(s->id), rid = PerceivedId(r->id);
     const int si = problem.FindIndex(sid), ri = problem.FindIndex(rid);

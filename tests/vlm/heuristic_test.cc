@@ -295,7 +295,11 @@ TEST(HeuristicTabletop, DiningForOneFollowsPlaceSettingConventions) {
   EXPECT_EQ(out.layout.size(), r.plan.moves.size());
   EXPECT_NE(out.thought.find(r.plan.moves.front().category), std::string::npos) << out.thought;
   EXPECT_NE(out.raw_text.find("Thought: "), std::string::npos);
-  EXPECT_NE(out.raw_text.find("\nAction: move ("), std::string::npos);
+  // Moves name their object, as the paper's prompts do ("moving the [plate] from (x, y)").
+  EXPECT_NE(out.raw_text.find("\nAction: move the " + r.plan.moves.front().category + " from ("),
+            std::string::npos)
+      << out.raw_text;
+  EXPECT_EQ(out.move->label, r.plan.moves.front().category);
   EXPECT_NE(out.raw_text.find("\nPlan: "), std::string::npos);
   EXPECT_NE(out.raw_text.find("\nRelations: "), std::string::npos);
   EXPECT_FALSE(out.relations.empty());
@@ -569,7 +573,7 @@ TEST(HeuristicTabletop, WithoutRationaleGivesTheActionOnly) {
   EXPECT_EQ(out.action, ActionKind::kMove);
   EXPECT_TRUE(out.thought.empty());
   EXPECT_EQ(out.raw_text.find("Thought"), std::string::npos);
-  EXPECT_EQ(out.raw_text.rfind("Action: move (", 0), 0u) << out.raw_text;
+  EXPECT_EQ(out.raw_text.rfind("Action: move the phone from (", 0), 0u) << out.raw_text;
   EXPECT_EQ(out.raw_text.find('\n'), std::string::npos) << out.raw_text;
 }
 

@@ -112,6 +112,51 @@ TEST(ParseAnswer, ErrorsSayWhatWasExpected) {
   EXPECT_NE(ambiguous.status().message().find("set an explicit format"), std::string::npos);
 }
 
+// Object names before the points, as the paper's prompts phrase moves ("moving the [plate] from
+// (x, y) to (x, y)"): parsed into labels, written back, and optional everywhere.
+TEST(ParseAnswer, ObjectNamesInMovesAndRelations) {
+  const std::string text =
+      "Thought: The fork goes left of the plate.\n"
+      "Action: move the fork from (0.31, 0.62) to (0.55, 0.40)\n"
+      "Plan: move the fork from (0.31, 0.62) to (0.55, 0.40); move the cutting board from "
+      "(0.20, 0.30) to (0.25, 0.70); move (0.10, 0.10) to (0.12, 0.12)\n"
+      "Relations: the fork (0.55, 0.40) left_of the plate (0.60, 0.45); (0.70, 0.52) near the "
+      "cutting board (0.50, 0.55); the knife (0.1, 0.2) to the right of (0.3, 0.2)";
+  const auto out = ParseAnswer(text);
+  ASSERT_TRUE(out.ok()) << out.status();
+  ASSERT_TRUE(out->move.has_value());
+  EXPECT_EQ(out->move->label, "fork");
+  ASSERT_EQ(out->layout.size(), 3u);
+  EXPECT_EQ(out->layout[0].label, "fork");
+  EXPECT_EQ(out->layout[1].label, "cutting board");
+  EXPECT_EQ(out->layout[2].label, "");
+  ASSERT_EQ(out->relations.size(), 3u);
+  EXPECT_EQ(out->relations[0].relation, Relation::kLeftOf);
+  EXPECT_EQ(out->relations[0].subject_label, "fork");
+  EXPECT_EQ(out->relations[0].reference_label, "plate");
+  EXPECT_EQ(out->relations[1].relation, Relation::kNear);
+  EXPECT_EQ(out->relations[1].subject_label, "");
+  EXPECT_EQ(out->relations[1].reference_label, "cutting board");
+  EXPECT_EQ(out->relations[2].relation, Relation::kRightOf);
+  EXPECT_EQ(out->relations[2].subject_label, "knife");
+  EXPECT_EQ(out->relations[2].reference_label, "");
+  // Written back in the same grammar, the names survive.
+  const std::string again = FormatManipulationAnswer(*out, true);
+  EXPECT_NE(again.find("Action: move the fork from (0.31, 0.62) to (0.55, 0.40)"),
+            std::string::npos)
+      << again;
+  EXPECT_NE(again.find("the fork (0.55, 0.40) left_of the plate (0.60, 0.45)"), std::string::npos)
+      << again;
+  const auto round = ParseAnswer(again);
+  ASSERT_TRUE(round.ok()) << round.status();
+  EXPECT_EQ(round->layout[1].label, "cutting board");
+  EXPECT_EQ(round->relations[1].reference_label, "cutting board");
+  // An unknown relation word after a name is still an error.
+  EXPECT_FALSE(ParseAnswer("Action: move (0.1, 0.1) to (0.2, 0.2)\nRelations: the fork (0.1, "
+                           "0.1) under the plate (0.2, 0.2)")
+                   .ok());
+}
+
 TEST(ParseAnswer, JsonOfAnOutput) {
   const auto parsed = ParseAnswer(FormatManipulationAnswer(MoveOutput(), true));
   ASSERT_TRUE(parsed.ok());

@@ -102,6 +102,7 @@ class HeuristicReasoner final : public Reasoner {
           }
         }
         SPATIALCOT_ASSIGN_OR_RETURN(im.end_norm, project(m.end_S));
+        im.label = m.category;  // named as the paper's prompts do ("moving the [plate] from")
         out.layout.push_back(im);
         moved_before.insert(m.object_id);
       }
@@ -128,6 +129,8 @@ class HeuristicReasoner final : public Reasoner {
         ir.relation = r.relation;
         ir.margin_m = r.margin_m;
         ir.max_m = r.max_m;
+        ir.subject_label = a->category;
+        ir.reference_label = b->category;
         SPATIALCOT_ASSIGN_OR_RETURN(
             ir.subject_norm, project({a->footprint_pose_S.x, a->footprint_pose_S.y, a->height_m}));
         SPATIALCOT_ASSIGN_OR_RETURN(

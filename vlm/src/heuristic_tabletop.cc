@@ -1863,6 +1863,7 @@ SceneGraph ApplyHeuristicMoves(const SceneGraph& graph, const std::vector<Heuris
     o->footprint_pose_S.x = m.target_pose_S.x;
     o->footprint_pose_S.y = m.target_pose_S.y;
     for (auto& p : o->footprint_S) p += delta;
+    o->disc_centre_S += delta;
     o->centroid_F += d_F;
     o->bbox_min_F += d_F;
     o->bbox_max_F += d_F;

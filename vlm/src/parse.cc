@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 
 #include "spatialcot/core/coord_text.h"
@@ -729,6 +730,64 @@ Result<Relation> ParseRelationWords(const std::string& words) {
   return ParseRelation(t);
 }
 
+/// The object name in the text before a point: "move the fork from" -> "fork", "the cutting
+/// board" -> "cutting board"; "" when no name is left.
+std::string ObjectLabel(std::string_view text) {
+  std::vector<std::string> words;
+  std::string current;
+  for (char c : Lower(text)) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') {
+      current.push_back(c == '_' ? ' ' : c);
+    } else if (!current.empty()) {
+      words.push_back(current);
+      current.clear();
+    }
+  }
+  if (!current.empty()) words.push_back(current);
+  static const std::set<std::string> kLead = {"move", "the",   "a",    "an",  "pick",   "up",
+                                              "put",  "place", "then", "and", "action", "plan"};
+  static const std::set<std::string> kTrail = {"from", "at", "located", "which", "is", "the"};
+  size_t b = 0, e = words.size();
+  for (size_t k = 0; k < words.size(); ++k) {
+    if (words[k] == "move" || words[k] == "pick" || words[k] == "put") b = k + 1;  // "I move ..."
+  }
+  while (b < e && kLead.count(words[b])) ++b;
+  while (e > b && kTrail.count(words[e - 1])) --e;
+  std::string label;
+  for (size_t k = b; k < e; ++k) label += (label.empty() ? "" : " ") + words[k];
+  return label;
+}
+
+/// The words between a relation's two points: the relation, then maybe the reference's name
+/// ("left_of the plate"). The longest leading run of words that names a relation wins.
+Result<std::pair<Relation, std::string>> ParseRelationAndLabel(const std::string& words) {
+  if (auto whole = ParseRelationWords(words); whole.ok())
+    return std::make_pair(*whole, std::string());
+  std::vector<std::string> tokens;
+  {
+    std::string t = StripDecoration(words), cur;
+    for (char c : t) {
+      if (IsSpace(c)) {
+        if (!cur.empty()) tokens.push_back(cur);
+        cur.clear();
+      } else {
+        cur.push_back(c);
+      }
+    }
+    if (!cur.empty()) tokens.push_back(cur);
+  }
+  for (size_t n = tokens.size(); n-- > 1;) {
+    std::string head;
+    for (size_t k = 0; k < n; ++k) head += (k ? " " : "") + tokens[k];
+    auto relation = ParseRelationWords(head);
+    if (!relation.ok()) continue;
+    std::string rest;
+    for (size_t k = n; k < tokens.size(); ++k) rest += (k > n ? " " : "") + tokens[k];
+    return std::make_pair(*relation, ObjectLabel(rest));
+  }
+  return ParseRelationWords(words).status();
+}
+
 }  // namespace
 
 std::string CoordFormatName(CoordFormat format) {
@@ -845,6 +904,13 @@ Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& 
   ReasonerOutput out = std::move(*result);
   out.raw_text = text;
   out.thought = sections.thought;
+  if (out.move && !action_points.empty() && !action_points[0].empty()) {
+    for (size_t a = 0; a < sections.actions.size() && out.move->label.empty(); ++a) {
+      if (action_points[a].empty()) continue;
+      out.move->label =
+          ObjectLabel(std::string_view(sections.actions[a]).substr(0, action_points[a][0].begin));
+    }
+  }
 
   if (!plan_entries.empty()) {
     if (options.kind != TaskKind::kTabletop) {
@@ -858,13 +924,17 @@ Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& 
             "Plan entry " + std::to_string(e + 1) + " " + Abbreviate(plan_entries[e]) + " has " +
             std::to_string(pts.size()) + " points; expected 'move (x, y) to (x, y)'");
       }
-      out.layout.push_back(ImageMove{pts[0], pts[1]});
+      out.layout.push_back(ImageMove{
+          pts[0], pts[1],
+          ObjectLabel(std::string_view(plan_entries[e]).substr(0, plan_points[e][0].begin))});
     }
     if (!out.layout.empty()) {
       if (out.action == ActionKind::kDone) {
         return InvalidArgumentError("conflicting answer: the Action is done but the Plan lists " +
                                     std::to_string(out.layout.size()) + " moves");
       }
+      if (out.move->label.empty()) out.move->label = out.layout.front().label;
+      if (out.layout.front().label.empty()) out.layout.front().label = out.move->label;
       const ImageMove& first = out.layout.front();
       if ((first.start_norm - out.move->start_norm).norm() > 1e-9 ||
           (first.end_norm - out.move->end_norm).norm() > 1e-9) {
@@ -888,12 +958,14 @@ Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& 
       }
       SPATIALCOT_ASSIGN_OR_RETURN(auto pts, convert(entry, raw));
       const std::string words = entry.substr(raw[0].end, raw[1].begin - raw[0].end);
-      auto relation = ParseRelationWords(words);
+      auto relation = ParseRelationAndLabel(words);
       if (!relation.ok()) return relation.status().WithContext(where);
       IntendedRelation r;
-      r.relation = *relation;
+      r.relation = relation->first;
       r.subject_norm = pts[0];
       r.reference_norm = pts[1];
+      r.subject_label = ObjectLabel(std::string_view(entry).substr(0, raw[0].begin));
+      r.reference_label = relation->second;
       out.relations.push_back(r);
     }
   }
@@ -929,17 +1001,27 @@ Json OutputToJson(const ReasonerOutput& output) {
   }
   for (const auto& p : output.points) points.push_back(point(p));
   j["points"] = points;
+  if (output.move && !output.move->label.empty()) j["move_label"] = output.move->label;
   if (!output.layout.empty()) {
-    Json plan = Json::array();
-    for (const auto& m : output.layout) plan.push_back({point(m.start_norm), point(m.end_norm)});
+    Json plan = Json::array(), labels = Json::array();
+    bool named = false;
+    for (const auto& m : output.layout) {
+      plan.push_back({point(m.start_norm), point(m.end_norm)});
+      labels.push_back(m.label);
+      named = named || !m.label.empty();
+    }
     j["plan"] = plan;
+    if (named) j["plan_labels"] = labels;
   }
   if (!output.relations.empty()) {
     Json relations = Json::array();
     for (const auto& r : output.relations) {
-      relations.push_back({{"relation", RelationName(r.relation)},
-                           {"subject", point(r.subject_norm)},
-                           {"reference", point(r.reference_norm)}});
+      Json rj = {{"relation", RelationName(r.relation)},
+                 {"subject", point(r.subject_norm)},
+                 {"reference", point(r.reference_norm)}};
+      if (!r.subject_label.empty()) rj["subject_label"] = r.subject_label;
+      if (!r.reference_label.empty()) rj["reference_label"] = r.reference_label;
+      relations.push_back(rj);
     }
     j["relations"] = relations;
   }
@@ -948,12 +1030,20 @@ Json OutputToJson(const ReasonerOutput& output) {
 }
 
 std::string FormatMoveAction(const ImageMove& move) {
-  return "move " + FormatPoint(move.start_norm) + " to " + FormatPoint(move.end_norm);
+  if (move.label.empty()) {
+    return "move " + FormatPoint(move.start_norm) + " to " + FormatPoint(move.end_norm);
+  }
+  return "move the " + move.label + " from " + FormatPoint(move.start_norm) + " to " +
+         FormatPoint(move.end_norm);
 }
 
 std::string FormatIntendedRelation(const IntendedRelation& relation) {
-  return FormatPoint(relation.subject_norm) + " " + RelationName(relation.relation) + " " +
-         FormatPoint(relation.reference_norm);
+  auto named = [](const std::string& label, const Vector2& p) {
+    return label.empty() ? FormatPoint(p) : "the " + label + " " + FormatPoint(p);
+  };
+  return named(relation.subject_label, relation.subject_norm) + " " +
+         RelationName(relation.relation) + " " +
+         named(relation.reference_label, relation.reference_norm);
 }
 
 std::string FormatManipulationAnswer(const ReasonerOutput& output, bool with_rationale) {
