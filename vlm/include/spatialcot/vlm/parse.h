@@ -5,6 +5,8 @@
 //   Action: move (0.31, 0.62) to (0.55, 0.40)        (or "Action: done")
 //   Plan: move (0.31, 0.62) to (0.55, 0.40); move (0.20, 0.30) to (0.25, 0.70)     (optional)
 //   Relations: (0.55, 0.40) left_of (0.60, 0.45); (0.70, 0.52) near (0.50, 0.55)  (optional)
+// Objects may be named before their points ("move the fork from (0.31, 0.62) to ...", "the fork
+// (0.55, 0.40) left_of the plate (0.60, 0.45)"): ImageMove::label, IntendedRelation labels.
 // Without rationale only the Action line (the "Action:" label itself may be omitted).
 // Navigation: "Thought: ... Action: I should go to (x, y) to find the dishwasher." or the bare
 // sentence. Alignment: "yes"/"no", a category, a relation sentence, "Detected couch(s): [...]",
