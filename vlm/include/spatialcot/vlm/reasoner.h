@@ -74,7 +74,7 @@ struct ImageMove {
   Vector2 end_norm = Vector2::Zero();
   /// What the answer calls the moved object ("fork", "cutting board"), lower case; empty when it
   /// names none. The planner grounds the start with it (the nearest object of that category).
-  std::string label;
+  std::string label = {};
 };
 
 /// A layout relation the model intends, naming objects by the image coordinate of where they are
@@ -84,7 +84,7 @@ struct IntendedRelation {
   Vector2 subject_norm = Vector2::Zero();
   Vector2 reference_norm = Vector2::Zero();
   /// What the answer calls the two objects, lower case; empty when unnamed.
-  std::string subject_label, reference_label;
+  std::string subject_label = {}, reference_label = {};
   double margin_m = 0.0;
   /// For kNear.
   double max_m = 0.0;
