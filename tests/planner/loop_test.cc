@@ -99,5 +99,147 @@ TEST(LoopTest, WithRefinementTheSameProposalIsMadeSafe) {
   EXPECT_GE(executed, 4);
 }
 
+// Proposes one move of the object called `category`, naming it, but with the start point on
+// another object (as a VLM's coordinates a few centimetres off do), and the end at the table's
+// centre; then done.
+class MisaimingReasoner : public vlm::Reasoner {
+ public:
+  MisaimingReasoner(std::string named, std::string aimed_at)
+      : named_(std::move(named)), aimed_at_(std::move(aimed_at)) {}
+  Result<vlm::ReasonerOutput> Propose(const vlm::ReasonerInput& in) override {
+    vlm::ReasonerOutput out;
+    if (++calls_ > 1) {
+      out.action = vlm::ActionKind::kDone;
+      return out;
+    }
+    const SceneGraph& g = *in.scene_graph;
+    const SceneObject* wrong = nullptr;
+    for (const auto& o : g.objects)
+      if (o.category == aimed_at_) wrong = &o;
+    if (wrong == nullptr) return NotFoundError("no " + aimed_at_ + " seen");
+    vlm::ImageMove m;
+    m.start_norm = *in.camera->ProjectToNormalized(
+        {wrong->footprint_pose_S.x, wrong->footprint_pose_S.y, wrong->height_m});
+    m.end_norm = *in.camera->ProjectToNormalized({0.0, 0.0, 0.0});
+    m.label = named_;
+    out.action = vlm::ActionKind::kMove;
+    out.move = m;
+    out.raw_text = "Action: move the " + named_;
+    return out;
+  }
+  std::string name() const override { return "misaiming"; }
+
+ private:
+  std::string named_, aimed_at_;
+  int calls_ = 0;
+};
+
+// Two table-level objects of categories that occur once, with nothing on them.
+std::optional<std::pair<TableObject, TableObject>> TwoLoneObjects(const TabletopScene& s) {
+  std::vector<const TableObject*> lone;
+  for (const auto& o : s.objects) {
+    int same = 0;
+    for (const auto& p : s.objects) same += p.category == o.category ? 1 : 0;
+    if (same == 1 && !o.on && s.ObjectsOn(o.id).empty()) lone.push_back(&o);
+  }
+  if (lone.size() < 2) return std::nullopt;
+  return std::make_pair(*lone[0], *lone[1]);
+}
+
+TEST(LoopTest, ANamedStartIsGroundedToTheObjectOfThatName) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const TabletopTask task = SomeTask(2, seed);
+    const auto pair = TwoLoneObjects(task.scene);
+    if (!pair) continue;
+    const auto& [named, aimed] = *pair;
+    MisaimingReasoner reasoner(named.category, aimed.category);
+    const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
+    EXPECT_FALSE(e.collided) << e.message;
+    if (e.moves == 0) continue;  // refused with a reason (e.g. no free spot near the centre)
+    ++checked;
+    const TableObject& named_after = e.final_scene.Get(named.id);
+    const TableObject& aimed_after = e.final_scene.Get(aimed.id);
+    EXPECT_GT((named_after.pose.p() - named.pose.p()).norm(), 0.01)
+        << "seed " << seed << ": the " << named.category << " did not move";
+    EXPECT_LT((aimed_after.pose.p() - aimed.pose.p()).norm(), 1e-6)
+        << "seed " << seed << ": the " << aimed.category << " under the start point moved";
+  }
+  EXPECT_GE(checked, 4);
+}
+
+// Moves two objects to points 8 cm apart front to back and states them "aligned": the refined
+// layout puts them in one left-to-right row.
+class RowReasoner : public vlm::Reasoner {
+ public:
+  RowReasoner(std::string a, std::string b, bool state_aligned)
+      : a_(std::move(a)), b_(std::move(b)), aligned_(state_aligned) {}
+  Result<vlm::ReasonerOutput> Propose(const vlm::ReasonerInput& in) override {
+    vlm::ReasonerOutput out;
+    if (++calls_ > 1) {
+      out.action = vlm::ActionKind::kDone;
+      return out;
+    }
+    const SceneGraph& g = *in.scene_graph;
+    auto top = [&](const std::string& category) -> std::optional<Vector2> {
+      for (const auto& o : g.objects) {
+        if (o.category != category) continue;
+        return *in.camera->ProjectToNormalized(
+            {o.footprint_pose_S.x, o.footprint_pose_S.y, o.height_m});
+      }
+      return std::nullopt;
+    };
+    const auto pa = top(a_), pb = top(b_);
+    if (!pa || !pb) return NotFoundError("objects not seen");
+    auto table = [&](double x, double y) { return *in.camera->ProjectToNormalized({x, y, 0.0}); };
+    out.action = vlm::ActionKind::kMove;
+    out.layout = {vlm::ImageMove{*pa, table(-0.15, -0.04), a_},
+                  vlm::ImageMove{*pb, table(0.15, 0.04), b_}};
+    out.move = out.layout.front();
+    if (aligned_) {
+      vlm::IntendedRelation r;
+      r.relation = Relation::kAligned;
+      r.subject_norm = *pa;
+      r.reference_norm = *pb;
+      r.subject_label = a_;
+      r.reference_label = b_;
+      out.relations = {r};
+    }
+    out.raw_text = "Action: move";
+    return out;
+  }
+  std::string name() const override { return "row"; }
+
+ private:
+  std::string a_, b_;
+  bool aligned_;
+  int calls_ = 0;
+};
+
+TEST(LoopTest, StatedAlignedObjectsEndInOneRow) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const TabletopTask task = SomeTask(2, seed);
+    const auto pair = TwoLoneObjects(task.scene);
+    if (!pair) continue;
+    const auto& [a, b] = *pair;
+    double dy[2] = {0, 0};
+    bool both = true;
+    for (int stated = 0; stated < 2; ++stated) {
+      RowReasoner reasoner(a.category, b.category, stated == 1);
+      const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
+      EXPECT_FALSE(e.collided) << e.message;
+      if (e.moves < 2) both = false;
+      dy[stated] = std::abs(e.final_scene.Get(a.id).pose.y - e.final_scene.Get(b.id).pose.y);
+    }
+    if (!both) continue;
+    ++checked;
+    // Perceived centres are a few millimetres off: the row holds to the stated 1 cm plus that.
+    EXPECT_LT(dy[1], 0.02) << "seed " << seed << " (not stated: " << dy[0] << " m)";
+    EXPECT_LT(dy[1], dy[0]) << "seed " << seed << ": stating the row should tighten it";
+  }
+  EXPECT_GE(checked, 3);
+}
+
 }  // namespace
 }  // namespace spatialcot::planner
