@@ -99,19 +99,37 @@ TEST(LoopTest, WithRefinementTheSameProposalIsMadeSafe) {
   EXPECT_GE(executed, 4);
 }
 
-// Proposes one move of the object called `category`, naming it, but with the start point on
-// another object (as a VLM's coordinates a few centimetres off do), and the end at the table's
-// centre; then done.
-class MisaimingReasoner : public vlm::Reasoner {
+// A reasoner that answers its first call with First() and "done" after it.
+class OneCallReasoner : public vlm::Reasoner {
  public:
-  MisaimingReasoner(std::string named, std::string aimed_at)
-      : named_(std::move(named)), aimed_at_(std::move(aimed_at)) {}
   Result<vlm::ReasonerOutput> Propose(const vlm::ReasonerInput& in) override {
-    vlm::ReasonerOutput out;
     if (++calls_ > 1) {
+      vlm::ReasonerOutput out;
       out.action = vlm::ActionKind::kDone;
       return out;
     }
+    return First(in);
+  }
+
+ protected:
+  virtual Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) = 0;
+
+ private:
+  int calls_ = 0;
+};
+
+// Proposes one move of the object called `category`, naming it, but with the start point on
+// another object (as a VLM's coordinates a few centimetres off do), and the end at the table's
+// centre; then done.
+class MisaimingReasoner : public OneCallReasoner {
+ public:
+  MisaimingReasoner(std::string named, std::string aimed_at)
+      : named_(std::move(named)), aimed_at_(std::move(aimed_at)) {}
+  std::string name() const override { return "test"; }
+
+ protected:
+  Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
+    vlm::ReasonerOutput out;
     const SceneGraph& g = *in.scene_graph;
     const SceneObject* wrong = nullptr;
     for (const auto& o : g.objects)
@@ -127,11 +145,9 @@ class MisaimingReasoner : public vlm::Reasoner {
     out.raw_text = "Action: move the " + named_;
     return out;
   }
-  std::string name() const override { return "misaiming"; }
 
  private:
   std::string named_, aimed_at_;
-  int calls_ = 0;
 };
 
 // Two table-level objects of categories that occur once, with nothing on them.
@@ -170,16 +186,15 @@ TEST(LoopTest, ANamedStartIsGroundedToTheObjectOfThatName) {
 
 // Moves two objects to points 8 cm apart front to back and states them "aligned": the refined
 // layout puts them in one left-to-right row.
-class RowReasoner : public vlm::Reasoner {
+class RowReasoner : public OneCallReasoner {
  public:
   RowReasoner(std::string a, std::string b, bool state_aligned)
       : a_(std::move(a)), b_(std::move(b)), aligned_(state_aligned) {}
-  Result<vlm::ReasonerOutput> Propose(const vlm::ReasonerInput& in) override {
+  std::string name() const override { return "test"; }
+
+ protected:
+  Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
     vlm::ReasonerOutput out;
-    if (++calls_ > 1) {
-      out.action = vlm::ActionKind::kDone;
-      return out;
-    }
     const SceneGraph& g = *in.scene_graph;
     auto top = [&](const std::string& category) -> std::optional<Vector2> {
       for (const auto& o : g.objects) {
@@ -208,12 +223,10 @@ class RowReasoner : public vlm::Reasoner {
     out.raw_text = "Action: move";
     return out;
   }
-  std::string name() const override { return "row"; }
 
  private:
   std::string a_, b_;
   bool aligned_;
-  int calls_ = 0;
 };
 
 TEST(LoopTest, StatedAlignedObjectsEndInOneRow) {
