@@ -61,7 +61,9 @@ TEST(Prompts, ManipulationPromptsAskForTheFixedGrammar) {
   EXPECT_NE(plan->find("Thought:"), std::string::npos);
   EXPECT_NE(plan->find("Action: [move (x1, y1) to (x2, y2)]"), std::string::npos);
   EXPECT_NE(plan->find("Plan: move"), std::string::npos);
-  EXPECT_NE(plan->find("Relations: (x1, y1) left_of (x2, y2)"), std::string::npos);
+  EXPECT_NE(plan->find("Relations: the [object] (x1, y1) left_of the [object] (x2, y2)"),
+            std::string::npos);
+  EXPECT_NE(plan->find("Plan: move the [object] from (x1, y1) to (x2, y2)"), std::string::npos);
   const auto direct = RenderPrompt(kPromptManipulationDirect, {{"instruction", "Tidy up."}});
   ASSERT_TRUE(direct.ok());
   EXPECT_NE(direct->find("\"Action: done\""), std::string::npos);

@@ -146,14 +146,16 @@ std::vector<PromptTemplate> BuildCatalogue() {
   c.push_back(Make(kPromptManipulationCot, 1, manip_cot,
                    "instruction -> 'Thought: ... Action: move (x1, y1) to (x2, y2)' or done"));
   c.push_back(Make(
-      kPromptManipulationCotPlan, 1,
+      kPromptManipulationCotPlan, 2,
       manip_cot +
-          " After the Action line, add a line \"Plan: move (x1, y1) to (x2, y2); move (x3, y3) to "
-          "(x4, y4); ...\" listing every move you intend from now on (the first one is the "
-          "Action), and a line \"Relations: (x1, y1) left_of (x2, y2); ...\" listing the spatial "
-          "relations that should hold at the end, naming each object by the location where it "
-          "is now. Use the relations left_of, right_of, in_front_of, behind, near and on.",
-      "instruction -> Thought, Action, Plan and Relations lines"));
+          " After the Action line, add a line \"Plan: move the [object] from (x1, y1) to (x2, "
+          "y2); move the [object] from (x3, y3) to (x4, y4); ...\" listing every move you "
+          "intend from now on (the first one is the Action), and a line \"Relations: the "
+          "[object] (x1, y1) left_of the [object] (x2, y2); ...\" listing the spatial relations "
+          "that should hold at the end, naming each object and giving the location where it is "
+          "now. Use the relations left_of, right_of, in_front_of, behind, near, on and aligned "
+          "(the two in one left-to-right row).",
+      "instruction -> Thought, Action, Plan and Relations lines (objects named)"));
   return c;
 }
 
