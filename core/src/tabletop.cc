@@ -1,5 +1,6 @@
 #include "spatialcot/core/tabletop.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <set>
@@ -49,6 +50,34 @@ double TabletopScene::BaseHeight(const std::string& id) const {
     h += o->height_m();
   }
   return h;
+}
+
+std::vector<std::string> PlacementConflicts(const TabletopScene& scene, const std::string& id,
+                                            const Pose2& pose, const std::optional<std::string>& on,
+                                            double clearance_m) {
+  const TableObject& obj = scene.Get(id);
+  const Footprint fp = obj.footprint();
+  const double z0 = on ? scene.BaseHeight(*on) + scene.Get(*on).height_m() : 0.0;
+  const double z1 = z0 + obj.height_m();
+  std::vector<std::string> out;
+  for (const TableObject& other : scene.objects) {
+    if (other.id == id) continue;
+    if (other.on != on) {
+      // Another level: only where the height ranges overlap (standing on, or above, is fine).
+      const double b = scene.BaseHeight(other.id);
+      if (std::min(z1, b + other.height_m()) - std::max(z0, b) <= 1e-6) continue;
+      // What stands on the moved object moves with it (CheckMove refuses such moves anyway).
+      bool above_moved = false;
+      for (const TableObject* o = &other; o->on && !above_moved; o = &scene.Get(*o->on)) {
+        above_moved = *o->on == id;
+      }
+      if (above_moved) continue;
+    }
+    if (FootprintsOverlap(fp, pose, other.footprint(), other.pose, clearance_m)) {
+      out.push_back(other.id);
+    }
+  }
+  return out;
 }
 
 std::vector<std::string> TabletopScene::ObjectsOn(const std::string& id) const {

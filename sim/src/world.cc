@@ -168,12 +168,12 @@ MoveOutcome TabletopWorld::Move(const Vector2& start_norm, const Vector2& end_no
   if (support && !FootprintContainsPoint(scene_.Get(*support), p_T)) {
     return fail(MoveStatus::kCollision, "the centre is off the supporter's footprint");
   }
-  for (const auto& other : scene_.objects) {
-    if (other.id == picked || other.on != support) continue;
-    if (FootprintsOverlap(fp, out.placed_pose, other.footprint(), other.pose)) {
-      const double d = FootprintSignedDistance(fp, out.placed_pose, other.footprint(), other.pose);
-      return fail(MoveStatus::kCollision, "overlaps " + other.id + " by " + Fmt(-d) + " m");
-    }
+  // Same level, and other levels where the height ranges overlap (an overhang into a taller
+  // neighbour).
+  for (const std::string& id : PlacementConflicts(scene_, picked, out.placed_pose, support)) {
+    const TableObject& other = scene_.Get(id);
+    const double d = FootprintSignedDistance(fp, out.placed_pose, other.footprint(), other.pose);
+    return fail(MoveStatus::kCollision, "overlaps " + other.id + " by " + Fmt(-d) + " m");
   }
   obj.pose = out.placed_pose;
   obj.on = support;

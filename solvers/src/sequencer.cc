@@ -31,18 +31,12 @@ int Depth(const TabletopScene& s, const std::string& id) {
   return d;
 }
 
-// The objects on the same level as a placement that it would overlap (with clearance).
+// The objects a placement would overlap (with clearance): on its level, and at other levels
+// where the height ranges overlap (core PlacementConflicts).
 std::vector<std::string> Blockers(const TabletopScene& state, const std::string& id,
                                   const Pose2& pose, const std::optional<std::string>& on,
                                   double clearance) {
-  const Footprint fp = state.Get(id).footprint();
-  std::vector<std::string> out;
-  for (const auto& other : state.objects) {
-    if (other.id == id || other.on != on) continue;
-    if (FootprintsOverlap(fp, pose, other.footprint(), other.pose, clearance))
-      out.push_back(other.id);
-  }
-  return out;
+  return PlacementConflicts(state, id, pose, on, clearance);
 }
 
 }  // namespace

@@ -29,6 +29,36 @@ TEST(TabletopTest, LookupsAndHeights) {
   EXPECT_TRUE(s.Validate().ok());
 }
 
+// A book stacked on a book with an overhang runs into a taller neighbour on the table, not into a
+// lower one under the overhang; on the same level any overlap counts.
+TEST(TabletopTest, PlacementConflictsSeeOverhangsIntoTallerNeighbours) {
+  TabletopScene s;
+  s.table.polygon_T = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
+  TableObject base{"book_1",          "book",          ShapeType::kBox,
+                   {0.2, 0.25, 0.04}, {0.0, 0.0, 0.0}, std::nullopt};
+  TableObject top{"book_2",           "book",          ShapeType::kBox,
+                  {0.25, 0.25, 0.04}, {0.4, 0.3, 0.0}, std::nullopt};
+  TableObject stapler{"stapler_1",        "stapler",        ShapeType::kBox,
+                      {0.05, 0.15, 0.06}, {0.14, 0.0, 0.0}, std::nullopt};
+  TableObject phone{"phone_1",          "phone",           ShapeType::kBox,
+                    {0.07, 0.15, 0.01}, {-0.14, 0.0, 0.0}, std::nullopt};
+  s.objects = {base, top, stapler, phone};
+  ASSERT_TRUE(s.Validate().ok());
+  // On book_1 (from 4 to 8 cm): reaching over the phone (1 cm tall) is fine, shifted onto the
+  // stapler (6 cm tall) it runs into it.
+  EXPECT_TRUE(PlacementConflicts(s, "book_2", {-0.02, 0.0, 0.0}, "book_1").empty());
+  EXPECT_EQ(PlacementConflicts(s, "book_2", {0.03, 0.0, 0.0}, "book_1"),
+            std::vector<std::string>{"stapler_1"});
+  // On the table it overlaps book_1 and the stapler.
+  EXPECT_EQ(PlacementConflicts(s, "book_2", {0.05, 0.0, 0.0}, std::nullopt),
+            (std::vector<std::string>{"book_1", "stapler_1"}));
+  // The clearance applies at every level.
+  EXPECT_EQ(PlacementConflicts(s, "book_2", {-0.02, 0.0, 0.0}, "book_1", 0.0),
+            std::vector<std::string>{});
+  EXPECT_EQ(PlacementConflicts(s, "book_2", {0.0, 0.0, 0.0}, "book_1", 0.02),
+            std::vector<std::string>{"stapler_1"});
+}
+
 TEST(TabletopTest, ValidateFindsBrokenScenes) {
   TabletopScene s = SmallScene();
   s.objects[0].on = "cup_0";  // cycle

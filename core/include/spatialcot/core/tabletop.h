@@ -101,6 +101,16 @@ struct Predicate {
   double tolerance_m = 0.02;
 };
 
+/// The objects that placing `id` at `pose` on `on` (nullopt: the table) would run into: those on
+/// the same support whose footprints come within `clearance_m`, and those at other levels whose
+/// height range overlaps the placed object's and whose footprints come within `clearance_m` (a
+/// book stacked with an overhang into a taller neighbour). `id` itself is left out; heights are
+/// those of `scene` (where `id` still is at its old place). Throws std::out_of_range for an
+/// unknown id or support.
+std::vector<std::string> PlacementConflicts(const TabletopScene& scene, const std::string& id,
+                                            const Pose2& pose, const std::optional<std::string>& on,
+                                            double clearance_m = 0.0);
+
 /// The goal holds when all predicates of at least one alternative hold.
 struct Goal {
   std::vector<std::vector<Predicate>> any_of;
