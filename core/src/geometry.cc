@@ -289,10 +289,10 @@ Circle FitCircle(const std::vector<Vector2>& points) {
     ata += row * row.transpose();
     atb += row * q.squaredNorm();
   }
-  // (Nearly) collinear points: the spread across their main direction vanishes.
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const Vector2& p : points) cov += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> spread(cov);
+  // (Nearly) collinear points: the spread across their main direction vanishes (the top-left
+  // block of the normal matrix is 4 x the points' scatter matrix).
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> spread(
+      Eigen::Matrix2d(ata.topLeftCorner<2, 2>()));
   if (!(spread.eigenvalues()(0) > 1e-6 * spread.eigenvalues()(1))) return circle;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
   if (ldlt.info() != Eigen::Success) return circle;

@@ -23,6 +23,16 @@ namespace {
 Json Vec(const Vector3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 }  // namespace
 
+void SetFootprint(SceneObject& object, Polygon2 outline_S) {
+  const OrientedRectangle rect = FitRectangleToOutline(outline_S, MinAreaRectangle(outline_S));
+  const Circle disc = FitCoveringCircle(outline_S);
+  object.footprint_S = std::move(outline_S);
+  object.footprint_pose_S = rect.pose;
+  object.footprint_size_m = rect.size_m;
+  object.disc_centre_S = disc.centre;
+  object.disc_radius_m = disc.radius_m;
+}
+
 Json ToJson(const SceneGraph& g) {
   Json objects = Json::array();
   for (const auto& o : g.objects) {

@@ -114,14 +114,7 @@ void CompleteStacking(SceneGraph& graph) {
       if (!supports) continue;
       Polygon2 hull = ConvexHull(std::move(points));
       if (hull.size() < 3 || hull == graph.objects[i].footprint_S) continue;
-      SceneObject& o = graph.objects[i];
-      const OrientedRectangle rect = FitRectangleToOutline(hull, MinAreaRectangle(hull));
-      const Circle disc = FitCoveringCircle(hull);
-      o.footprint_S = std::move(hull);
-      o.footprint_pose_S = rect.pose;
-      o.footprint_size_m = rect.size_m;
-      o.disc_centre_S = disc.centre;
-      o.disc_radius_m = disc.radius_m;
+      SetFootprint(graph.objects[i], std::move(hull));
       changed = true;
     }
     if (!changed) break;

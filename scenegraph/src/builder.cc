@@ -876,14 +876,7 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
     obj.bbox_max_F = hi;
     obj.mean_rgb = rgb / cnt;
     obj.n_points = static_cast<int>(pts.size());
-    obj.footprint_S = internal::ConvexHullBinned(xy, 0.001);
-    const OrientedRectangle rect =
-        FitRectangleToOutline(obj.footprint_S, MinAreaRectangle(obj.footprint_S));
-    obj.footprint_pose_S = rect.pose;
-    obj.footprint_size_m = rect.size_m;
-    const Circle disc = FitCoveringCircle(obj.footprint_S);
-    obj.disc_centre_S = disc.centre;
-    obj.disc_radius_m = disc.radius_m;
+    SetFootprint(obj, internal::ConvexHullBinned(xy, 0.001));
     // Robust bottom and top: the 2nd and 99th percentiles of the heights.
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 50, hs.end());
     obj.bottom_m = std::max(0.0, static_cast<double>(hs[hs.size() / 50]));

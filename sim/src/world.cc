@@ -170,8 +170,8 @@ MoveOutcome TabletopWorld::Move(const Vector2& start_norm, const Vector2& end_no
   }
   // Same level, and other levels where the height ranges overlap (an overhang into a taller
   // neighbour).
-  for (const std::string& id : PlacementConflicts(scene_, picked, out.placed_pose, support)) {
-    const TableObject& other = scene_.Get(id);
+  if (const auto hit = PlacementConflicts(scene_, picked, out.placed_pose, support); !hit.empty()) {
+    const TableObject& other = scene_.Get(hit.front());
     const double d = FootprintSignedDistance(fp, out.placed_pose, other.footprint(), other.pose);
     return fail(MoveStatus::kCollision, "overlaps " + other.id + " by " + Fmt(-d) + " m");
   }

@@ -31,14 +31,6 @@ int Depth(const TabletopScene& s, const std::string& id) {
   return d;
 }
 
-// The objects a placement would overlap (with clearance): on its level, and at other levels
-// where the height ranges overlap (core PlacementConflicts).
-std::vector<std::string> Blockers(const TabletopScene& state, const std::string& id,
-                                  const Pose2& pose, const std::optional<std::string>& on,
-                                  double clearance) {
-  return PlacementConflicts(state, id, pose, on, clearance);
-}
-
 }  // namespace
 
 void SequencerOptions::Validate() const {
@@ -78,7 +70,8 @@ Status CheckMove(const TabletopScene& state, const PlannedMove& move, double cle
       return InfeasibleError("move " + move.object_id + ": the centre is off " + *move.to_on);
     }
   }
-  const auto blockers = Blockers(state, move.object_id, pose, move.to_on, clearance_m);
+  // On its level, and at other levels where the height ranges overlap.
+  const auto blockers = PlacementConflicts(state, move.object_id, pose, move.to_on, clearance_m);
   if (!blockers.empty()) {
     return InfeasibleError("move " + move.object_id + " to " + SupportName(move.to_on) +
                            ": within the clearance of " + blockers.front());
@@ -309,7 +302,7 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
       const TableObject& g = goal.Get(id);
       if (g.on && !at_target(*g.on)) continue;  // its support comes first
       const Pose2 tp{g.pose.x, g.pose.y, state.Get(id).pose.yaw_rad};
-      for (const auto& b : Blockers(state, id, tp, g.on, c)) {
+      for (const auto& b : PlacementConflicts(state, id, tp, g.on, c)) {
         if (at_target(b) && !state.ObjectsOn(b).empty()) continue;
         SPATIALCOT_RETURN_IF_ERROR(clear_away(top_of(b), id, "blocks " + id));
         moved = true;

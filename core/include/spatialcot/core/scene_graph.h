@@ -90,6 +90,11 @@ struct SceneGraph {
 std::optional<Vector2> VisiblePointOf(const SceneGraph& graph, int object_id,
                                       const Vector2& near_norm, int margin_px = 2);
 
+/// Sets an object's footprint from its outline in S: `footprint_S`, the rectangle fitted to the
+/// outline's edges (FitRectangleToOutline of its MinAreaRectangle) and the covering disc
+/// (FitCoveringCircle).
+void SetFootprint(SceneObject& object, Polygon2 outline_S);
+
 /// The JSON of `spatialcot scenegraph --json` (docs/formats.md).
 Json ToJson(const SceneGraph& graph);
 

@@ -41,11 +41,12 @@ void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous);
 std::string PerceivedId(int scene_object_id);
 
 /// A TabletopScene estimated from a scene graph whose support frame is the table frame: the
-/// table outline from the support hull, each object's footprint covering its hull (a disc — to
-/// the hull's farthest vertex — when the hull is round, area close to pi/4 of its box, and that
-/// disc is smaller than the box; else the oriented box), its own height (top minus bottom; for a
-/// stacked object its top minus its support's top) and its support. kFailedPrecondition when the
-/// graph has no support outline.
+/// table outline from the support hull; each object's footprint: a disc when the hull is round
+/// (area close to pi/4 of its enclosing box, and the disc to its farthest vertex smaller than
+/// that box), sized by the graph's fitted disc (`disc_radius_m`, unless larger than that farthest
+/// vertex), else the graph's fitted oriented box; its own height (top minus bottom; for a stacked
+/// object its top minus its support's top) and its support. kFailedPrecondition when the graph
+/// has no support outline.
 Result<TabletopScene> PerceivedScene(const SceneGraph& graph);
 
 }  // namespace spatialcot::planner
