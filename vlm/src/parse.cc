@@ -904,7 +904,7 @@ Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& 
   ReasonerOutput out = std::move(*result);
   out.raw_text = text;
   out.thought = sections.thought;
-  if (out.move && !action_points.empty() && !action_points[0].empty()) {
+  if (out.move) {  // the name before the first point of the first action that has one
     for (size_t a = 0; a < sections.actions.size() && out.move->label.empty(); ++a) {
       if (action_points[a].empty()) continue;
       out.move->label =
