@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace spatialcot::planner {
 
@@ -161,6 +162,47 @@ void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous) {
       graph.relations.push_back({graph.objects.back().id, "supports", cover_id, 0.0});
     }
   }
+}
+
+std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMemory& previous) {
+  const size_t n = graph.objects.size();
+  std::vector<bool> covered(n, false);
+  for (const SceneObject& a : graph.objects)
+    for (size_t i = 0; i < n; ++i)
+      if (a.on == graph.objects[i].id) covered[i] = true;
+  // Candidate pairs (object, remembered whole view), nearest first.
+  std::vector<std::tuple<double, size_t, size_t>> pairs;
+  for (size_t i = 0; i < n; ++i) {
+    if (!covered[i]) continue;
+    const SceneObject& o = graph.objects[i];
+    if (o.footprint_S.size() < 3) continue;
+    for (size_t j = 0; j < previous.objects.size(); ++j) {
+      const SceneObject& p = previous.objects[j];
+      if (j >= previous.whole.size() || !previous.whole[j] || p.footprint_S.size() < 3) continue;
+      if (p.category != o.category || std::abs(p.height_m - o.height_m) > 0.01) continue;
+      const Vector2 c = p.footprint_pose_S.p();
+      const double d = (c - o.footprint_pose_S.p()).norm();
+      if (d > 0.05 || !PolygonContains(o.footprint_S, c, 0.0)) continue;
+      pairs.emplace_back(d, i, j);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<bool> whole(n, false);
+  for (size_t i = 0; i < n; ++i) whole[i] = !covered[i];
+  std::vector<bool> used(previous.objects.size(), false);
+  for (const auto& [d, i, j] : pairs) {
+    if (whole[i] || used[j]) continue;
+    used[j] = true;
+    whole[i] = true;
+    SceneObject& o = graph.objects[i];
+    const SceneObject& p = previous.objects[j];
+    o.footprint_S = p.footprint_S;
+    o.footprint_pose_S = p.footprint_pose_S;
+    o.footprint_size_m = p.footprint_size_m;
+    o.disc_centre_S = p.disc_centre_S;
+    o.disc_radius_m = p.disc_radius_m;
+  }
+  return whole;
 }
 
 std::string PerceivedId(int id) { return "o" + std::to_string(id); }

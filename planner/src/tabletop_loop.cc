@@ -32,6 +32,8 @@ void LoopOptions::Validate() const {
   if (!(aligned_tolerance_m > 0.0) || aligned_tolerance_m > 0.2) {
     throw std::invalid_argument("LoopOptions: aligned_tolerance_m must be in (0, 0.2] m");
   }
+  if (!(replan_area_change >= 0.0))
+    throw std::invalid_argument("LoopOptions: replan_area_change must be >= 0");
   if (extra_reasoner_calls < 0)
     throw std::invalid_argument("LoopOptions: extra_reasoner_calls must be >= 0");
 }
@@ -158,9 +160,10 @@ std::pair<Vector2, std::optional<std::string>> ResolveEnd(const TabletopScene& s
 
 // Perception: the cloud in the table frame (W = T in the world; the robot knows where its table
 // is), without what lies below the table top, then the scene graph with what the last
-// observation (`memory`) saw and is now covered, its stacking completed.
+// observation (`memory`) saw and is now covered, its stacking completed, and covered objects
+// keeping the footprints they showed when seen whole.
 Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
-                            std::vector<SceneObject>* memory) {
+                            PerceptionMemory* memory) {
   scenegraph::BuilderOptions builder;
   builder.segment_by_labels = perception == Perception::kLabels;
   // Thin objects (a phone, a napkin) stand only millimetres above the table: keep the support
@@ -176,9 +179,10 @@ Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
   Result<SceneGraph> graph =
       scenegraph::BuildSceneGraph(TransformCloud(obs.cloud, obs.camera.X_WC(), -0.03), builder);
   if (!graph.ok()) return graph;
-  RecallHidden(*graph, *memory);
+  RecallHidden(*graph, memory->objects);
   CompleteStacking(*graph);
-  *memory = graph->objects;
+  memory->whole = RecallCoveredFootprints(*graph, *memory);
+  memory->objects = graph->objects;
   return graph;
 }
 
@@ -252,6 +256,29 @@ const TableObject* MatchObject(const TabletopScene& scene, const Vector2& expect
     }
   }
   return best;
+}
+
+// Whether the move just made uncovered a support whose size the plan rests on: the object it
+// took off stood on a support in the plan's view, and the fresh view shows that support with a
+// footprint area more than `tolerance` (relative) different. What stood on it had hidden part
+// of it, so the reasoner's choice (a stacking order by size, say) may rest on a wrong size.
+// Returns what changed, or nullopt.
+std::optional<std::string> UncoveredSupportChange(const SceneGraph& planned_on,
+                                                  const SceneGraph& fresh, const RefinedMove& done,
+                                                  double tolerance) {
+  const Result<TabletopScene> before = PerceivedScene(planned_on);
+  const Result<TabletopScene> after = PerceivedScene(fresh);
+  if (!before.ok() || !after.ok()) return std::nullopt;
+  const TableObject* moved = MatchObject(*before, done.from.p(), done.category);
+  if (moved == nullptr || !moved->on || !before->Has(*moved->on)) return std::nullopt;
+  const TableObject& support = before->Get(*moved->on);
+  const TableObject* seen = MatchObject(*after, support.pose.p(), support.category);
+  if (seen == nullptr) return std::nullopt;
+  const double a0 = support.footprint().Area(), a1 = seen->footprint().Area();
+  if (std::abs(a1 - a0) <= tolerance * a0) return std::nullopt;
+  return "taking the " + done.category + " off uncovered the " + support.category + " (" +
+         std::to_string(std::lround(a0 * 1e4)) + " -> " + std::to_string(std::lround(a1 * 1e4)) +
+         " cm2 seen)";
 }
 
 // Re-derives a planned move on a (fresh) observation: finds the moved object and its target
@@ -646,7 +673,7 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
   const std::string prompt_id =
       options.rationale ? vlm::kPromptManipulationCotPlan : vlm::kPromptManipulationDirect;
   std::vector<std::string> history;
-  std::vector<SceneObject> memory;  // the objects of the last observation
+  PerceptionMemory memory;  // what the last observation saw
   const int max_calls = task.step_limit + options.extra_reasoner_calls;
 
   for (int call = 0; call < max_calls && !world.finished(); ++call) {
@@ -756,6 +783,12 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
         const sim::Observation& fresh = world.Observe();
         const Result<SceneGraph> fresh_graph = Perceive(fresh, options.perception, &memory);
         if (!fresh_graph.ok()) break;
+        if (const std::optional<std::string> change = UncoveredSupportChange(
+                *graph, *fresh_graph, planned_moves[k - 1], options.replan_area_change)) {
+          step.refinement += "; plan stopped before move " + std::to_string(k + 1) + ": " +
+                             *change + "; asking again";
+          break;
+        }
         const Result<vlm::ImageMove> again =
             RevalidateMove(*fresh_graph, fresh.camera, planned_moves[k], 0.5 * options.clearance_m);
         if (!again.ok()) {

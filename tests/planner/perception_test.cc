@@ -90,5 +90,47 @@ TEST(PerceptionTest, RecallHiddenKeepsWhatIsCoveredNow) {
   EXPECT_FALSE(h.objects[0].on.has_value());
 }
 
+TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
+  // Seen whole: two books on the table. Now a long pen lies across the first, overhanging on
+  // both sides, so stacking completion grows that book to cover the pen.
+  SceneObject book = Square(0, {0.0, 0.0}, 0.14, 0.0, 0.03);
+  book.category = "book";
+  SceneObject other = Square(1, {0.3, 0.0}, 0.16, 0.0, 0.03);
+  other.category = "book";
+  PerceptionMemory previous{{book, other}, {true, true}};
+  SceneGraph g;
+  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
+  SceneObject now = Square(5, {0.004, 0.0}, 0.14, 0.0, 0.031);
+  now.category = "book";
+  SceneObject pen = Square(6, {0.0, 0.0}, 0.015, 0.03, 0.042);
+  pen.category = "pen";
+  pen.footprint_S = {{-0.09, -0.008}, {0.09, -0.008}, {0.09, 0.008}, {-0.09, 0.008}};
+  pen.footprint_size_m = Vector2(0.18, 0.016);
+  SceneObject other_now = Square(7, {0.3, 0.0}, 0.16, 0.0, 0.03);
+  other_now.category = "book";
+  g.objects = {now, pen, other_now};
+  CompleteStacking(g);
+  ASSERT_EQ(g.objects[1].on, std::optional<int>(5));
+  ASSERT_GT(g.objects[0].footprint_size_m.maxCoeff(), 0.17);  // grown under the pen
+  const std::vector<bool> whole = RecallCoveredFootprints(g, previous);
+  ASSERT_EQ(whole.size(), 3u);
+  EXPECT_TRUE(whole[0] && whole[1] && whole[2]);
+  EXPECT_NEAR(g.objects[0].footprint_size_m.x(), 0.14, 1e-9);
+  EXPECT_NEAR(g.objects[0].footprint_size_m.y(), 0.14, 1e-9);
+  EXPECT_EQ(g.objects[0].footprint_S, book.footprint_S);
+
+  // Not seen whole before (or taller now: another object): the grown footprint stays.
+  SceneGraph h = g;
+  h.objects[0] = now;
+  CompleteStacking(h);
+  const Vector2 grown = h.objects[0].footprint_size_m;
+  EXPECT_FALSE(RecallCoveredFootprints(h, {{book, other}, {false, true}})[0]);
+  EXPECT_EQ(h.objects[0].footprint_size_m, grown);
+  SceneObject tall = book;
+  tall.height_m = 0.05;
+  EXPECT_FALSE(RecallCoveredFootprints(h, {{tall, other}, {true, true}})[0]);
+  EXPECT_EQ(h.objects[0].footprint_size_m, grown);
+}
+
 }  // namespace
 }  // namespace spatialcot::planner

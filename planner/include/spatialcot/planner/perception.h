@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "spatialcot/core/camera.h"
 #include "spatialcot/core/image.h"
@@ -36,6 +37,22 @@ void CompleteStacking(SceneGraph& graph);
 /// pixels), and the covering object stands on it (unless it stands on something else already). Call
 /// before CompleteStacking.
 void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous);
+
+/// What the loop keeps of the last observation: its graph's objects, and for each whether its
+/// footprint is a whole view (nothing stood on it, or it kept a footprint seen so).
+struct PerceptionMemory {
+  std::vector<SceneObject> objects;
+  std::vector<bool> whole;
+};
+
+/// Footprint permanence: an object that something stands on shows only part of itself, and
+/// CompleteStacking grows it to cover what stands on it, which overestimates it when that
+/// overhangs or sits off-centre. Each such object of `graph` that `previous` saw whole at the
+/// same place (same category, top within 1 cm, centre within 5 cm and inside the grown
+/// footprint; nearest first, each remembered object used once) takes the footprint seen then.
+/// Call after CompleteStacking. Returns, per object of `graph`, whether its footprint is now a
+/// whole view.
+std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMemory& previous);
 
 /// The scene graph object id as a perceived-scene object id: 7 -> "o7".
 std::string PerceivedId(int scene_object_id);

@@ -36,6 +36,10 @@ struct LoopOptions {
   /// Half-width, metres, allowed to a row the answer states with "aligned" relations (a stated
   /// relation is refined with room to spare, as the heuristic states its margins).
   double aligned_tolerance_m = 0.01;
+  /// A multi-move plan stops, and the reasoner is asked again, when a move uncovers a support
+  /// whose seen footprint area then differs from the plan's view by more than this fraction
+  /// (what stood on it had hidden part of it). 0 = stop after every uncovering move.
+  double replan_area_change = 0.08;
   /// Reasoner calls per episode at most = step_limit + this (answers that fail to parse count).
   int extra_reasoner_calls = 4;
   /// Keep the per-step images (observation with overlays) in the record.
