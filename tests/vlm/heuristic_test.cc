@@ -388,6 +388,46 @@ TEST(HeuristicTabletop, TidyDeskStacksLargestAtBottomAndClearsTheFront) {
   ASSERT_FALSE(r.plan.moves.empty());
 }
 
+TEST(HeuristicTabletop, TableSpotsAreChosenWhereTheCameraSeesTheTable) {
+  // A mug goes to the back of the desk, where a box stands in the middle: the spot nearest the
+  // mug's lane is behind the box from the camera, so its end point would name the box's top.
+  SceneBuilder b;
+  b.Add("book", -0.4, -0.2, std::nullopt, 0.8);
+  b.Add("book", -0.4, 0.2);
+  const int box = b.Add("box", 0.0, 0.12);
+  const int mug = b.Add("mug", 0.0, -0.3);
+  const PinholeCamera camera = TestCamera();
+  const Vector3 eye = camera.X_WC().translation();
+  const SceneObject& box_o = b.graph().Get(box);
+  // Whether the ray from the camera to a table point passes through the box.
+  auto behind_box = [&](const Vector3& p) {
+    for (int k = 0; k <= 200; ++k) {
+      const Vector3 q = eye + (k / 200.0) * (p - eye);
+      if (q.z() <= box_o.height_m && q.z() >= 0.0 &&
+          PolygonContains(box_o.footprint_S, q.head<2>(), -0.002))
+        return true;
+    }
+    return false;
+  };
+  const std::string instruction =
+      "Tidy the desk: stack the books and move everything else to the back.";
+  auto end_of_mug = [&](const PinholeCamera* cam) -> std::optional<Vector3> {
+    auto plan = PlanTabletop(instruction, b.graph(), {}, cam);
+    EXPECT_TRUE(plan.ok()) << plan.status();
+    if (!plan.ok()) return std::nullopt;
+    for (const HeuristicMove& m : plan->moves)
+      if (m.object_id == mug && !m.target_on) return m.end_S;
+    return std::nullopt;
+  };
+  const auto blind = end_of_mug(nullptr);
+  ASSERT_TRUE(blind.has_value());
+  EXPECT_TRUE(behind_box(*blind)) << "the scene does not test what it should";
+  const auto seeing = end_of_mug(&camera);
+  ASSERT_TRUE(seeing.has_value());
+  EXPECT_FALSE(behind_box(*seeing)) << seeing->transpose();
+  EXPECT_GE(seeing->y() - 0.0425, 0.0);  // still at the back
+}
+
 TEST(HeuristicTabletop, SortByCategoryAndByGroup) {
   SceneBuilder b;
   b.Add("apple", 0.3, 0.1);
@@ -439,6 +479,35 @@ TEST(HeuristicTabletop, LineUpOrdersBySize) {
     EXPECT_TRUE(LeftOf(*row[k], *row[k + 1]));
     EXPECT_NEAR(row[k]->footprint_pose_S.y, row[k + 1]->footprint_pose_S.y, 0.03);
   }
+}
+
+TEST(HeuristicTabletop, LineUpKeepsARowOfNearlyEqualSizes) {
+  const std::string instruction =
+      "Line up the objects in a row from smallest to largest, left to right.";
+  // Two cups 4 % apart in area, the larger on the left, in a row with a box: one view cannot
+  // order them, so the row stands.
+  SceneBuilder b;
+  b.Add("cup", -0.3, 0.0, std::nullopt, 1.02);
+  b.Add("cup", -0.15, 0.0);
+  b.Add("box", 0.1, 0.0);
+  auto row = PlanTabletop(instruction, b.graph());
+  ASSERT_TRUE(row.ok()) << row.status();
+  EXPECT_TRUE(row->done);
+  // 10 % apart: reordered.
+  SceneBuilder c;
+  c.Add("cup", -0.3, 0.0, std::nullopt, 1.05);
+  c.Add("cup", -0.15, 0.0);
+  c.Add("box", 0.1, 0.0);
+  const Outcome r = PlanAndApply(instruction, c.graph());
+  EXPECT_FALSE(r.plan.done);
+  EXPECT_GT(r.after.Get(1).footprint_pose_S.x, r.after.Get(2).footprint_pose_S.x);
+  // Scattered (not in a row): ordered by the areas seen, even 4 % apart.
+  SceneBuilder d;
+  d.Add("cup", -0.3, 0.2, std::nullopt, 1.02);
+  d.Add("cup", -0.15, -0.2);
+  d.Add("box", 0.1, 0.0);
+  const Outcome s = PlanAndApply(instruction, d.graph());
+  EXPECT_GT(s.after.Get(1).footprint_pose_S.x, s.after.Get(2).footprint_pose_S.x);
 }
 
 TEST(HeuristicTabletop, StackRestacksWrongOrder) {

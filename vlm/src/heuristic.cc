@@ -70,7 +70,7 @@ class HeuristicReasoner final : public Reasoner {
     const SceneGraph& graph = *input.scene_graph;
     const PinholeCamera& camera = *input.camera;
     SPATIALCOT_ASSIGN_OR_RETURN(const HeuristicPlan plan,
-                                PlanTabletop(input.instruction, graph, options_));
+                                PlanTabletop(input.instruction, graph, options_, &camera));
     const Isometry3& X_FS = graph.support.X_FS;
     auto project = [&](const Vector3& p_S) -> Result<Vector2> {
       auto xy = camera.ProjectToNormalized(X_FS * p_S);

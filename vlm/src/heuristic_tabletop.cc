@@ -355,6 +355,10 @@ constexpr double kNearBase = 0.15;        // "next to": 0.15 m plus both boundin
 constexpr double kDiningNear = 0.25;      // fork/knife to plate
 constexpr double kGlassNear = 0.35;       // glass/cup to plate
 constexpr double kAlignTolerance = 0.03;  // line_up
+// Footprint areas within this fraction of each other are too close to order from one view: a
+// row already in place keeps their order (perceived areas change by a few percent between
+// views, and re-sorting on each would shuffle the row back and forth).
+constexpr double kSizeTolerance = 0.06;
 constexpr double kMakeRoomGrow = 0.05;    // make_room region growth per side
 constexpr double kPoseTolerance = 0.005;  // a target this close to the current pose is no move
 
@@ -560,6 +564,7 @@ struct Target {
 struct Obstacle {
   Footprint fp;
   Pose2 pose;
+  double top_m = 0.0;  // top of what stands there in the final layout, above the table
 };
 
 class Layout {
@@ -573,6 +578,9 @@ class Layout {
   const std::map<int, Target>& targets() const { return targets_; }
   const std::vector<int>& order() const { return order_; }
   void Reserve(const Obstacle& o) { reserved_.push_back(o); }
+  // Where the camera is (S, metres): table spots are then chosen where the camera sees the table
+  // at the spot's centre, so that the end point names the table there, not what stands in front.
+  void SetEye(const Vector3& eye_S) { eye_S_ = eye_S; }
   void MarkPending(int id) { pending_.insert(id); }
   void Unpend(int id) { pending_.erase(id); }
   bool IsPending(int id) const { return pending_.count(id) > 0; }
@@ -600,9 +608,39 @@ class Layout {
     for (const Item& it : w_->items) {
       if (it.id == exclude || pending_.count(it.id)) continue;
       if (FinalOn(it.id)) continue;
-      out.push_back({it.fp, FinalPose(it.id)});
+      out.push_back({it.fp, FinalPose(it.id), FinalTop(it.id)});
     }
     return out;
+  }
+
+  // The top of the final stack on a table-level object, above the table.
+  double FinalTop(int id, int depth = 0) const {
+    const Item& it = w_->Get(id);
+    double above = 0.0;
+    if (depth < 20) {
+      for (const Item& o : w_->items)
+        if (o.id != id && FinalOn(o.id) == id) above = std::max(above, FinalTop(o.id, depth + 1));
+    }
+    return it.own_height + above;
+  }
+
+  // Whether the camera sees the table at `p`: the ray to it passes through no obstacle (its
+  // footprint up to its top). True when no eye is set.
+  bool SeesTable(const Vector2& p, const std::vector<Obstacle>& obstacles) const {
+    if (!eye_S_ || eye_S_->z() <= 0.0) return true;
+    const Vector3& e = *eye_S_;
+    for (const Obstacle& o : obstacles) {
+      if (o.top_m <= 0.0) continue;
+      // The stretch of the ray below the obstacle's top, sampled every ~5 mm.
+      const double t0 = std::clamp((e.z() - o.top_m) / e.z(), 0.0, 1.0);
+      const Vector2 a = e.head<2>() + t0 * (p - e.head<2>());
+      const int n = 1 + static_cast<int>((p - a).norm() / 0.005);
+      for (int k = 0; k < n; ++k) {
+        const Vector2 q = a + (static_cast<double>(k) / n) * (p - a);
+        if (FootprintPointSignedDistance(o.fp, o.pose, q) < -0.002) return false;
+      }
+    }
+    return true;
   }
 
   // The free table spot nearest `desired` for `item` (keeping its yaw) that is inside the table,
@@ -639,23 +677,27 @@ class Layout {
         {0.5 * c0, 0.5 * opt_->edge_margin_m},
         {std::min(c0, 0.008), std::min(opt_->edge_margin_m, 0.004)},
         {0.002, 0.001}};
-    for (const auto& [clearance, edge] : levels) {
-      for (const auto& [score, p] : scored) {
-        (void)score;
-        const Pose2 pose{p.x(), p.y(), item.pose.yaw_rad};
-        if (FootprintExcursion(item.fp, pose, w_->hull) > -edge) continue;
-        if (region && !InsideRegion(item, pose, *region, 0.003)) continue;
-        if (accept && !accept(pose)) continue;
-        bool clear = true;
-        for (const auto& o : obstacles) {
-          if (FootprintsOverlap(item.fp, pose, o.fp, o.pose, clearance)) {
-            clear = false;
-            break;
+    // A spot the camera sees first (relaxing the clearance), then any.
+    for (const bool seen : {true, false})
+      for (const auto& [clearance, edge] : levels) {
+        if (!seen && !eye_S_) break;
+        for (const auto& [score, p] : scored) {
+          (void)score;
+          const Pose2 pose{p.x(), p.y(), item.pose.yaw_rad};
+          if (FootprintExcursion(item.fp, pose, w_->hull) > -edge) continue;
+          if (region && !InsideRegion(item, pose, *region, 0.003)) continue;
+          if (accept && !accept(pose)) continue;
+          if (seen && !SeesTable(p, obstacles)) continue;
+          bool clear = true;
+          for (const auto& o : obstacles) {
+            if (FootprintsOverlap(item.fp, pose, o.fp, o.pose, clearance)) {
+              clear = false;
+              break;
+            }
           }
+          if (clear) return pose;
         }
-        if (clear) return pose;
       }
-    }
     return std::nullopt;
   }
 
@@ -727,6 +769,7 @@ class Layout {
 
  private:
   const World* w_;
+  std::optional<Vector3> eye_S_;
   const HeuristicOptions* opt_;
   RandomGenerator rng_;
   std::map<int, Target> targets_;
@@ -929,7 +972,7 @@ std::vector<std::string> Check(const TabletopInstruction& in, const World& w) {
       for (size_t k = 0; k + 1 < items.size(); ++k) {
         const Item& a = *items[k];
         const Item& b = *items[k + 1];
-        if (Area(a) > Area(b) + 1e-9) {
+        if (Area(a) > (1.0 + kSizeTolerance) * Area(b)) {
           unmet.push_back("the " + Name(a) + " is larger than the " + Name(b) + " on its right");
         } else if (!LeftOf(a, a.pose, b, b.pose, kRelationMargin + kCheckSlack)) {
           unmet.push_back("the " + Name(a) + " is not clearly left of the " + Name(b));
@@ -1421,6 +1464,21 @@ Status LineUpLayout(Layout& L, Plan& plan) {
     return a->pose.x < b->pose.x;
   });
   if (items.empty()) return Status::Ok();
+  // Objects of nearly the same size already in one row keep their left-to-right order there:
+  // an object moves ahead of a neighbour in the order only past one at most kSizeTolerance
+  // smaller, both on the table, their rows within kAlignTolerance.
+  for (bool swapped = true; swapped;) {
+    swapped = false;
+    for (size_t k = 0; k + 1 < items.size(); ++k) {
+      const Item& a = *items[k];
+      const Item& b = *items[k + 1];
+      if (b.pose.x < a.pose.x && Area(b) <= (1.0 + kSizeTolerance) * Area(a) && !a.on && !b.on &&
+          std::abs(a.pose.y - b.pose.y) <= kAlignTolerance) {
+        std::swap(items[k], items[k + 1]);
+        swapped = true;
+      }
+    }
+  }
   const double edge = L.options().edge_margin_m;
   double width = 0, max_hy = 0;
   for (const Item* it : items) {
@@ -1782,13 +1840,14 @@ Result<std::vector<std::string>> CheckTabletop(std::string_view instruction,
 }
 
 Result<HeuristicPlan> PlanTabletop(std::string_view instruction, const SceneGraph& graph,
-                                   const HeuristicOptions& options) {
+                                   const HeuristicOptions& options, const PinholeCamera* camera) {
   options.Validate();
   HeuristicPlan out;
   SPATIALCOT_ASSIGN_OR_RETURN(out.instruction, ParseTabletopInstruction(instruction));
   SPATIALCOT_ASSIGN_OR_RETURN(const World w, MakeWorld(graph));
   const TabletopInstruction& in = out.instruction;
   Layout layout(w, options);
+  if (camera != nullptr) layout.SetEye(graph.support.X_FS.inverse() * camera->X_WC().translation());
   Plan plan;
   Status s;
   switch (in.family) {

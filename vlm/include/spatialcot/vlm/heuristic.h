@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "spatialcot/core/camera.h"
 #include "spatialcot/core/footprint.h"
 #include "spatialcot/core/geometry.h"
 #include "spatialcot/core/scene_graph.h"
@@ -144,9 +145,13 @@ struct HeuristicPlan {
 
 /// Plans the rearrangement for an instruction on a scene graph whose support is the table top.
 /// Errors: kInvalidArgument (instruction not understood), kFailedPrecondition (no table outline,
-/// named objects missing), kInfeasible (no collision-free layout found).
+/// named objects missing), kInfeasible (no collision-free layout found). With `camera` (the
+/// observation's, in the graph's frame), table spots are chosen where the camera sees the table
+/// at their centre when there is such a spot, so that an end point names the table, not an
+/// object in front of the spot.
 Result<HeuristicPlan> PlanTabletop(std::string_view instruction, const SceneGraph& graph,
-                                   const HeuristicOptions& options = {});
+                                   const HeuristicOptions& options = {},
+                                   const PinholeCamera* camera = nullptr);
 
 /// The heuristic's own check of an instruction on a scene graph: the unmet parts (empty = met).
 Result<std::vector<std::string>> CheckTabletop(std::string_view instruction,
