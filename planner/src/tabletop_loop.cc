@@ -386,6 +386,10 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
 
 // The geometric layer: the reasoner's plan -> a feasible target layout -> sequenced moves -> the
 // first move, validated, in image coordinates.
+// Image points closer than this (normalized units, ~20 px on a 640 px image) name one place: a
+// plan's later start on an object it set aside is drawn at its top, the earlier end on the table.
+constexpr double kSamePointNorm = 0.03;
+
 Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& camera,
                                const vlm::ReasonerOutput& out, const LoopOptions& options) {
   SPATIALCOT_ASSIGN_OR_RETURN(const TabletopScene perceived, PerceivedScene(graph));
@@ -407,13 +411,26 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   std::vector<ResolvedMove> resolved;
   std::set<std::string> moved;
   TabletopScene state = perceived;
+  std::vector<std::optional<std::string>> object_of_move(plan.size());
   for (size_t i = 0; i < plan.size(); ++i) {
-    const SceneObject* picked = GroundObject(graph, camera, plan[i].start_norm, plan[i].label);
     std::optional<std::string> id;
+    // A start at an earlier move's end picks the object that move put there (set aside, then
+    // moved on), else the seen object at the start.
+    for (size_t k = 0; k < i; ++k) {
+      if (object_of_move[k] && (plan[i].start_norm - plan[k].end_norm).norm() < kSamePointNorm &&
+          (plan[i].label.empty() ||
+           SameName(state.Get(*object_of_move[k]).category, plan[i].label))) {
+        id = object_of_move[k];
+      }
+    }
+    const SceneObject* picked =
+        id ? nullptr : GroundObject(graph, camera, plan[i].start_norm, plan[i].label);
     if (picked != nullptr) id = PerceivedId(picked->id);
-    // The seen object at the start, unless an earlier move took it away: then what its ray
-    // meets now (what was under or behind it).
-    if (id && moved.count(*id)) {
+    // The seen object at the start, unless an earlier move took it away or the start is on
+    // nothing seen: then what its ray meets now (what was under or behind the object moved
+    // away, or an object moved there).
+    if (i > 0 && picked != nullptr && moved.count(*id)) id.reset();
+    if (i > 0 && !id) {
       const RayHit hit = FirstHit(state, camera, plan[i].start_norm, "");
       id.reset();
       if (hit.object != nullptr) id = hit.object->id;
@@ -432,14 +449,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
       id = sim::TopOfStack(state, *id,
                            FirstHit(state, camera, plan[i].start_norm, "").point.head<2>());
     }
-    if (moved.count(*id)) continue;  // the first mention of an object wins
     auto [xy, onto] = ResolveEnd(state, camera, plan[i].end_norm, *id);
-    // A support the answer names by an "on" relation wins over where the end point happens to
-    // land (a coordinate a few pixels off misses a small support; the relation names it).
-    if (const auto it = stated_on.find(*id); it != stated_on.end() && it->second != *id) {
-      onto = it->second;
-      xy = state.Get(it->second).pose.p();
-    }
     if (!std::isfinite(xy.x())) continue;
     for (std::optional<std::string> s = onto; s; s = state.Get(*s).on) {
       if (*s == *id) {  // never onto what stands on the moved object
@@ -447,12 +457,28 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
         break;
       }
     }
+    // An object moved twice (set aside, then put in place): its last move is its target.
+    std::erase_if(resolved, [&](const ResolvedMove& r) { return r.object_id == *id; });
     moved.insert(*id);
+    object_of_move[i] = id;
     resolved.push_back({*id, xy, onto});
     TableObject& o = state.Get(*id);
     o.on = onto;
     o.pose.x = onto ? state.Get(*onto).pose.x : xy.x();
     o.pose.y = onto ? state.Get(*onto).pose.y : xy.y();
+  }
+  // A support the answer names by an "on" relation wins over where the end point happens to
+  // land (a coordinate a few pixels off misses a small support; the relation names it).
+  for (ResolvedMove& r : resolved) {
+    const auto it = stated_on.find(r.object_id);
+    if (it == stated_on.end() || it->second == r.object_id) continue;
+    bool cycle = false;
+    for (std::optional<std::string> s = it->second; s && !cycle; s = state.Get(*s).on) {
+      cycle = *s == r.object_id;
+    }
+    if (cycle) continue;
+    r.onto = it->second;
+    r.target_xy = state.Get(it->second).pose.p();
   }
   if (resolved.empty())
     return InvalidArgumentError("no proposed move could be resolved to an object");

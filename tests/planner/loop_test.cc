@@ -254,5 +254,55 @@ TEST(LoopTest, StatedAlignedObjectsEndInOneRow) {
   EXPECT_GE(checked, 3);
 }
 
+// Sets an object aside at one point, then moves it from there to another: a plan whose last
+// move of the object is its target.
+class AsideReasoner : public OneCallReasoner {
+ public:
+  explicit AsideReasoner(std::string category) : category_(std::move(category)) {}
+  std::string name() const override { return "test"; }
+  static constexpr double kAsideX = -0.3, kAsideY = -0.2, kFinalX = 0.3, kFinalY = 0.2;
+
+ protected:
+  Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
+    vlm::ReasonerOutput out;
+    const SceneObject* o = nullptr;
+    for (const auto& c : in.scene_graph->objects)
+      if (c.category == category_) o = &c;
+    if (o == nullptr) return NotFoundError("no " + category_ + " seen");
+    auto table = [&](double x, double y) { return *in.camera->ProjectToNormalized({x, y, 0.0}); };
+    const Vector2 start = *in.camera->ProjectToNormalized(
+        {o->footprint_pose_S.x, o->footprint_pose_S.y, o->height_m});
+    out.action = vlm::ActionKind::kMove;
+    out.layout = {vlm::ImageMove{start, table(kAsideX, kAsideY), category_},
+                  vlm::ImageMove{table(kAsideX, kAsideY), table(kFinalX, kFinalY), category_}};
+    out.move = out.layout.front();
+    out.raw_text = "Action: move";
+    return out;
+  }
+
+ private:
+  std::string category_;
+};
+
+TEST(LoopTest, AnObjectMovedTwiceInAPlanEndsAtItsLastTarget) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const TabletopTask task = SomeTask(2, seed);
+    const auto pair = TwoLoneObjects(task.scene);
+    if (!pair) continue;
+    AsideReasoner reasoner(pair->first.category);
+    const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
+    EXPECT_FALSE(e.collided) << e.message;
+    if (e.moves == 0) continue;  // refused with a reason
+    ++checked;
+    const Vector2 p = e.final_scene.Get(pair->first.id).pose.p();
+    const double to_final = (p - Vector2(AsideReasoner::kFinalX, AsideReasoner::kFinalY)).norm();
+    const double to_aside = (p - Vector2(AsideReasoner::kAsideX, AsideReasoner::kAsideY)).norm();
+    EXPECT_LT(to_final, to_aside) << "seed " << seed << ": ended at " << p.transpose();
+    EXPECT_EQ(e.moves, 1) << "seed " << seed << ": the aside move is not needed";
+  }
+  EXPECT_GE(checked, 3);
+}
+
 }  // namespace
 }  // namespace spatialcot::planner
