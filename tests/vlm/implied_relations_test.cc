@@ -71,5 +71,20 @@ TEST(ImpliedRelationsTest, NothingWhenTheProposalKeepsNoGapOrIsFar) {
   EXPECT_TRUE(ImpliedRelations(out, f.graph, f.camera).empty());
 }
 
+TEST(ImpliedRelationsTest, AnObjectSetAsideAndMovedOnIsJudgedAtItsLastPlace) {
+  Fixture f;
+  ReasonerOutput out;
+  out.action = ActionKind::kMove;
+  // Aside behind the other object first, then from there to its left.
+  out.layout = {ImageMove{f.Image(-0.3, 0.0), f.Image(0.25, 0.25)},
+                ImageMove{f.Image(0.25, 0.25), f.Image(0.05, 0.02)}};
+  out.move = out.layout.front();
+  const auto rels = ImpliedRelations(out, f.graph, f.camera);
+  ASSERT_EQ(rels.size(), 1u);
+  EXPECT_EQ(rels[0].relation, Relation::kLeftOf);
+  // Named by where it is now (the first start).
+  EXPECT_LT((rels[0].subject_norm - f.Image(-0.3, 0.0)).norm(), 1e-9);
+}
+
 }  // namespace
 }  // namespace spatialcot::vlm

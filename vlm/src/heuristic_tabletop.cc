@@ -581,6 +581,7 @@ class Layout {
   // Where the camera is (S, metres): table spots are then chosen where the camera sees the table
   // at the spot's centre, so that the end point names the table there, not what stands in front.
   void SetEye(const Vector3& eye_S) { eye_S_ = eye_S; }
+  const std::optional<Vector3>& eye() const { return eye_S_; }
   void MarkPending(int id) { pending_.insert(id); }
   void Unpend(int id) { pending_.erase(id); }
   bool IsPending(int id) const { return pending_.count(id) > 0; }
@@ -624,12 +625,16 @@ class Layout {
     return it.own_height + above;
   }
 
-  // Whether the camera sees the table at `p`: the ray to it passes through no obstacle (its
-  // footprint up to its top). True when no eye is set.
-  bool SeesTable(const Vector2& p, const std::vector<Obstacle>& obstacles) const {
+  // Whether the camera sees the table at `p` now and in the final layout: the ray to it passes
+  // through no object where it stands now (its footprint up to its top) and no final obstacle.
+  // True when no eye is set.
+  bool SeesTable(const Vector2& p, const std::vector<Obstacle>& obstacles, int exclude) const {
     if (!eye_S_ || eye_S_->z() <= 0.0) return true;
+    std::vector<Obstacle> all = obstacles;
+    for (const Item& it : w_->items)
+      if (it.id != exclude) all.push_back({it.fp, it.pose, it.top()});
     const Vector3& e = *eye_S_;
-    for (const Obstacle& o : obstacles) {
+    for (const Obstacle& o : all) {
       if (o.top_m <= 0.0) continue;
       // The stretch of the ray below the obstacle's top, sampled every ~5 mm.
       const double t0 = std::clamp((e.z() - o.top_m) / e.z(), 0.0, 1.0);
@@ -677,9 +682,9 @@ class Layout {
         {0.5 * c0, 0.5 * opt_->edge_margin_m},
         {std::min(c0, 0.008), std::min(opt_->edge_margin_m, 0.004)},
         {0.002, 0.001}};
-    // A spot the camera sees first (relaxing the clearance), then any.
-    for (const bool seen : {true, false})
-      for (const auto& [clearance, edge] : levels) {
+    // At each clearance, a spot the camera sees first, then any.
+    for (const auto& [clearance, edge] : levels)
+      for (const bool seen : {true, false}) {
         if (!seen && !eye_S_) break;
         for (const auto& [score, p] : scored) {
           (void)score;
@@ -687,7 +692,7 @@ class Layout {
           if (FootprintExcursion(item.fp, pose, w_->hull) > -edge) continue;
           if (region && !InsideRegion(item, pose, *region, 0.003)) continue;
           if (accept && !accept(pose)) continue;
-          if (seen && !SeesTable(p, obstacles)) continue;
+          if (seen && !SeesTable(p, obstacles, item.id)) continue;
           bool clear = true;
           for (const auto& o : obstacles) {
             if (FootprintsOverlap(item.fp, pose, o.fp, o.pose, clearance)) {
@@ -1788,7 +1793,8 @@ Result<std::vector<HeuristicMove>> Sequence(const World& start, const Layout& L)
     }
     std::stable_sort(candidates.begin(), candidates.end(),
                      [&](int a, int b) { return parked[a] < parked[b]; });
-    const Layout probe(sim, L.options());
+    Layout probe(sim, L.options());
+    if (L.eye()) probe.SetEye(*L.eye());
     std::optional<std::pair<int, Pose2>> choice;
     for (const bool strict : {true, false}) {
       for (int c : candidates) {

@@ -48,13 +48,20 @@ std::vector<IntendedRelation> ImpliedRelations(const ReasonerOutput& output,
   const Isometry3 X_SF = graph.support.X_FS.inverse();
   std::map<int, Vector2> proposed;
   std::map<int, Vector2> start_of;
+  // A start at an earlier move's end names the object put there (set aside, then moved on): an
+  // object's last move is its proposed place.
+  std::vector<std::pair<Vector2, int>> ends;
   for (const ImageMove& m : moves) {
-    const int id = ObjectAtPixel(graph, m.start_norm, options.pick_radius_px);
-    if (id < 0 || proposed.count(id)) continue;
+    int id = -1;
+    for (const auto& [end, moved] : ends)
+      if ((m.start_norm - end).norm() < options.same_point_norm) id = moved;
+    if (id < 0) id = ObjectAtPixel(graph, m.start_norm, options.pick_radius_px);
+    if (id < 0) continue;
     const auto p_F = camera.NormalizedToPlane(m.end_norm, support);
     if (!p_F.ok()) continue;
     proposed[id] = (X_SF * *p_F).head<2>();
-    start_of[id] = m.start_norm;
+    start_of.emplace(id, m.start_norm);
+    ends.emplace_back(m.end_norm, id);
   }
   auto position = [&](const SceneObject& o) {
     const auto it = proposed.find(o.id);

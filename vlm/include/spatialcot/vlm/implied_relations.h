@@ -19,6 +19,9 @@ struct ImpliedRelationOptions {
   double margin_m = 0.01;
   /// Pixel radius used to find the object under a start point.
   double pick_radius_px = 8.0;
+  /// A start closer than this (normalized image units) to an earlier move's end names the
+  /// object that move put there.
+  double same_point_norm = 0.03;
 };
 
 /// The relations implied by `output`'s moves (its layout, else its move) over an organized scene
