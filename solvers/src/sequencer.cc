@@ -157,6 +157,15 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
                                " overlap or are closer than the clearance");
       }
     }
+    // Across levels: a stacked object that overhangs its support runs into neighbours at its
+    // height (and they into it).
+    if (a_moves) {
+      for (const std::string& b : PlacementConflicts(goal, a.id, a.pose, a.on, c - 1e-9)) {
+        if (goal.Get(b).on == a.on) continue;  // same level: checked above
+        return InfeasibleError("target layout: " + a.id + " runs into " + b +
+                               " (closer than the clearance at a height both reach)");
+      }
+    }
   }
 
   TabletopScene state = current;
@@ -303,7 +312,9 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
       if (g.on && !at_target(*g.on)) continue;  // its support comes first
       const Pose2 tp{g.pose.x, g.pose.y, state.Get(id).pose.yaw_rad};
       for (const auto& b : PlacementConflicts(state, id, tp, g.on, c)) {
-        if (at_target(b) && !state.ObjectsOn(b).empty()) continue;
+        // One at its own target stays: the target layout keeps the two apart (checked above),
+        // so what blocks is something else (moving it away would only bring it back).
+        if (at_target(b)) continue;
         SPATIALCOT_RETURN_IF_ERROR(clear_away(top_of(b), id, "blocks " + id));
         moved = true;
         break;

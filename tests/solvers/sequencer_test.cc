@@ -110,6 +110,28 @@ TEST(Sequencer, BufferSpotIsTheNearestFreeSpot) {
   EXPECT_LT((buffer.to.p() - buffer.from.p()).norm(), 0.24);
 }
 
+TEST(Sequencer, AnOverhangIntoATallNeighbourIsAnInfeasibleTarget) {
+  // A wide thin board goes onto a small box next to a tall bottle: it overhangs the box into the
+  // bottle at the board's height. (Moving the bottle away and back would never end.)
+  TabletopScene cur = Table();
+  cur.objects = {Obj("box", ShapeType::kBox, {0.1, 0.1, 0.05}, {0.0, 0.0, 0}),
+                 Obj("bottle", ShapeType::kCylinder, {0.07, 0.07, 0.25}, {0.18, 0.0, 0}),
+                 Obj("board", ShapeType::kBox, {0.3, 0.1, 0.02}, {-0.3, 0.25, 0})};
+  TabletopScene tgt = cur;
+  tgt.Get("board").pose = {0.0, 0.0, 0};
+  tgt.Get("board").on = "box";
+  const auto moves = SequenceRearrangement(cur, tgt);
+  ASSERT_FALSE(moves.ok());
+  EXPECT_EQ(moves.status().code(), StatusCode::kInfeasible);
+  EXPECT_NE(moves.status().message().find("board runs into bottle"), std::string::npos)
+      << moves.status();
+  // Shifted on the box away from the bottle, it fits.
+  tgt.Get("board").pose = {-0.04, 0.0, 0};
+  const auto shifted = SequenceRearrangement(cur, tgt);
+  ASSERT_TRUE(shifted.ok()) << shifted.status();
+  ExpectValidPlan(cur, tgt, *shifted);
+}
+
 TEST(Sequencer, RejectsCollidingTarget) {
   TabletopScene cur = Table();
   cur.objects = {Obj("a", ShapeType::kBox, {0.2, 0.2, 0.1}, {-0.3, 0, 0}),
