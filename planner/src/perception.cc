@@ -205,6 +205,51 @@ std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMem
   return whole;
 }
 
+std::vector<int> FuseFootprints(SceneGraph& graph, const std::vector<bool>& whole,
+                                const PerceptionMemory& previous, int max_views) {
+  const size_t n = graph.objects.size();
+  std::vector<int> views(n, 1);
+  std::vector<bool> covered(n, false);
+  for (const SceneObject& a : graph.objects)
+    for (size_t i = 0; i < n; ++i)
+      if (a.on == graph.objects[i].id) covered[i] = true;
+  std::vector<bool> used(previous.objects.size(), false);
+  for (size_t i = 0; i < n; ++i) {
+    if (covered[i] || i >= whole.size() || !whole[i]) continue;
+    SceneObject& o = graph.objects[i];
+    const SceneObject* best = nullptr;
+    size_t best_j = 0;
+    double best_d = 0.01;
+    for (size_t j = 0; j < previous.objects.size(); ++j) {
+      const SceneObject& p = previous.objects[j];
+      if (used[j] || j >= previous.whole.size() || !previous.whole[j]) continue;
+      if (p.category != o.category || std::abs(p.height_m - o.height_m) > 0.01) continue;
+      const double d = (p.footprint_pose_S.p() - o.footprint_pose_S.p()).norm();
+      if (d < best_d) best_d = d, best = &p, best_j = j;
+    }
+    if (best == nullptr) continue;
+    // The remembered sides along this view's box axes (MinAreaRectangle may swap the axes of a
+    // nearly square box).
+    const double turn =
+        std::remainder(best->footprint_pose_S.yaw_rad - o.footprint_pose_S.yaw_rad, M_PI);
+    Vector2 remembered = best->footprint_size_m;
+    if (std::abs(std::abs(turn) - 0.5 * M_PI) < 0.15) {
+      remembered = Vector2(remembered.y(), remembered.x());
+    } else if (std::abs(turn) >= 0.15) {
+      continue;
+    }
+    used[best_j] = true;
+    const int k = std::min(best_j < previous.views.size() ? std::max(1, previous.views[best_j]) : 1,
+                           max_views - 1);
+    const double w = static_cast<double>(k) / (k + 1);
+    o.footprint_size_m = w * remembered + (1.0 - w) * o.footprint_size_m;
+    if (best->disc_radius_m > 0.0 && o.disc_radius_m > 0.0)
+      o.disc_radius_m = w * best->disc_radius_m + (1.0 - w) * o.disc_radius_m;
+    views[i] = k + 1;
+  }
+  return views;
+}
+
 std::string PerceivedId(int id) { return "o" + std::to_string(id); }
 
 Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {

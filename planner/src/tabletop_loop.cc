@@ -160,8 +160,9 @@ std::pair<Vector2, std::optional<std::string>> ResolveEnd(const TabletopScene& s
 
 // Perception: the cloud in the table frame (W = T in the world; the robot knows where its table
 // is), without what lies below the table top, then the scene graph with what the last
-// observation (`memory`) saw and is now covered, its stacking completed, and covered objects
-// keeping the footprints they showed when seen whole.
+// observation (`memory`) saw and is now covered, its stacking completed, covered objects
+// keeping the footprints they showed when seen whole, and the sizes of objects that stay where
+// they are averaged over the views.
 Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
                             PerceptionMemory* memory) {
   scenegraph::BuilderOptions builder;
@@ -181,7 +182,9 @@ Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
   if (!graph.ok()) return graph;
   RecallHidden(*graph, memory->objects);
   CompleteStacking(*graph);
-  memory->whole = RecallCoveredFootprints(*graph, *memory);
+  std::vector<bool> whole = RecallCoveredFootprints(*graph, *memory);
+  memory->views = FuseFootprints(*graph, whole, *memory);
+  memory->whole = std::move(whole);
   memory->objects = graph->objects;
   return graph;
 }
@@ -202,6 +205,33 @@ Vector2 StackedSpot(const TabletopScene& scene, const TableObject& o, const Tabl
     p = q;
   }
   return p;
+}
+
+// StackedSpot, or when the object would run into a neighbour there (it overhangs its support
+// into something as high), the nearest spot on the support's top (1 cm grid, its centre 1 cm
+// inside) where it keeps `clearance_m` from everything (PlacementConflicts) and the table.
+Vector2 ClearStackedSpot(const TabletopScene& scene, const TableObject& o,
+                         const TableObject& support, double clearance_m) {
+  const Vector2 first = StackedSpot(scene, o, support);
+  auto clear = [&](const Vector2& p) {
+    const Pose2 pose{p.x(), p.y(), o.pose.yaw_rad};
+    return PlacementConflicts(scene, o.id, pose, support.id, clearance_m).empty() &&
+           FootprintExcursion(o.footprint(), pose, scene.table.polygon_T) <= 0.0;
+  };
+  if (clear(first)) return first;
+  const Vector2 half = FootprintHalfExtents(support.footprint(), support.pose);
+  const Vector2 lo = support.pose.p() - half, hi = support.pose.p() + half;
+  std::vector<Vector2> spots;
+  for (double y = lo.y(); y <= hi.y(); y += 0.01)
+    for (double x = lo.x(); x <= hi.x(); x += 0.01)
+      if (FootprintPointSignedDistance(support.footprint(), support.pose, {x, y}) < -0.01)
+        spots.emplace_back(x, y);
+  std::stable_sort(spots.begin(), spots.end(), [&](const Vector2& a, const Vector2& b) {
+    return (a - first).squaredNorm() < (b - first).squaredNorm();
+  });
+  for (const Vector2& p : spots)
+    if (clear(p)) return p;
+  return first;
 }
 
 // Image points of a planned move, the way the world casts rays: start = the top-face centre of
@@ -444,10 +474,15 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
       continue;
     }
     // As the world does: picking an object that has something on it picks the top of that
-    // stack (the one over the picked point, else the nearest).
+    // stack (the one over the picked point, else the nearest), unless the move names the object
+    // under it (an earlier move of the plan ended on it; the sequencer clears it first).
     if (!state.ObjectsOn(*id).empty()) {
-      id = sim::TopOfStack(state, *id,
-                           FirstHit(state, camera, plan[i].start_norm, "").point.head<2>());
+      const std::string top = sim::TopOfStack(
+          state, *id, FirstHit(state, camera, plan[i].start_norm, "").point.head<2>());
+      const bool named_under = !plan[i].label.empty() && moved.count(top) &&
+                               !SameName(state.Get(top).category, plan[i].label) &&
+                               SameName(state.Get(*id).category, plan[i].label);
+      if (!named_under) id = top;
     }
     auto [xy, onto] = ResolveEnd(state, camera, plan[i].end_norm, *id);
     if (!std::isfinite(xy.x())) continue;
@@ -523,6 +558,22 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     p.movable = moved.count(o.id) > 0;
     problem.objects.push_back(p);
   }
+  const size_t table_objects = problem.objects.size();
+  // What stays stacked where it is (its support chain too) is an obstacle at the table level as
+  // well: where it overhangs its support, nothing as high may come closer than the clearance.
+  for (const TableObject& o : target.objects) {
+    bool stays = o.on.has_value();
+    for (std::optional<std::string> s = o.id; s && stays; s = target.Get(*s).on) {
+      stays = !moved.count(*s);
+    }
+    if (!stays) continue;
+    solvers::PlacementObject p;
+    p.id = o.id;
+    p.footprint = o.footprint();
+    p.current_pose = p.candidate_pose = perceived.Get(o.id).pose;
+    p.movable = false;
+    problem.objects.push_back(p);
+  }
   // Relations the answer states, else those its proposed positions imply.
   const std::vector<vlm::IntendedRelation> relations =
       out.relations.empty() ? vlm::ImpliedRelations(out, graph, camera) : out.relations;
@@ -594,16 +645,17 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   for (size_t pass = 0; pass < target.objects.size(); ++pass) {
     for (TableObject& o : target.objects) {
       if (o.on && moved.count(o.id)) {
-        const Vector2 spot = StackedSpot(target, o, target.Get(*o.on));
+        const Vector2 spot =
+            ClearStackedSpot(target, o, target.Get(*o.on), options.clearance_m + 1e-4);
         o.pose.x = spot.x();
         o.pose.y = spot.y();
       }
     }
   }
   std::ostringstream ns;
-  ns << note << "refined " << problem.objects.size() << " table objects ("
-     << problem.constraints.size() << " relations, largest shift " << std::round(shift * 1000.0)
-     << " mm, " << solution->summary.solver_used << ")";
+  ns << note << "refined " << table_objects << " table objects (" << problem.constraints.size()
+     << " relations, largest shift " << std::round(shift * 1000.0) << " mm, "
+     << solution->summary.solver_used << ")";
 
   // 4. Sequence; validate every move against the state before it and turn it into image
   // coordinates of the current camera.

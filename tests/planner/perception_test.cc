@@ -97,7 +97,7 @@ TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   book.category = "book";
   SceneObject other = Square(1, {0.3, 0.0}, 0.16, 0.0, 0.03);
   other.category = "book";
-  PerceptionMemory previous{{book, other}, {true, true}};
+  PerceptionMemory previous{{book, other}, {true, true}, {}};
   SceneGraph g;
   g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
   SceneObject now = Square(5, {0.004, 0.0}, 0.14, 0.0, 0.031);
@@ -124,12 +124,58 @@ TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   h.objects[0] = now;
   CompleteStacking(h);
   const Vector2 grown = h.objects[0].footprint_size_m;
-  EXPECT_FALSE(RecallCoveredFootprints(h, {{book, other}, {false, true}})[0]);
+  EXPECT_FALSE(RecallCoveredFootprints(h, {{book, other}, {false, true}, {}})[0]);
   EXPECT_EQ(h.objects[0].footprint_size_m, grown);
   SceneObject tall = book;
   tall.height_m = 0.05;
-  EXPECT_FALSE(RecallCoveredFootprints(h, {{tall, other}, {true, true}})[0]);
+  EXPECT_FALSE(RecallCoveredFootprints(h, {{tall, other}, {true, true}, {}})[0]);
   EXPECT_EQ(h.objects[0].footprint_size_m, grown);
+}
+
+TEST(PerceptionTest, FootprintsOfObjectsThatStayAreAveragedOverViews) {
+  SceneObject seen = Square(0, {0.1, 0.0}, 0.10, 0.0, 0.05);
+  seen.category = "box";
+  seen.footprint_size_m = Vector2(0.104, 0.098);
+  seen.disc_radius_m = 0.05;
+  PerceptionMemory previous{{seen}, {true}, {3}};
+  SceneGraph g;
+  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
+  SceneObject now = Square(4, {0.103, 0.001}, 0.10, 0.0, 0.051);
+  now.category = "box";
+  now.footprint_size_m = Vector2(0.100, 0.102);
+  now.disc_radius_m = 0.054;
+  g.objects = {now};
+  const std::vector<int> views = FuseFootprints(g, {true}, previous);
+  ASSERT_EQ(views, std::vector<int>({4}));
+  EXPECT_NEAR(g.objects[0].footprint_size_m.x(), 0.75 * 0.104 + 0.25 * 0.100, 1e-12);
+  EXPECT_NEAR(g.objects[0].footprint_size_m.y(), 0.75 * 0.098 + 0.25 * 0.102, 1e-12);
+  EXPECT_NEAR(g.objects[0].disc_radius_m, 0.75 * 0.05 + 0.25 * 0.054, 1e-12);
+  EXPECT_EQ(g.objects[0].footprint_pose_S.p(), now.footprint_pose_S.p());  // centre as seen now
+
+  // The box axes a quarter turn apart: the sides are matched across it.
+  SceneGraph turned = g;
+  turned.objects = {now};
+  turned.objects[0].footprint_pose_S.yaw_rad = 0.5 * M_PI - 0.05;
+  turned.objects[0].footprint_size_m = Vector2(0.102, 0.100);
+  FuseFootprints(turned, {true}, previous);
+  EXPECT_NEAR(turned.objects[0].footprint_size_m.x(), 0.75 * 0.098 + 0.25 * 0.102, 1e-12);
+
+  // Moved (2 cm), another category, or covered now: as seen now, one view.
+  for (int variant = 0; variant < 3; ++variant) {
+    SceneGraph h = g;
+    h.objects = {now};
+    if (variant == 0) h.objects[0].footprint_pose_S.x += 0.02;
+    if (variant == 1) h.objects[0].category = "book";
+    if (variant == 2) {
+      SceneObject pen = Square(5, {0.1, 0.0}, 0.02, 0.051, 0.06);
+      pen.on = 4;
+      h.objects.push_back(pen);
+    }
+    const std::vector<int> v =
+        FuseFootprints(h, std::vector<bool>(h.objects.size(), true), previous);
+    EXPECT_EQ(v[0], 1) << variant;
+    EXPECT_EQ(h.objects[0].footprint_size_m, now.footprint_size_m) << variant;
+  }
 }
 
 }  // namespace

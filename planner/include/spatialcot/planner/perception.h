@@ -43,6 +43,8 @@ void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous);
 struct PerceptionMemory {
   std::vector<SceneObject> objects;
   std::vector<bool> whole;
+  /// Views averaged into each object's box sides and disc radius (FuseFootprints); empty = 1.
+  std::vector<int> views;
 };
 
 /// Footprint permanence: an object that something stands on shows only part of itself, and
@@ -53,6 +55,15 @@ struct PerceptionMemory {
 /// Call after CompleteStacking. Returns, per object of `graph`, whether its footprint is now a
 /// whole view.
 std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMemory& previous);
+
+/// Footprint averaging: depth noise is drawn anew in each view, so an object that stays where it
+/// is gets steadier sizes from several views. Each object of `graph` seen whole (`whole[i]`, and
+/// nothing stands on it) that `previous` saw whole at the same place (same category, footprint
+/// centre within 1 cm, top within 1 cm, box axes within 0.15 rad, sides matched across a quarter
+/// turn) takes the mean, over at most `max_views` views, of its box sides and disc radius; its
+/// outline and centre stay as seen now. Returns, per object of `graph`, the views averaged.
+std::vector<int> FuseFootprints(SceneGraph& graph, const std::vector<bool>& whole,
+                                const PerceptionMemory& previous, int max_views = 8);
 
 /// The scene graph object id as a perceived-scene object id: 7 -> "o7".
 std::string PerceivedId(int scene_object_id);
