@@ -250,6 +250,37 @@ std::vector<int> FuseFootprints(SceneGraph& graph, const std::vector<bool>& whol
   return views;
 }
 
+Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera& camera) {
+  SPATIALCOT_ASSIGN_OR_RETURN(TabletopScene scene, PerceivedScene(graph));
+  const Vector3 eye = camera.X_WC().translation();
+  std::vector<TableObject> zones;
+  for (const TableObject& c : scene.objects) {
+    if (!c.on) continue;
+    const TableObject& support = scene.Get(*c.on);
+    if (support.on) continue;  // a support on the table only
+    const double z_s = scene.BaseHeight(support.id) + support.height_m(),
+                 top = scene.BaseHeight(c.id) + c.height_m();
+    if (!(eye.z() > top) || top <= z_s) continue;
+    std::vector<Vector2> points = FootprintOutline(c.footprint(), c.pose, 16);
+    const size_t n = points.size();
+    for (size_t k = 0; k < n; ++k) {
+      const Vector3 v(points[k].x(), points[k].y(), top);
+      const double t = (eye.z() - z_s) / (eye.z() - top);
+      points.push_back((eye + t * (v - eye)).head<2>());
+    }
+    const OrientedRectangle box = MinAreaRectangle(ConvexHull(std::move(points)));
+    TableObject zone;
+    zone.id = "hidden_" + c.id;
+    zone.category = kHiddenZoneCategory;
+    zone.shape = ShapeType::kBox;
+    zone.size_m = Vector3(box.size_m.x(), box.size_m.y(), std::max(z_s, 0.002));
+    zone.pose = box.pose;
+    zones.push_back(std::move(zone));
+  }
+  scene.objects.insert(scene.objects.end(), zones.begin(), zones.end());
+  return scene;
+}
+
 std::string PerceivedId(int id) { return "o" + std::to_string(id); }
 
 Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {

@@ -124,6 +124,16 @@ struct RayHit {
 
 RayHit FirstHit(const TabletopScene& scene, const PinholeCamera& camera, const Vector2& norm,
                 const std::string& ignore_id) {
+  // Hidden zones (PlanningScene) mark unseen space for placements; rays pass through them.
+  if (std::any_of(scene.objects.begin(), scene.objects.end(),
+                  [](const TableObject& o) { return o.category == kHiddenZoneCategory; })) {
+    TabletopScene seen = scene;
+    std::erase_if(seen.objects,
+                  [](const TableObject& o) { return o.category == kHiddenZoneCategory; });
+    RayHit hit = FirstHit(seen, camera, norm, ignore_id);
+    if (hit.object != nullptr) hit.object = scene.Find(hit.object->id);
+    return hit;
+  }
   RayHit hit;
   const Ray ray = camera.RayThroughNormalized(norm);
   const auto table_hit =
@@ -318,7 +328,7 @@ std::optional<std::string> UncoveredSupportChange(const SceneGraph& planned_on,
 // the support's top surface.
 Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera& camera,
                                       const RefinedMove& planned, double clearance_m) {
-  SPATIALCOT_ASSIGN_OR_RETURN(const TabletopScene perceived, PerceivedScene(graph));
+  SPATIALCOT_ASSIGN_OR_RETURN(const TabletopScene perceived, PlanningScene(graph, camera));
   const TableObject* o = MatchObject(perceived, planned.from.p(), planned.category);
   if (o == nullptr)
     return FailedPreconditionError("the " + planned.category +
@@ -329,7 +339,8 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
   // The world picks the top of a stack: refuse when anything higher overlaps the object, even if
   // perception did not find it standing on it.
   for (const TableObject& other : perceived.objects) {
-    if (other.id == o->id || TopHeight(perceived, other) <= TopHeight(perceived, *o) + 0.005) {
+    if (other.id == o->id || other.category == kHiddenZoneCategory ||
+        TopHeight(perceived, other) <= TopHeight(perceived, *o) + 0.005) {
       continue;
     }
     if (FootprintSignedDistance(o->footprint(), o->pose, other.footprint(), other.pose) < -0.01) {
@@ -409,8 +420,19 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
   for (const SceneObject& so : graph.objects) {
     if (PerceivedId(so.id) == o->id) graph_id = so.id;
   }
-  if (const auto pixel = VisiblePointOf(graph, graph_id, image->start_norm))
+  // The world picks what the start ray meets first: a pixel where the object itself is seen.
+  std::optional<Vector2> pixel;
+  for (int margin_px = 2; margin_px >= 0 && !pixel; --margin_px)
+    pixel = VisiblePointOf(graph, graph_id, image->start_norm, margin_px);
+  if (pixel) {
     image->start_norm = *pixel;
+  } else {
+    const RayHit hit = FirstHit(perceived, camera, image->start_norm, "");
+    if (hit.object == nullptr || hit.object->id != o->id) {
+      return FailedPreconditionError("the " + planned.category +
+                                     " to move is hidden from this view (behind another object)");
+    }
+  }
   return *image;
 }
 
@@ -422,7 +444,7 @@ constexpr double kSamePointNorm = 0.03;
 
 Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& camera,
                                const vlm::ReasonerOutput& out, const LoopOptions& options) {
-  SPATIALCOT_ASSIGN_OR_RETURN(const TabletopScene perceived, PerceivedScene(graph));
+  SPATIALCOT_ASSIGN_OR_RETURN(const TabletopScene perceived, PlanningScene(graph, camera));
   std::vector<vlm::ImageMove> plan = out.layout;
   if (plan.empty() && out.move) plan.push_back(*out.move);
   if (plan.empty()) return InvalidArgumentError("the answer has no move to refine");
@@ -431,12 +453,21 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   // read on the scene the earlier ones leave (an object moved away uncovers what was under or
   // behind it; its old place is free for later ends, its new place may receive them).
   std::map<std::string, std::string> stated_on;  // object -> the support an "on" relation names
+  // object -> what a stated left_of / right_of / in_front_of / behind puts it beside (so not on)
+  std::set<std::pair<std::string, std::string>> stated_beside;
   for (const vlm::IntendedRelation& rel : out.relations) {
-    if (rel.relation != Relation::kOn) continue;
+    const bool beside = rel.relation == Relation::kLeftOf || rel.relation == Relation::kRightOf ||
+                        rel.relation == Relation::kInFrontOf || rel.relation == Relation::kBehind;
+    if (rel.relation != Relation::kOn && !beside) continue;
     const SceneObject* s = GroundObject(graph, camera, rel.subject_norm, rel.subject_label);
     const SceneObject* r = GroundObject(graph, camera, rel.reference_norm, rel.reference_label);
-    if (s == nullptr || r == nullptr || s == r || !CanHoldThings(r->category)) continue;
-    stated_on.emplace(PerceivedId(s->id), PerceivedId(r->id));
+    if (s == nullptr || r == nullptr || s == r) continue;
+    if (beside) {
+      stated_beside.emplace(PerceivedId(s->id), PerceivedId(r->id));
+      stated_beside.emplace(PerceivedId(r->id), PerceivedId(s->id));
+    } else if (CanHoldThings(r->category)) {
+      stated_on.emplace(PerceivedId(s->id), PerceivedId(r->id));
+    }
   }
   std::vector<ResolvedMove> resolved;
   std::set<std::string> moved;
@@ -485,6 +516,12 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
       if (!named_under) id = top;
     }
     auto [xy, onto] = ResolveEnd(state, camera, plan[i].end_norm, *id);
+    // An end on the top of what the answer puts the object beside means the table there (a
+    // coordinate a few pixels off lands a knife meant right of a plate on the plate).
+    if (onto && stated_beside.count({*id, *onto})) {
+      onto.reset();
+      xy = FirstHit(state, camera, plan[i].end_norm, *id).table_xy;
+    }
     if (!std::isfinite(xy.x())) continue;
     for (std::optional<std::string> s = onto; s; s = state.Get(*s).on) {
       if (*s == *id) {  // never onto what stands on the moved object

@@ -304,5 +304,84 @@ TEST(LoopTest, AnObjectMovedTwiceInAPlanEndsAtItsLastTarget) {
   EXPECT_GE(checked, 3);
 }
 
+// Moves an object to the top centre of a support, stating (or not) that it goes right of it.
+class BesideReasoner : public OneCallReasoner {
+ public:
+  BesideReasoner(std::string object, std::string support, bool state_right_of)
+      : object_(std::move(object)), support_(std::move(support)), right_of_(state_right_of) {}
+  std::string name() const override { return "test"; }
+
+ protected:
+  Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
+    vlm::ReasonerOutput out;
+    auto top = [&](const std::string& category) -> std::optional<Vector2> {
+      for (const auto& o : in.scene_graph->objects) {
+        if (o.category != category) continue;
+        return *in.camera->ProjectToNormalized(
+            {o.footprint_pose_S.x, o.footprint_pose_S.y, o.height_m});
+      }
+      return std::nullopt;
+    };
+    const auto pa = top(object_), ps = top(support_);
+    if (!pa || !ps) return NotFoundError("objects not seen");
+    out.action = vlm::ActionKind::kMove;
+    out.move = vlm::ImageMove{*pa, *ps, object_};
+    if (right_of_) {
+      vlm::IntendedRelation r;
+      r.relation = Relation::kRightOf;
+      r.subject_norm = *pa;
+      r.reference_norm = *ps;
+      r.subject_label = object_;
+      r.reference_label = support_;
+      out.relations = {r};
+    }
+    out.raw_text = "Action: move";
+    return out;
+  }
+
+ private:
+  std::string object_, support_;
+  bool right_of_;
+};
+
+TEST(LoopTest, AnEndOnWhatTheAnswerPutsTheObjectBesideMeansTheTable) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 12 && checked < 3; ++seed) {
+    const TabletopTask task = SomeTask(2, seed);
+    // A lone support with nothing on it, and another lone object that fits on it.
+    std::optional<TableObject> support, object;
+    for (const auto& o : task.scene.objects) {
+      int same = 0;
+      for (const auto& p : task.scene.objects) same += p.category == o.category ? 1 : 0;
+      const sim::CategoryInfo* info = sim::FindCategory(o.category);
+      if (same != 1 || o.on || !task.scene.ObjectsOn(o.id).empty() || info == nullptr) continue;
+      if (info->can_support && !support) {
+        support = o;
+      } else if (!info->can_support && !object) {
+        object = o;
+      }
+    }
+    if (!support || !object) continue;
+    if (object->footprint().Area() > 0.5 * support->footprint().Area()) continue;
+    std::optional<std::string> on[2];
+    bool both = true;
+    for (int stated = 0; stated < 2; ++stated) {
+      BesideReasoner reasoner(object->category, support->category, stated == 1);
+      const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
+      EXPECT_FALSE(e.collided) << e.message;
+      if (e.moves < 1) both = false;
+      on[stated] = e.final_scene.Get(object->id).on;
+      if (stated == 1 && e.moves >= 1) {
+        EXPECT_GT(e.final_scene.Get(object->id).pose.x, support->pose.x) << "seed " << seed;
+      }
+    }
+    if (!both) continue;
+    ++checked;
+    EXPECT_EQ(on[0], std::optional<std::string>(support->id)) << "seed " << seed;
+    EXPECT_FALSE(on[1].has_value()) << "seed " << seed << ": stated right of, put on it";
+  }
+  EXPECT_GE(checked, 2);
+}
+
 }  // namespace
 }  // namespace spatialcot::planner

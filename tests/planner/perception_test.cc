@@ -178,5 +178,34 @@ TEST(PerceptionTest, FootprintsOfObjectsThatStayAreAveragedOverViews) {
   }
 }
 
+TEST(PerceptionTest, PlanningSceneMarksWhatATallCoverHidesOfItsSupport) {
+  SceneGraph g;
+  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
+  SceneObject notebook = Square(0, {0.0, 0.0}, 0.2, 0.0, 0.014);
+  notebook.category = "notebook";
+  SceneObject box = Square(1, {0.0, 0.0}, 0.15, 0.014, 0.104);
+  box.category = "box";
+  box.on = 0;
+  g.objects = {notebook, box};
+  const PinholeCamera camera =
+      PinholeCamera::LookAt(CameraIntrinsics{}, Vector3(0, -1.0, 1.1), Vector3(0, 0.05, 0));
+  const auto scene = PlanningScene(g, camera);
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  const TableObject* zone = scene->Find("hidden_o1");
+  ASSERT_NE(zone, nullptr);
+  EXPECT_EQ(zone->category, kHiddenZoneCategory);
+  EXPECT_FALSE(zone->on.has_value());
+  EXPECT_NEAR(zone->height_m(), 0.014, 1e-9);
+  // From the box's back edge (y = 0.075) its shadow falls ~6 cm further back onto the notebook:
+  // the shadow of a 9 cm cover seen from 1.1 m up, 1 m in front.
+  const Vector2 half = FootprintHalfExtents(zone->footprint(), zone->pose);
+  EXPECT_GT(zone->pose.y + half.y(), 0.075 + 0.05);
+  EXPECT_LT(zone->pose.y + half.y(), 0.075 + 0.12);
+  EXPECT_NEAR(zone->pose.y - half.y(), -0.075, 0.005);  // nothing is hidden in front
+  // Without the cover, nothing is hidden.
+  g.objects = {notebook};
+  EXPECT_EQ(PlanningScene(g, camera)->objects.size(), 1u);
+}
+
 }  // namespace
 }  // namespace spatialcot::planner

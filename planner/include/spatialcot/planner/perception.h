@@ -77,4 +77,16 @@ std::string PerceivedId(int scene_object_id);
 /// has no support outline.
 Result<TabletopScene> PerceivedScene(const SceneGraph& graph);
 
+/// Category of the zones PlanningScene adds.
+inline constexpr const char* kHiddenZoneCategory = "hidden";
+
+/// PerceivedScene with what the view cannot see marked occupied, for planning placements: an
+/// object standing on a support on the table hides the support's extent behind it (from the
+/// camera, at X_WC in the table frame) as far back as its shadow on the support's top reaches, so
+/// a support seen only in front of a tall object on it may go on there. Each such zone (the hull
+/// of the cover's footprint and its shadow, as a box as high as the support's top) is a
+/// table-level object "hidden_<cover id>" of category kHiddenZoneCategory that nothing may be
+/// placed into; the zone goes when the cover is taken off. Errors as PerceivedScene.
+Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera& camera);
+
 }  // namespace spatialcot::planner
