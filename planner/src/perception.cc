@@ -4,6 +4,8 @@
 #include <cmath>
 #include <tuple>
 
+#include "spatialcot/sim/categories.h"
+
 namespace spatialcot::planner {
 
 PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC, double min_z_T) {
@@ -252,6 +254,29 @@ std::vector<int> FuseFootprints(SceneGraph& graph, const std::vector<bool>& whol
 
 Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera& camera) {
   SPATIALCOT_ASSIGN_OR_RETURN(TabletopScene scene, PerceivedScene(graph));
+  // Seen smaller than any object of its kind: the rest is hidden (a pen half behind a box
+  // showed 9 of its 14.5 cm, and was put down against a napkin). Plan with its kind's largest
+  // extent there, about the seen centre (the world puts the centre where a move's end lands).
+  for (TableObject& o : scene.objects) {
+    const sim::CategoryInfo* info = sim::FindCategory(o.category);
+    if (info == nullptr || info->shape != o.shape) continue;
+    if (o.shape == ShapeType::kCylinder) {
+      if (o.size_m.x() < info->min_size_m.x() - 0.005) {
+        o.size_m.x() = o.size_m.y() = info->max_size_m.x();
+      }
+      continue;
+    }
+    // Box extents matched by order (minor, major) to the kind's.
+    const bool x_major = o.size_m.x() >= o.size_m.y();
+    const double lo_minor = std::min(info->min_size_m.x(), info->min_size_m.y()),
+                 lo_major = std::max(info->min_size_m.x(), info->min_size_m.y()),
+                 hi_minor = std::min(info->max_size_m.x(), info->max_size_m.y()),
+                 hi_major = std::max(info->max_size_m.x(), info->max_size_m.y());
+    double& major = x_major ? o.size_m.x() : o.size_m.y();
+    double& minor = x_major ? o.size_m.y() : o.size_m.x();
+    if (major < lo_major - 0.005) major = std::max(major, hi_major);
+    if (minor < lo_minor - 0.005) minor = std::max(minor, hi_minor);
+  }
   const Vector3 eye = camera.X_WC().translation();
   std::vector<TableObject> zones;
   for (const TableObject& c : scene.objects) {

@@ -630,7 +630,25 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     const SceneObject* s = GroundObject(graph, camera, rel.subject_norm, rel.subject_label);
     const SceneObject* r = GroundObject(graph, camera, rel.reference_norm, rel.reference_label);
     if (s == nullptr || r == nullptr || s == r) continue;
-    const std::string sid = PerceivedId(s->id), rid = PerceivedId(r->id);
+    const std::string sid = PerceivedId(s->id);
+    // Several objects answer to the reference's name (four plates) and the subject moves: the
+    // point alone may be off by half the gap between them, so the one meant is also near where
+    // the subject is proposed to go (least sum of the two distances on the table).
+    if (moved.count(sid) && !rel.reference_label.empty() && rel.relation != Relation::kAligned) {
+      const Ray ray = camera.RayThroughNormalized(rel.reference_norm);
+      const Vector2 goes = target.Get(sid).pose.p();
+      double best = std::numeric_limits<double>::infinity();
+      for (const SceneObject& c : graph.objects) {
+        if (&c == s || !SameName(c.category, rel.reference_label)) continue;
+        const auto at =
+            IntersectRayPlane(ray, Plane::FromPointNormal({0, 0, c.height_m}, Vector3::UnitZ()));
+        if (!at.ok()) continue;
+        const Vector2 centre = c.footprint_pose_S.p();
+        const double d = (at->head<2>() - centre).norm() + (goes - centre).norm();
+        if (d < best) best = d, r = &c;
+      }
+    }
+    const std::string rid = PerceivedId(r->id);
     const int si = problem.FindIndex(sid), ri = problem.FindIndex(rid);
     if (si < 0 || ri < 0) continue;
     if (rel.relation == Relation::kAligned) {

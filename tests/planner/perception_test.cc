@@ -205,6 +205,23 @@ TEST(PerceptionTest, PlanningSceneMarksWhatATallCoverHidesOfItsSupport) {
   // Without the cover, nothing is hidden.
   g.objects = {notebook};
   EXPECT_EQ(PlanningScene(g, camera)->objects.size(), 1u);
+
+  // A pen seen 9 cm long (pens are 13-15 cm) is partly hidden: planned at 15 cm about its seen
+  // centre; one seen 14 cm long stays as seen.
+  SceneObject pen = Square(2, {0.3, 0.1}, 0.014, 0.0, 0.012);
+  pen.category = "pen";
+  pen.footprint_size_m = Vector2(0.014, 0.09);
+  pen.footprint_S = {{0.293, 0.055}, {0.307, 0.055}, {0.307, 0.145}, {0.293, 0.145}};
+  g.objects = {notebook, pen};
+  auto planned = PlanningScene(g, camera);
+  ASSERT_TRUE(planned.ok()) << planned.status();
+  const TableObject& p = planned->Get("o2");
+  EXPECT_NEAR(std::max(p.size_m.x(), p.size_m.y()), 0.15, 1e-9);
+  EXPECT_NEAR(std::min(p.size_m.x(), p.size_m.y()), 0.014, 0.002);
+  EXPECT_NEAR((p.pose.p() - Vector2(0.3, 0.1)).norm(), 0.0, 0.003);
+  g.objects[1].footprint_size_m = Vector2(0.014, 0.14);
+  planned = PlanningScene(g, camera);
+  EXPECT_NEAR(std::max(planned->Get("o2").size_m.x(), planned->Get("o2").size_m.y()), 0.14, 1e-9);
 }
 
 }  // namespace

@@ -86,7 +86,9 @@ inline constexpr const char* kHiddenZoneCategory = "hidden";
 /// a support seen only in front of a tall object on it may go on there. Each such zone (the hull
 /// of the cover's footprint and its shadow, as a box as high as the support's top) is a
 /// table-level object "hidden_<cover id>" of category kHiddenZoneCategory that nothing may be
-/// placed into; the zone goes when the cover is taken off. Errors as PerceivedScene.
+/// placed into; the zone goes when the cover is taken off. An object seen smaller than the
+/// smallest of its category (sim::FindCategory; by 5 mm) is partly hidden: its extent there
+/// becomes the category's largest, about the seen centre. Errors as PerceivedScene.
 Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera& camera);
 
 }  // namespace spatialcot::planner
