@@ -27,8 +27,6 @@ PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC, doub
   return out;
 }
 
-// Moves every edge of a convex CCW polygon inwards by d and intersects neighbouring edges; keeps
-// the polygon when it would vanish.
 Polygon2 ErodeConvex(const Polygon2& polygon, double d) {
   const size_t n = polygon.size();
   if (n < 3) return polygon;

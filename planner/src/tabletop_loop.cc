@@ -583,7 +583,12 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
 
   // 3. Refine the table level: moved objects are free, the others fixed obstacles.
   solvers::PlacementProblem problem;
-  problem.region = perceived.table.polygon_T;
+  // Targets keep 5 mm more from the table edge than the checks ask: the next view sees the
+  // outline and the footprints a few millimetres differently, and a target right at the edge
+  // failed its re-check there.
+  TabletopScene inner = perceived;
+  inner.table.polygon_T = ErodeConvex(perceived.table.polygon_T, 0.005);
+  problem.region = inner.table.polygon_T;
   problem.clearance_m = options.clearance_m;
   for (const TableObject& o : target.objects) {
     if (o.on) continue;
@@ -717,8 +722,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   solvers::SequencerOptions seq;
   seq.clearance_m = options.clearance_m;
   seq.position_tolerance_m = 0.01;
-  SPATIALCOT_ASSIGN_OR_RETURN(const auto moves,
-                              solvers::SequenceRearrangement(perceived, target, seq));
+  SPATIALCOT_ASSIGN_OR_RETURN(const auto moves, solvers::SequenceRearrangement(inner, target, seq));
   if (moves.empty())
     return FailedPreconditionError("the proposed layout is already reached; nothing to move");
   Refined refined;

@@ -21,6 +21,10 @@ namespace spatialcot::planner {
 PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC,
                           double min_z_T = -std::numeric_limits<double>::infinity());
 
+/// A convex CCW polygon with every edge moved inwards by `d` metres (neighbouring edges
+/// intersected); the polygon itself when it would vanish.
+Polygon2 ErodeConvex(const Polygon2& polygon, double d);
+
 /// Re-derives the graph's stacking from footprints, robust to noisy bottoms and thin objects:
 /// objects on one support never overlap, so an object whose footprint overlaps (by more than
 /// 1 cm, or covers the centre of) lower objects stands on the highest of them (overriding the
