@@ -184,6 +184,28 @@ TEST(LoopTest, ANamedStartIsGroundedToTheObjectOfThatName) {
   EXPECT_GE(checked, 4);
 }
 
+// The image point of the top-face centre of the first seen object of `category`.
+std::optional<Vector2> TopPoint(const vlm::ReasonerInput& in, const std::string& category) {
+  for (const auto& o : in.scene_graph->objects) {
+    if (o.category != category) continue;
+    return *in.camera->ProjectToNormalized(
+        {o.footprint_pose_S.x, o.footprint_pose_S.y, o.height_m});
+  }
+  return std::nullopt;
+}
+
+// A stated relation between two named image points.
+vlm::IntendedRelation NamedRelation(Relation relation, const Vector2& a, const std::string& a_name,
+                                    const Vector2& b, const std::string& b_name) {
+  vlm::IntendedRelation r;
+  r.relation = relation;
+  r.subject_norm = a;
+  r.reference_norm = b;
+  r.subject_label = a_name;
+  r.reference_label = b_name;
+  return r;
+}
+
 // Moves two objects to points 8 cm apart front to back and states them "aligned": the refined
 // layout puts them in one left-to-right row.
 class RowReasoner : public OneCallReasoner {
@@ -195,31 +217,14 @@ class RowReasoner : public OneCallReasoner {
  protected:
   Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
     vlm::ReasonerOutput out;
-    const SceneGraph& g = *in.scene_graph;
-    auto top = [&](const std::string& category) -> std::optional<Vector2> {
-      for (const auto& o : g.objects) {
-        if (o.category != category) continue;
-        return *in.camera->ProjectToNormalized(
-            {o.footprint_pose_S.x, o.footprint_pose_S.y, o.height_m});
-      }
-      return std::nullopt;
-    };
-    const auto pa = top(a_), pb = top(b_);
+    const auto pa = TopPoint(in, a_), pb = TopPoint(in, b_);
     if (!pa || !pb) return NotFoundError("objects not seen");
     auto table = [&](double x, double y) { return *in.camera->ProjectToNormalized({x, y, 0.0}); };
     out.action = vlm::ActionKind::kMove;
     out.layout = {vlm::ImageMove{*pa, table(-0.15, -0.04), a_},
                   vlm::ImageMove{*pb, table(0.15, 0.04), b_}};
     out.move = out.layout.front();
-    if (aligned_) {
-      vlm::IntendedRelation r;
-      r.relation = Relation::kAligned;
-      r.subject_norm = *pa;
-      r.reference_norm = *pb;
-      r.subject_label = a_;
-      r.reference_label = b_;
-      out.relations = {r};
-    }
+    if (aligned_) out.relations = {NamedRelation(Relation::kAligned, *pa, a_, *pb, b_)};
     out.raw_text = "Action: move";
     return out;
   }
@@ -314,26 +319,12 @@ class BesideReasoner : public OneCallReasoner {
  protected:
   Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
     vlm::ReasonerOutput out;
-    auto top = [&](const std::string& category) -> std::optional<Vector2> {
-      for (const auto& o : in.scene_graph->objects) {
-        if (o.category != category) continue;
-        return *in.camera->ProjectToNormalized(
-            {o.footprint_pose_S.x, o.footprint_pose_S.y, o.height_m});
-      }
-      return std::nullopt;
-    };
-    const auto pa = top(object_), ps = top(support_);
+    const auto pa = TopPoint(in, object_), ps = TopPoint(in, support_);
     if (!pa || !ps) return NotFoundError("objects not seen");
     out.action = vlm::ActionKind::kMove;
     out.move = vlm::ImageMove{*pa, *ps, object_};
     if (right_of_) {
-      vlm::IntendedRelation r;
-      r.relation = Relation::kRightOf;
-      r.subject_norm = *pa;
-      r.reference_norm = *ps;
-      r.subject_label = object_;
-      r.reference_label = support_;
-      out.relations = {r};
+      out.relations = {NamedRelation(Relation::kRightOf, *pa, object_, *ps, support_)};
     }
     out.raw_text = "Action: move";
     return out;

@@ -17,6 +17,19 @@ SceneObject Square(int id, const Vector2& c, double side, double bottom_m, doubl
   return o;
 }
 
+// Square() with a category.
+SceneObject Named(const std::string& category, SceneObject o) {
+  o.category = category;
+  return o;
+}
+
+// A graph whose support is a 1.2 x 0.8 m table.
+SceneGraph Table() {
+  SceneGraph g;
+  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
+  return g;
+}
+
 TEST(PerceptionTest, CompleteStackingFindsThinObjectsOnOthers) {
   SceneGraph g;
   g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
@@ -93,22 +106,15 @@ TEST(PerceptionTest, RecallHiddenKeepsWhatIsCoveredNow) {
 TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   // Seen whole: two books on the table. Now a long pen lies across the first, overhanging on
   // both sides, so stacking completion grows that book to cover the pen.
-  SceneObject book = Square(0, {0.0, 0.0}, 0.14, 0.0, 0.03);
-  book.category = "book";
-  SceneObject other = Square(1, {0.3, 0.0}, 0.16, 0.0, 0.03);
-  other.category = "book";
+  const SceneObject book = Named("book", Square(0, {0.0, 0.0}, 0.14, 0.0, 0.03));
+  const SceneObject other = Named("book", Square(1, {0.3, 0.0}, 0.16, 0.0, 0.03));
   PerceptionMemory previous{{book, other}, {true, true}, {}};
-  SceneGraph g;
-  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
-  SceneObject now = Square(5, {0.004, 0.0}, 0.14, 0.0, 0.031);
-  now.category = "book";
-  SceneObject pen = Square(6, {0.0, 0.0}, 0.015, 0.03, 0.042);
-  pen.category = "pen";
+  SceneGraph g = Table();
+  const SceneObject now = Named("book", Square(5, {0.004, 0.0}, 0.14, 0.0, 0.031));
+  SceneObject pen = Named("pen", Square(6, {0.0, 0.0}, 0.015, 0.03, 0.042));
   pen.footprint_S = {{-0.09, -0.008}, {0.09, -0.008}, {0.09, 0.008}, {-0.09, 0.008}};
   pen.footprint_size_m = Vector2(0.18, 0.016);
-  SceneObject other_now = Square(7, {0.3, 0.0}, 0.16, 0.0, 0.03);
-  other_now.category = "book";
-  g.objects = {now, pen, other_now};
+  g.objects = {now, pen, Named("book", Square(7, {0.3, 0.0}, 0.16, 0.0, 0.03))};
   CompleteStacking(g);
   ASSERT_EQ(g.objects[1].on, std::optional<int>(5));
   ASSERT_GT(g.objects[0].footprint_size_m.maxCoeff(), 0.17);  // grown under the pen
@@ -133,15 +139,12 @@ TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
 }
 
 TEST(PerceptionTest, FootprintsOfObjectsThatStayAreAveragedOverViews) {
-  SceneObject seen = Square(0, {0.1, 0.0}, 0.10, 0.0, 0.05);
-  seen.category = "box";
+  SceneObject seen = Named("box", Square(0, {0.1, 0.0}, 0.10, 0.0, 0.05));
   seen.footprint_size_m = Vector2(0.104, 0.098);
   seen.disc_radius_m = 0.05;
   PerceptionMemory previous{{seen}, {true}, {3}};
-  SceneGraph g;
-  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
-  SceneObject now = Square(4, {0.103, 0.001}, 0.10, 0.0, 0.051);
-  now.category = "box";
+  SceneGraph g = Table();
+  SceneObject now = Named("box", Square(4, {0.103, 0.001}, 0.10, 0.0, 0.051));
   now.footprint_size_m = Vector2(0.100, 0.102);
   now.disc_radius_m = 0.054;
   g.objects = {now};
@@ -179,12 +182,9 @@ TEST(PerceptionTest, FootprintsOfObjectsThatStayAreAveragedOverViews) {
 }
 
 TEST(PerceptionTest, PlanningSceneMarksWhatATallCoverHidesOfItsSupport) {
-  SceneGraph g;
-  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
-  SceneObject notebook = Square(0, {0.0, 0.0}, 0.2, 0.0, 0.014);
-  notebook.category = "notebook";
-  SceneObject box = Square(1, {0.0, 0.0}, 0.15, 0.014, 0.104);
-  box.category = "box";
+  SceneGraph g = Table();
+  const SceneObject notebook = Named("notebook", Square(0, {0.0, 0.0}, 0.2, 0.0, 0.014));
+  SceneObject box = Named("box", Square(1, {0.0, 0.0}, 0.15, 0.014, 0.104));
   box.on = 0;
   g.objects = {notebook, box};
   const PinholeCamera camera =
@@ -208,8 +208,7 @@ TEST(PerceptionTest, PlanningSceneMarksWhatATallCoverHidesOfItsSupport) {
 
   // A pen seen 9 cm long (pens are 13-15 cm) is partly hidden: planned at 15 cm about its seen
   // centre; one seen 14 cm long stays as seen.
-  SceneObject pen = Square(2, {0.3, 0.1}, 0.014, 0.0, 0.012);
-  pen.category = "pen";
+  SceneObject pen = Named("pen", Square(2, {0.3, 0.1}, 0.014, 0.0, 0.012));
   pen.footprint_size_m = Vector2(0.014, 0.09);
   pen.footprint_S = {{0.293, 0.055}, {0.307, 0.055}, {0.307, 0.145}, {0.293, 0.145}};
   g.objects = {notebook, pen};
