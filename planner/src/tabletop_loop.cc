@@ -583,12 +583,13 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
 
   // 3. Refine the table level: moved objects are free, the others fixed obstacles.
   solvers::PlacementProblem problem;
-  // Targets keep 5 mm more from the table edge than the checks ask: the next view sees the
+  // Targets keep 4-5 mm more from the table edge than the checks ask: the next view sees the
   // outline and the footprints a few millimetres differently, and a target right at the edge
-  // failed its re-check there.
+  // failed its re-check there. The refinement keeps 5 mm and the sequencer (its buffer spots)
+  // 4 mm, so that refined targets, exact only to the solver's tolerance, pass its check.
   TabletopScene inner = perceived;
-  inner.table.polygon_T = ErodeConvex(perceived.table.polygon_T, 0.005);
-  problem.region = inner.table.polygon_T;
+  inner.table.polygon_T = ErodeConvex(perceived.table.polygon_T, 0.004);
+  problem.region = ErodeConvex(perceived.table.polygon_T, 0.005);
   problem.clearance_m = options.clearance_m;
   for (const TableObject& o : target.objects) {
     if (o.on) continue;
