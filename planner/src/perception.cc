@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <tuple>
 
 #include "spatialcot/sim/categories.h"
@@ -170,20 +171,32 @@ std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMem
   for (const SceneObject& a : graph.objects)
     for (size_t i = 0; i < n; ++i)
       if (a.on == graph.objects[i].id) covered[i] = true;
-  // Candidate pairs (object, remembered whole view), nearest first.
+  // A remembered whole view belongs to the object now seen that explains it best (same
+  // category, centre within 5 cm and inside its footprint, top within 1 cm; nearest top, then
+  // centre): a notebook seen whole on a stack is, in the next view, the cover, not the one under
+  // it, although both are notebooks at that place within a centimetre in height.
+  auto fits = [&](const SceneObject& o, const SceneObject& p) -> std::optional<double> {
+    if (o.footprint_S.size() < 3 || p.category != o.category) return std::nullopt;
+    const double dz = std::abs(p.height_m - o.height_m);
+    const Vector2 c = p.footprint_pose_S.p();
+    const double d = (c - o.footprint_pose_S.p()).norm();
+    if (dz > 0.01 || d > 0.05 || !PolygonContains(o.footprint_S, c, 0.0)) return std::nullopt;
+    return dz + d;
+  };
+  // Candidate pairs (covered object, remembered whole view), nearest first.
   std::vector<std::tuple<double, size_t, size_t>> pairs;
-  for (size_t i = 0; i < n; ++i) {
-    if (!covered[i]) continue;
-    const SceneObject& o = graph.objects[i];
-    if (o.footprint_S.size() < 3) continue;
-    for (size_t j = 0; j < previous.objects.size(); ++j) {
-      const SceneObject& p = previous.objects[j];
-      if (j >= previous.whole.size() || !previous.whole[j] || p.footprint_S.size() < 3) continue;
-      if (p.category != o.category || std::abs(p.height_m - o.height_m) > 0.01) continue;
-      const Vector2 c = p.footprint_pose_S.p();
-      const double d = (c - o.footprint_pose_S.p()).norm();
-      if (d > 0.05 || !PolygonContains(o.footprint_S, c, 0.0)) continue;
-      pairs.emplace_back(d, i, j);
+  for (size_t j = 0; j < previous.objects.size(); ++j) {
+    const SceneObject& p = previous.objects[j];
+    if (j >= previous.whole.size() || !previous.whole[j] || p.footprint_S.size() < 3) continue;
+    std::optional<size_t> best;
+    double best_cost = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      const std::optional<double> cost = fits(graph.objects[i], p);
+      if (cost && (!best || *cost < best_cost)) best = i, best_cost = *cost;
+    }
+    if (best && covered[*best]) {
+      pairs.emplace_back(
+          (p.footprint_pose_S.p() - graph.objects[*best].footprint_pose_S.p()).norm(), *best, j);
     }
   }
   std::sort(pairs.begin(), pairs.end());
@@ -223,7 +236,7 @@ std::vector<int> FuseFootprints(SceneGraph& graph, const std::vector<bool>& whol
     for (size_t j = 0; j < previous.objects.size(); ++j) {
       const SceneObject& p = previous.objects[j];
       if (used[j] || j >= previous.whole.size() || !previous.whole[j]) continue;
-      if (p.category != o.category || std::abs(p.height_m - o.height_m) > 0.01) continue;
+      if (p.category != o.category || std::abs(p.height_m - o.height_m) > 0.005) continue;
       const double d = (p.footprint_pose_S.p() - o.footprint_pose_S.p()).norm();
       if (d < best_d) best_d = d, best = &p, best_j = j;
     }

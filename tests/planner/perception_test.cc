@@ -136,6 +136,20 @@ TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   tall.height_m = 0.05;
   EXPECT_FALSE(RecallCoveredFootprints(h, {{tall, other}, {true, true}, {}})[0]);
   EXPECT_EQ(h.objects[0].footprint_size_m, grown);
+
+  // A smaller notebook seen whole on a larger one is, in the next view, the cover again, not the
+  // one under it (their tops 9 mm apart).
+  const SceneObject cover_seen = Named("notebook", Square(3, {0.5, 0.0}, 0.15, 0.012, 0.024));
+  SceneGraph k = Table();
+  const SceneObject under = Named("notebook", Square(0, {0.5, 0.0}, 0.2, 0.0, 0.015));
+  SceneObject cover = Named("notebook", Square(1, {0.5, 0.0}, 0.15, 0.012, 0.024));
+  cover.on = 0;
+  k.objects = {under, cover};
+  CompleteStacking(k);
+  const Vector2 under_size = k.objects[0].footprint_size_m;
+  const std::vector<bool> kept = RecallCoveredFootprints(k, {{cover_seen}, {true}, {}});
+  EXPECT_FALSE(kept[0]);
+  EXPECT_EQ(k.objects[0].footprint_size_m, under_size);
 }
 
 TEST(PerceptionTest, FootprintsOfObjectsThatStayAreAveragedOverViews) {

@@ -55,7 +55,9 @@ struct PerceptionMemory {
 /// CompleteStacking grows it to cover what stands on it, which overestimates it when that
 /// overhangs or sits off-centre. Each such object of `graph` that `previous` saw whole at the
 /// same place (same category, top within 1 cm, centre within 5 cm and inside the grown
-/// footprint; nearest first, each remembered object used once) takes the footprint seen then.
+/// footprint; nearest first, each remembered object used once) takes the footprint seen then,
+/// when no other object of `graph` explains that view better (nearer top, then centre): a cover
+/// seen whole before is the cover again, not what is under it.
 /// Call after CompleteStacking. Returns, per object of `graph`, whether its footprint is now a
 /// whole view.
 std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMemory& previous);
@@ -63,7 +65,7 @@ std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMem
 /// Footprint averaging: depth noise is drawn anew in each view, so an object that stays where it
 /// is gets steadier sizes from several views. Each object of `graph` seen whole (`whole[i]`, and
 /// nothing stands on it) that `previous` saw whole at the same place (same category, footprint
-/// centre within 1 cm, top within 1 cm, box axes within 0.15 rad, sides matched across a quarter
+/// centre within 1 cm, top within 5 mm, box axes within 0.15 rad, sides matched across a quarter
 /// turn) takes the mean, over at most `max_views` views, of its box sides and disc radius; its
 /// outline and centre stay as seen now. Returns, per object of `graph`, the views averaged.
 std::vector<int> FuseFootprints(SceneGraph& graph, const std::vector<bool>& whole,
