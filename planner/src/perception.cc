@@ -165,12 +165,28 @@ void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous) {
   }
 }
 
-std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMemory& previous) {
+namespace {
+
+// Per object of `graph`: whether something stands on it.
+std::vector<bool> Covered(const SceneGraph& graph) {
   const size_t n = graph.objects.size();
   std::vector<bool> covered(n, false);
   for (const SceneObject& a : graph.objects)
     for (size_t i = 0; i < n; ++i)
       if (a.on == graph.objects[i].id) covered[i] = true;
+  return covered;
+}
+
+// Whether `memory` saw its object j whole.
+bool SeenWhole(const PerceptionMemory& memory, size_t j) {
+  return j < memory.whole.size() && memory.whole[j];
+}
+
+}  // namespace
+
+std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMemory& previous) {
+  const size_t n = graph.objects.size();
+  const std::vector<bool> covered = Covered(graph);
   // A remembered whole view belongs to the object now seen that explains it best (same
   // category, centre within 5 cm and inside its footprint, top within 1 cm; nearest top, then
   // centre): a notebook seen whole on a stack is, in the next view, the cover, not the one under
@@ -187,7 +203,7 @@ std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMem
   std::vector<std::tuple<double, size_t, size_t>> pairs;
   for (size_t j = 0; j < previous.objects.size(); ++j) {
     const SceneObject& p = previous.objects[j];
-    if (j >= previous.whole.size() || !previous.whole[j] || p.footprint_S.size() < 3) continue;
+    if (!SeenWhole(previous, j) || p.footprint_S.size() < 3) continue;
     std::optional<size_t> best;
     double best_cost = 0.0;
     for (size_t i = 0; i < n; ++i) {
@@ -222,10 +238,7 @@ std::vector<int> FuseFootprints(SceneGraph& graph, const std::vector<bool>& whol
                                 const PerceptionMemory& previous, int max_views) {
   const size_t n = graph.objects.size();
   std::vector<int> views(n, 1);
-  std::vector<bool> covered(n, false);
-  for (const SceneObject& a : graph.objects)
-    for (size_t i = 0; i < n; ++i)
-      if (a.on == graph.objects[i].id) covered[i] = true;
+  const std::vector<bool> covered = Covered(graph);
   std::vector<bool> used(previous.objects.size(), false);
   for (size_t i = 0; i < n; ++i) {
     if (covered[i] || i >= whole.size() || !whole[i]) continue;
@@ -235,7 +248,7 @@ std::vector<int> FuseFootprints(SceneGraph& graph, const std::vector<bool>& whol
     double best_d = 0.01;
     for (size_t j = 0; j < previous.objects.size(); ++j) {
       const SceneObject& p = previous.objects[j];
-      if (used[j] || j >= previous.whole.size() || !previous.whole[j]) continue;
+      if (used[j] || !SeenWhole(previous, j)) continue;
       if (p.category != o.category || std::abs(p.height_m - o.height_m) > 0.005) continue;
       const double d = (p.footprint_pose_S.p() - o.footprint_pose_S.p()).norm();
       if (d < best_d) best_d = d, best = &p, best_j = j;
@@ -285,8 +298,8 @@ Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera
                  hi_major = std::max(info->max_size_m.x(), info->max_size_m.y());
     double& major = x_major ? o.size_m.x() : o.size_m.y();
     double& minor = x_major ? o.size_m.y() : o.size_m.x();
-    if (major < lo_major - 0.005) major = std::max(major, hi_major);
-    if (minor < lo_minor - 0.005) minor = std::max(minor, hi_minor);
+    if (major < lo_major - 0.005) major = hi_major;
+    if (minor < lo_minor - 0.005) minor = hi_minor;
   }
   const Vector3 eye = camera.X_WC().translation();
   std::vector<TableObject> zones;
@@ -297,11 +310,13 @@ Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera
     const double z_s = scene.BaseHeight(support.id) + support.height_m(),
                  top = scene.BaseHeight(c.id) + c.height_m();
     if (!(eye.z() > top) || top <= z_s) continue;
+    // Each outline point at the cover's top, carried along its ray from the eye down to the
+    // support's top.
+    const double t = (eye.z() - z_s) / (eye.z() - top);
     std::vector<Vector2> points = FootprintOutline(c.footprint(), c.pose, 16);
     const size_t n = points.size();
     for (size_t k = 0; k < n; ++k) {
       const Vector3 v(points[k].x(), points[k].y(), top);
-      const double t = (eye.z() - z_s) / (eye.z() - top);
       points.push_back((eye + t * (v - eye)).head<2>());
     }
     const OrientedRectangle box = MinAreaRectangle(ConvexHull(std::move(points)));

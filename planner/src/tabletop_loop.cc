@@ -217,18 +217,9 @@ Vector2 StackedSpot(const TabletopScene& scene, const TableObject& o, const Tabl
   return p;
 }
 
-// StackedSpot, or when the object would run into a neighbour there (it overhangs its support
-// into something as high), the nearest spot on the support's top (1 cm grid, its centre 1 cm
-// inside) where it keeps `clearance_m` from everything (PlacementConflicts) and the table.
-Vector2 ClearStackedSpot(const TabletopScene& scene, const TableObject& o,
-                         const TableObject& support, double clearance_m) {
-  const Vector2 first = StackedSpot(scene, o, support);
-  auto clear = [&](const Vector2& p) {
-    const Pose2 pose{p.x(), p.y(), o.pose.yaw_rad};
-    return PlacementConflicts(scene, o.id, pose, support.id, clearance_m).empty() &&
-           FootprintExcursion(o.footprint(), pose, scene.table.polygon_T) <= 0.0;
-  };
-  if (clear(first)) return first;
+// The spots on a support's top for a stacked object: the cells of a 1 cm grid at least 1 cm
+// inside its footprint, nearest `first` first.
+std::vector<Vector2> SpotsOnTop(const TableObject& support, const Vector2& first) {
   const Vector2 half = FootprintHalfExtents(support.footprint(), support.pose);
   const Vector2 lo = support.pose.p() - half, hi = support.pose.p() + half;
   std::vector<Vector2> spots;
@@ -239,7 +230,30 @@ Vector2 ClearStackedSpot(const TabletopScene& scene, const TableObject& o,
   std::stable_sort(spots.begin(), spots.end(), [&](const Vector2& a, const Vector2& b) {
     return (a - first).squaredNorm() < (b - first).squaredNorm();
   });
-  for (const Vector2& p : spots)
+  return spots;
+}
+
+// Whether `id` is on the support chain that starts at `from` (`from` itself, what it stands on,
+// and so on down to the table).
+bool OnChain(const TabletopScene& scene, std::optional<std::string> from, const std::string& id) {
+  for (; from; from = scene.Get(*from).on)
+    if (*from == id) return true;
+  return false;
+}
+
+// StackedSpot, or when the object would run into a neighbour there (it overhangs its support
+// into something as high), the nearest spot on the support's top (SpotsOnTop) where it keeps
+// `clearance_m` from everything (PlacementConflicts) and the table.
+Vector2 ClearStackedSpot(const TabletopScene& scene, const TableObject& o,
+                         const TableObject& support, double clearance_m) {
+  const Vector2 first = StackedSpot(scene, o, support);
+  auto clear = [&](const Vector2& p) {
+    const Pose2 pose{p.x(), p.y(), o.pose.yaw_rad};
+    return PlacementConflicts(scene, o.id, pose, support.id, clearance_m).empty() &&
+           FootprintExcursion(o.footprint(), pose, scene.table.polygon_T) <= 0.0;
+  };
+  if (clear(first)) return first;
+  for (const Vector2& p : SpotsOnTop(support, first))
     if (clear(p)) return p;
   return first;
 }
@@ -365,16 +379,7 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
     m.to_on = s->id;
     const Vector2 first = StackedSpot(perceived, *o, *s);
     spots = {first};
-    const Vector2 half = FootprintHalfExtents(s->footprint(), s->pose);
-    const Vector2 lo = s->pose.p() - half, hi = s->pose.p() + half;
-    std::vector<Vector2> others;
-    for (double y = lo.y(); y <= hi.y(); y += 0.01)
-      for (double x = lo.x(); x <= hi.x(); x += 0.01)
-        if (FootprintPointSignedDistance(s->footprint(), s->pose, {x, y}) < -0.01)
-          others.emplace_back(x, y);
-    std::stable_sort(others.begin(), others.end(), [&](const Vector2& a, const Vector2& b) {
-      return (a - first).squaredNorm() < (b - first).squaredNorm();
-    });
+    const std::vector<Vector2> others = SpotsOnTop(*s, first);
     spots.insert(spots.end(), others.begin(), others.end());
   }
   Status why = Status::Ok();
@@ -436,12 +441,12 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
   return *image;
 }
 
-// The geometric layer: the reasoner's plan -> a feasible target layout -> sequenced moves -> the
-// first move, validated, in image coordinates.
 // Image points closer than this (normalized units, ~20 px on a 640 px image) name one place: a
 // plan's later start on an object it set aside is drawn at its top, the earlier end on the table.
 constexpr double kSamePointNorm = 0.03;
 
+// The geometric layer: the reasoner's plan -> a feasible target layout -> sequenced moves -> the
+// first move, validated, in image coordinates.
 Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& camera,
                                const vlm::ReasonerOutput& out, const LoopOptions& options) {
   SPATIALCOT_ASSIGN_OR_RETURN(const TabletopScene perceived, PlanningScene(graph, camera));
@@ -523,12 +528,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
       xy = FirstHit(state, camera, plan[i].end_norm, *id).table_xy;
     }
     if (!std::isfinite(xy.x())) continue;
-    for (std::optional<std::string> s = onto; s; s = state.Get(*s).on) {
-      if (*s == *id) {  // never onto what stands on the moved object
-        onto.reset();
-        break;
-      }
-    }
+    if (OnChain(state, onto, *id)) onto.reset();  // never onto what stands on the moved object
     // An object moved twice (set aside, then put in place): its last move is its target.
     std::erase_if(resolved, [&](const ResolvedMove& r) { return r.object_id == *id; });
     moved.insert(*id);
@@ -543,12 +543,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   // land (a coordinate a few pixels off misses a small support; the relation names it).
   for (ResolvedMove& r : resolved) {
     const auto it = stated_on.find(r.object_id);
-    if (it == stated_on.end() || it->second == r.object_id) continue;
-    bool cycle = false;
-    for (std::optional<std::string> s = it->second; s && !cycle; s = state.Get(*s).on) {
-      cycle = *s == r.object_id;
-    }
-    if (cycle) continue;
+    if (it == stated_on.end() || OnChain(state, it->second, r.object_id)) continue;
     r.onto = it->second;
     r.target_xy = state.Get(it->second).pose.p();
   }

@@ -625,16 +625,21 @@ class Layout {
     return it.own_height + above;
   }
 
-  // Whether the camera sees the table at `p` now and in the final layout: the ray to it passes
-  // through no object where it stands now (its footprint up to its top) and no final obstacle.
-  // True when no eye is set.
-  bool SeesTable(const Vector2& p, const std::vector<Obstacle>& obstacles, int exclude) const {
-    if (!eye_S_ || eye_S_->z() <= 0.0) return true;
+  // What may hide a table spot for `exclude` from the camera: the final `obstacles` and every
+  // other object where it stands now (its footprint up to its top).
+  std::vector<Obstacle> SightBlockers(const std::vector<Obstacle>& obstacles, int exclude) const {
     std::vector<Obstacle> all = obstacles;
     for (const Item& it : w_->items)
       if (it.id != exclude) all.push_back({it.fp, it.pose, it.top()});
+    return all;
+  }
+
+  // Whether the camera sees the table at `p`: the ray to it passes through none of `blockers`
+  // (SightBlockers). True when no eye is set.
+  bool SeesTable(const Vector2& p, const std::vector<Obstacle>& blockers) const {
+    if (!eye_S_ || eye_S_->z() <= 0.0) return true;
     const Vector3& e = *eye_S_;
-    for (const Obstacle& o : all) {
+    for (const Obstacle& o : blockers) {
       if (o.top_m <= 0.0) continue;
       // The stretch of the ray below the obstacle's top, sampled every ~5 mm.
       const double t0 = std::clamp((e.z() - o.top_m) / e.z(), 0.0, 1.0);
@@ -660,6 +665,8 @@ class Layout {
       if (extra) o.insert(o.end(), extra->begin(), extra->end());
       return o;
     }();
+    const std::vector<Obstacle> blockers =
+        eye_S_ ? SightBlockers(obstacles, item.id) : std::vector<Obstacle>{};
     const Vector2 h = HalfExtents(item.fp, item.pose.yaw_rad);
     std::vector<Vector2> candidates = {desired};
     const double step = opt_->grid_step_m;
@@ -692,7 +699,7 @@ class Layout {
           if (FootprintExcursion(item.fp, pose, w_->hull) > -edge) continue;
           if (region && !InsideRegion(item, pose, *region, 0.003)) continue;
           if (accept && !accept(pose)) continue;
-          if (seen && !SeesTable(p, obstacles, item.id)) continue;
+          if (seen && !SeesTable(p, blockers)) continue;
           bool clear = true;
           for (const auto& o : obstacles) {
             if (FootprintsOverlap(item.fp, pose, o.fp, o.pose, clearance)) {
