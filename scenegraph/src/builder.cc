@@ -3,6 +3,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -153,8 +154,12 @@ class Builder {
   int n_inliers_ = 0;
   Vector3 vp_;  // the viewpoint in F (see FindPlane)
 
-  // Point i moved along its ray from the viewpoint to the median range of the points of the same
-  // segment within footprint_depth_filter_px pixels of it.
+  // Point i moved along its ray from the viewpoint to the range, at its pixel, of the plane
+  // fitted (least squares, range linear in the pixel offsets) to the ranges of the points of the
+  // same segment within footprint_depth_filter_px pixels of it. Not a median range: on a face
+  // seen at a slant the range varies across the window, and at the segment's border (the foot of
+  // a side face) the window is one-sided, so a median would move the border points by
+  // millimetres even without noise.
   Vector3 FilteredAlongRay(int i, int segment, const std::vector<int>& seg_of_point) const {
     const auto& p = cloud_.points[size_t(i)];
     const Vector3 q(p.x, p.y, p.z);
@@ -163,21 +168,42 @@ class Builder {
     if (!(range > 0.0)) return q;
     const int W = static_cast<int>(cloud_.width), H = static_cast<int>(cloud_.height);
     const int u0 = i % W, v0 = i / W, r = o_.footprint_depth_filter_px;
-    ranges_.clear();
+    samples_.clear();
+    uint32_t rows = 0, cols = 0;  // bit masks of the offsets present
     for (int v = std::max(0, v0 - r); v <= std::min(H - 1, v0 + r); ++v) {
       for (int u = std::max(0, u0 - r); u <= std::min(W - 1, u0 + r); ++u) {
         const int k = v * W + u;
         if (seg_of_point[size_t(k)] != segment) continue;
         const auto& n = cloud_.points[size_t(k)];
-        ranges_.push_back((Vector3(n.x, n.y, n.z) - o_.viewpoint_F).norm());
+        samples_.push_back(
+            {u - u0, v - v0, (Vector3(n.x, n.y, n.z) - o_.viewpoint_F).norm() - range});
+        rows |= 1u << (v - v0 + r);
+        cols |= 1u << (u - u0 + r);
       }
     }
-    if (ranges_.size() < 3) return q;
-    auto mid = ranges_.begin() + ranges_.size() / 2;
-    std::nth_element(ranges_.begin(), mid, ranges_.end());
-    return o_.viewpoint_F + ray * (*mid / range);
+    if (samples_.size() < 6) return q;
+    // A slope only along a direction the window spans at least three pixels (a pen three
+    // pixels wide gives no slope across it worth its noise).
+    const bool fit_u = std::popcount(cols) >= 3, fit_v = std::popcount(rows) >= 3;
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+    for (const RangeSample& s : samples_) {
+      const Eigen::Vector3d a(1.0, fit_u ? s.du : 0.0, fit_v ? s.dv : 0.0);
+      ata += a * a.transpose();
+      atb += a * s.dr;
+    }
+    if (!fit_u) ata(1, 1) = 1.0;
+    if (!fit_v) ata(2, 2) = 1.0;
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 0.1)) return q;
+    const double fitted = range + ldlt.solve(atb)(0);
+    return o_.viewpoint_F + ray * (fitted / range);
   }
-  mutable std::vector<double> ranges_;
+  struct RangeSample {
+    int du, dv;
+    double dr;
+  };
+  mutable std::vector<RangeSample> samples_;
   Isometry3 X_FS_ = Isometry3::Identity();
   Isometry3 X_SF_ = Isometry3::Identity();
   Polygon2 hull_S_;
@@ -840,7 +866,7 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
   g.support.n_inliers = n_inliers_;
   s.n_support_inliers = n_inliers_;
   std::vector<int> obj_id_of_seg(segs.size(), -2);
-  // Footprints from ranges median-filtered within each object (organized clouds
+  // Footprints from points filtered along their rays within each object (organized clouds
   // seen from a real viewpoint): depth noise moves points along their rays, and a hull of
   // thousands of them grows by about three sigma per side.
   const bool filter_depth = w_.organized && o_.footprint_depth_filter_px > 0 &&

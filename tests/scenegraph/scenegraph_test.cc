@@ -52,9 +52,9 @@ std::optional<double> HitBox(const Ray& ray, const Box& box) {
 }
 
 // The boxes on a 1.2 x 0.8 m table top (label `table_label`) seen from the front and above by
-// ray casting; 2 mm depth noise.
-Synthetic Render(std::vector<Box> boxes, uint64_t seed, int width, int height,
-                 uint32_t table_label) {
+// ray casting; depth noise `noise_m` (sigma along the rays).
+Synthetic Render(std::vector<Box> boxes, uint64_t seed, int width, int height, uint32_t table_label,
+                 double noise_m = 0.002) {
   CameraIntrinsics K;
   K.width_px = width;
   K.height_px = height;
@@ -93,7 +93,8 @@ Synthetic Render(std::vector<Box> boxes, uint64_t seed, int width, int height,
         }
       }
       if (!hit && !table) continue;  // NaN: nothing behind the table
-      const Vector3 p_W = ray.origin + (best + rng.Normal(0, 0.002)) * ray.direction;
+      const Vector3 p_W =
+          ray.origin + (best + (noise_m > 0 ? rng.Normal(0, noise_m) : 0.0)) * ray.direction;
       const Vector3 p_C = X_CW * p_W;
       CloudPoint& q = c.points[size_t(v) * width + u];
       q.x = static_cast<float>(p_C.x());
@@ -533,6 +534,33 @@ TEST(BuildSceneGraph, DepthFilterKeepsFootprintsTight) {
   }
   EXPECT_LT(err_on, 0.005);
   EXPECT_LT(err_on, err_off);
+}
+
+TEST(BuildSceneGraph, DepthFilterLeavesExactSlantedFacesInPlace) {
+  // Without noise the filter must (nearly) not move anything: a tall box off to the side shows
+  // a side face at a slant whose foot borders the table (a one-sided window), where a median of
+  // the window's ranges pulls the foot towards the camera (2.5 and 6.7 mm here); a plane fitted
+  // across a crease still moves points a little (0.5 mm).
+  const Synthetic s =
+      Render({{Vector3(0.30, -0.02, 0), Vector3(0.345, 0.13, 0.055), 20, 200, 40, 40},
+              {Vector3(-0.32, 0.10, 0), Vector3(-0.30, 0.24, 0.012), 30, 40, 200, 40}},
+             1, 640, 480, 1, 0.0);
+  BuilderOptions on;
+  on.segment_by_labels = true;
+  on.viewpoint_F = Vector3::Zero();  // the camera, in C = F
+  BuilderOptions off = on;
+  off.footprint_depth_filter_px = 0;
+  const auto g_on = BuildSceneGraph(s.cloud_C, on);
+  const auto g_off = BuildSceneGraph(s.cloud_C, off);
+  ASSERT_TRUE(g_on.ok() && g_off.ok());
+  ASSERT_EQ(g_on->objects.size(), 2u);
+  ASSERT_EQ(g_off->objects.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    const Vector2 on_m = g_on->objects[i].footprint_size_m,
+                  off_m = g_off->objects[i].footprint_size_m;
+    EXPECT_LT((on_m - off_m).cwiseAbs().maxCoeff(), 1e-3)
+        << on_m.transpose() << " vs " << off_m.transpose();
+  }
 }
 
 TEST(BuildSceneGraph, OptionsValidate) {

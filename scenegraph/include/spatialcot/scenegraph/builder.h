@@ -93,8 +93,9 @@ struct BuilderOptions {
   std::map<uint32_t, std::string> label_categories;
 
   /// Organized clouds: radius in pixels of the median filter of ranges (along the rays from
-  /// viewpoint_F, within each object) applied before footprints are measured; 0 =
-  /// off. Not applied when viewpoint_F lies on the support plane (no sensor position known).
+  /// viewpoint_F, within each object, over pixel pairs symmetric about each point) applied
+  /// before footprints are measured; 0 = off. Not applied when viewpoint_F lies on the support
+  /// plane (no sensor position known).
   int footprint_depth_filter_px = 2;
 
   // --- relations ---
