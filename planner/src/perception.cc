@@ -31,25 +31,28 @@ PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC, doub
 Polygon2 ErodeConvex(const Polygon2& polygon, double d) {
   const size_t n = polygon.size();
   if (n < 3) return polygon;
-  std::vector<std::pair<Vector2, Vector2>> lines;  // point, direction
-  for (size_t i = 0; i < n; ++i) {
+  // The polygon clipped by each edge's half-plane moved inwards (Sutherland-Hodgman): never
+  // outside the polygon, even where nearly collinear edges of a hull have offset lines that
+  // meet far away.
+  Polygon2 out = polygon;
+  for (size_t i = 0; i < n && out.size() >= 3; ++i) {
     const Vector2 a = polygon[i], b = polygon[(i + 1) % n];
+    // An edge under a millimetre has no reliable direction (a hull's hair-thin back turn);
+    // leaving it out only erodes less there.
+    if ((b - a).norm() < 1e-3) continue;
     const Vector2 dir = (b - a).normalized();
-    if (!dir.allFinite()) continue;
     const Vector2 inward(-dir.y(), dir.x());
-    lines.emplace_back(a + d * inward, dir);
+    const auto inside = [&](const Vector2& x) { return inward.dot(x - a) - d; };
+    Polygon2 clipped;
+    for (size_t k = 0; k < out.size(); ++k) {
+      const Vector2 p = out[k], q = out[(k + 1) % out.size()];
+      const double sp = inside(p), sq = inside(q);
+      if (sp >= 0.0) clipped.push_back(p);
+      if ((sp >= 0.0) != (sq >= 0.0)) clipped.push_back(p + (sp / (sp - sq)) * (q - p));
+    }
+    out = std::move(clipped);
   }
-  Polygon2 out;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    const auto& [p, u] = lines[(i + lines.size() - 1) % lines.size()];
-    const auto& [q, v] = lines[i];
-    const double cross = u.x() * v.y() - u.y() * v.x();
-    if (std::abs(cross) < 1e-9) continue;  // collinear edges
-    const double t = ((q - p).x() * v.y() - (q - p).y() * v.x()) / cross;
-    out.push_back(p + t * u);
-  }
-  if (out.size() < 3 || SignedArea(out) <= 0.0 || SignedArea(out) > SignedArea(polygon))
-    return polygon;
+  if (out.size() < 3 || !(SignedArea(out) > 0.0)) return polygon;
   return out;
 }
 
@@ -356,8 +359,11 @@ Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
     const double aspect = cover_size.maxCoeff() / cover_size.minCoeff();
     double radius = 0.5 * cover_size.maxCoeff();
     for (const Vector2& v : o.footprint_S) radius = std::max(radius, (v - cover.pose.p()).norm());
+    // The fitted circle, not the one about the rectangle's centre: one outline vertex pushed
+    // out by noise would make that one larger than the rectangle.
+    const double disc_radius = o.disc_radius_m > 0.0 ? std::min(o.disc_radius_m, radius) : radius;
     const bool round = aspect < 1.15 && box_area > 0.0 && hull_area / box_area < 0.88 &&
-                       M_PI * radius * radius < box_area;
+                       M_PI * disc_radius * disc_radius < box_area;
     const double own_height = std::max(0.005, o.height_m - o.bottom_m);
     if (round) {
       // Sized by the circle fitted to the outline (the covering radius grows with the noise).

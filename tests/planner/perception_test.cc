@@ -30,6 +30,25 @@ SceneGraph Table() {
   return g;
 }
 
+TEST(PerceptionTest, ErodeConvexStaysInsideWithNearlyCollinearEdges) {
+  // A table outline as a hull of noisy points gives: many vertices along each side, some a
+  // hair off the line (here one turns back by 1e-7 m). Offset lines of such neighbours meet far
+  // away; the erosion must still be the rectangle shrunk by d on every side.
+  const Polygon2 hull = {{-0.75, -0.42}, {-0.30, -0.42}, {-0.2999999, -0.4200001},
+                         {0.75, -0.42},  {0.75, 0.1},    {0.7500001, 0.1000001},
+                         {0.75, 0.42},   {-0.75, 0.42},  {-0.75, 0.0}};
+  const double d = 0.015;
+  const Polygon2 eroded = ErodeConvex(hull, d);
+  ASSERT_GE(eroded.size(), 4u);
+  for (const Vector2& v : eroded) {
+    EXPECT_LE(std::abs(v.x()), 0.75 - d + 1e-6) << v.transpose();
+    EXPECT_LE(std::abs(v.y()), 0.42 - d + 1e-6) << v.transpose();
+  }
+  EXPECT_NEAR(SignedArea(eroded), (1.5 - 2 * d) * (0.84 - 2 * d), 1e-5);
+  // Too deep an erosion leaves the polygon as it was.
+  EXPECT_EQ(ErodeConvex(hull, 0.5), hull);
+}
+
 TEST(PerceptionTest, CompleteStackingFindsThinObjectsOnOthers) {
   SceneGraph g;
   g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};

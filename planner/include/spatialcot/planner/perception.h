@@ -21,8 +21,8 @@ namespace spatialcot::planner {
 PointCloud TransformCloud(const PointCloud& cloud_C, const Isometry3& X_TC,
                           double min_z_T = -std::numeric_limits<double>::infinity());
 
-/// A convex CCW polygon with every edge moved inwards by `d` metres (neighbouring edges
-/// intersected); the polygon itself when it would vanish.
+/// A convex CCW polygon with every edge moved inwards by `d` metres (clipped by the inward
+/// half-planes, so never reaching outside it); the polygon itself when it would vanish.
 Polygon2 ErodeConvex(const Polygon2& polygon, double d);
 
 /// Re-derives the graph's stacking from footprints, robust to noisy bottoms and thin objects:
