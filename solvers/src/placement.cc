@@ -638,6 +638,7 @@ bool GreedyConstruct(const Model& model, std::vector<Vector2>* p, const RefineOp
   }
   const std::vector<Vector2> p_start = *p;
   std::vector<std::vector<std::pair<int, int>>> rings;
+  std::vector<std::pair<int, int>> scratch;
   // An object that finds no spot moves to the front of the order and the layout is rebuilt.
   for (int attempt = 0; attempt < 6; ++attempt) {
     *p = p_start;
@@ -679,27 +680,37 @@ bool GreedyConstruct(const Model& model, std::vector<Vector2>* p, const RefineOp
       for (int ring = 0; ring <= max_ring && !found; ++ring) {
         // Grid offsets on the square ring at Chebyshev distance `ring`, nearest first by
         // Euclidean norm (computed once per ring and shared by all objects).
-        if (ring >= static_cast<int>(rings.size())) {
-          std::vector<std::pair<int, int>> ring_pts;
+        // Rings beyond kCachedRings (a region metres wide) are made on the fly, not kept.
+        constexpr int kCachedRings = 256;
+        const std::vector<std::pair<int, int>>* ring_pts = nullptr;
+        if (ring < static_cast<int>(rings.size())) {
+          ring_pts = &rings[ring];
+        } else {
+          scratch.clear();
           if (ring == 0) {
-            ring_pts.emplace_back(0, 0);
+            scratch.emplace_back(0, 0);
           } else {
             for (int i = -ring; i <= ring; ++i) {
-              ring_pts.emplace_back(i, -ring);
-              ring_pts.emplace_back(i, ring);
+              scratch.emplace_back(i, -ring);
+              scratch.emplace_back(i, ring);
               if (i > -ring && i < ring) {
-                ring_pts.emplace_back(-ring, i);
-                ring_pts.emplace_back(ring, i);
+                scratch.emplace_back(-ring, i);
+                scratch.emplace_back(ring, i);
               }
             }
-            std::stable_sort(ring_pts.begin(), ring_pts.end(), [](const auto& a, const auto& b) {
+            std::stable_sort(scratch.begin(), scratch.end(), [](const auto& a, const auto& b) {
               return a.first * a.first + a.second * a.second <
                      b.first * b.first + b.second * b.second;
             });
           }
-          rings.push_back(std::move(ring_pts));
+          if (ring == static_cast<int>(rings.size()) && ring < kCachedRings) {
+            rings.push_back(scratch);
+            ring_pts = &rings.back();
+          } else {
+            ring_pts = &scratch;
+          }
         }
-        for (const auto& [ix, iy] : rings[ring]) {
+        for (const auto& [ix, iy] : *ring_pts) {
           const Vector2 q = c + step_m * Vector2(ix, iy);
           ++stats->iterations;
           if (q.x() < lo.x() || q.y() < lo.y() || q.x() > hi.x() || q.y() > hi.y()) continue;
@@ -812,6 +823,24 @@ Status PlacementProblem::Validate() const {
     return InvalidArgumentError("placement problem: region needs >= 3 vertices");
   if (std::abs(SignedArea(region)) < 1e-12) {
     return InvalidArgumentError("placement problem: region has zero area");
+  }
+  for (const Vector2& v : region) {
+    if (!v.allFinite())
+      return InvalidArgumentError("placement problem: region has a non-finite vertex");
+  }
+  // A region whose outline crosses itself has no inside to keep objects in (and its bounds may
+  // reach far beyond the table: the construction's search grid spans them).
+  const size_t nr = region.size();
+  for (size_t i = 0; i < nr; ++i) {
+    for (size_t j = i + 2; j < nr; ++j) {
+      if (i == 0 && j == nr - 1) continue;  // adjacent through the closing edge
+      if (SegmentsCrossProperly(region[i], region[(i + 1) % nr], region[j], region[(j + 1) % nr])) {
+        std::ostringstream m;
+        m << "placement problem: the region's outline crosses itself (edges " << i << " and " << j
+          << ")";
+        return InvalidArgumentError(m.str());
+      }
+    }
   }
   if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) {
     return InvalidArgumentError("placement problem: clearance_m must be finite and >= 0");

@@ -122,6 +122,20 @@ TEST(Refine, ReportsInfeasibleWithReason) {
   EXPECT_NE(r.status().message().find("no feasible layout found"), std::string::npos) << r.status();
 }
 
+TEST(Refine, RejectsARegionThatCrossesItself) {
+  // A table outline with one vertex thrown far out, out of order (a broken erosion made one):
+  // a caller error, reported at once, not a search over a grid 40 m wide.
+  PlacementProblem p = TwoBoxes();
+  p.region = {{-0.5, -0.3}, {0.5, -0.3}, {5.4, -34.4}, {0.4, -0.35}, {0.5, 0.3}, {-0.5, 0.3}};
+  auto r = Refine(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("crosses itself"), std::string::npos) << r.status();
+  // A non-convex region that does not cross itself stays valid.
+  p.region = {{-0.5, -0.3}, {0.5, -0.3}, {0.5, 0.3}, {0.0, 0.1}, {-0.5, 0.3}};
+  EXPECT_TRUE(p.Validate().ok()) << p.Validate();
+}
+
 TEST(Refine, JsonRoundTrip) {
   PlacementProblem p = TwoBoxes();
   Predicate near;
