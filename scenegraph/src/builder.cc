@@ -199,6 +199,53 @@ class Builder {
     const double fitted = range + ldlt.solve(atb)(0);
     return o_.viewpoint_F + ray * (fitted / range);
   }
+  // The points of segment `si` (indices `pts` into the organized cloud) on its silhouette: with
+  // a 4-neighbour outside the segment that is not in front of it by more than a centimetre
+  // (behind it, below it, or no return; an occluder's border is not the object's outline).
+  // Each moves on along its surface by half the mean of the steps from its opposite neighbours
+  // to it: a pixel centre lies inside the true edge by half a pixel (along the axis nearest the
+  // edge's normal) on average; where two neighbours are outside, the mean of their steps has
+  // about that normal part; parts along the edge do not move a fitted side. Positions from
+  // `filtered_S` (xy in S).
+  std::vector<Vector2> SilhouettePoints(const std::vector<int>& pts, int si,
+                                        const std::vector<int>& seg_of_point,
+                                        const std::vector<Vector3>& filtered_S) const {
+    constexpr double kOccluderGap = 0.01;
+    const int W = static_cast<int>(cloud_.width), H = static_cast<int>(cloud_.height);
+    const auto range_of = [&](int k) {
+      const auto& n = cloud_.points[size_t(k)];
+      return (Vector3(n.x, n.y, n.z) - o_.viewpoint_F).norm();
+    };
+    std::vector<Vector2> edge;
+    for (int i : pts) {
+      const int u = i % W, v = i / W;
+      const double range = range_of(i);
+      int outside = 0, steps = 0;
+      Vector3 step = Vector3::Zero();
+      constexpr int kDu[4] = {1, -1, 0, 0}, kDv[4] = {0, 0, 1, -1};
+      for (int d = 0; d < 4; ++d) {
+        const int nu = u + kDu[d], nv = v + kDv[d];
+        const bool in_image = nu >= 0 && nv >= 0 && nu < W && nv < H;
+        if (in_image) {
+          const int k = nv * W + nu;
+          if (seg_of_point[size_t(k)] == si) continue;
+          const auto& n = cloud_.points[size_t(k)];
+          if (std::isfinite(n.x) && range_of(k) < range - kOccluderGap) continue;
+        }
+        ++outside;
+        const int ou = u - kDu[d], ov = v - kDv[d];
+        if (ou >= 0 && ov >= 0 && ou < W && ov < H && seg_of_point[size_t(ov * W + ou)] == si) {
+          step += filtered_S[size_t(i)] - filtered_S[size_t(ov * W + ou)];
+          ++steps;
+        }
+      }
+      if (outside == 0) continue;
+      Vector3 e = filtered_S[size_t(i)];
+      if (steps > 0) e += (0.5 / steps) * step;
+      edge.emplace_back(e.x(), e.y());
+    }
+    return edge;
+  }
   struct RangeSample {
     int du, dv;
     double dr;
@@ -871,6 +918,8 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
   // thousands of them grows by about three sigma per side.
   const bool filter_depth = w_.organized && o_.footprint_depth_filter_px > 0 &&
                             std::abs(n_.dot(o_.viewpoint_F) + d_) >= 0.02;
+  // Filtered points in S by cloud index (organized clouds), for the silhouettes.
+  std::vector<Vector3> filtered_S(w_.organized ? cloud_.points.size() : 0, Vector3::Zero());
   for (size_t si = 0; si < segs.size(); ++si) {
     const auto& pts = orig[si];
     if (static_cast<int>(pts.size()) < (o_.segment_by_labels ? 1 : o_.min_object_points)) continue;
@@ -893,6 +942,7 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
       const Vector3 qs = X_SF_ * q;
       const Vector3 qf = filter_depth ? Vector3(X_SF_ * FilteredAlongRay(i, si, orig_seg)) : qs;
       xy.emplace_back(qf.x(), qf.y());
+      if (w_.organized) filtered_S[size_t(i)] = qf;
       hs.push_back(static_cast<float>(qs.z()));
       if (p.label != 0) ++votes[p.label];
     }
@@ -902,7 +952,9 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
     obj.bbox_max_F = hi;
     obj.mean_rgb = rgb / cnt;
     obj.n_points = static_cast<int>(pts.size());
-    SetFootprint(obj, internal::ConvexHullBinned(xy, 0.001));
+    SetFootprint(obj, internal::ConvexHullBinned(xy, 0.001),
+                 w_.organized ? SilhouettePoints(pts, static_cast<int>(si), orig_seg, filtered_S)
+                              : std::vector<Vector2>{});
     // Robust bottom and top: the 2nd and 99th percentiles of the heights.
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 50, hs.end());
     obj.bottom_m = std::max(0.0, static_cast<double>(hs[hs.size() / 50]));

@@ -512,7 +512,7 @@ TEST(BuildSceneGraph, GeometricModeIgnoresLabelsAndNeedsHeight) {
 
 TEST(BuildSceneGraph, DepthFilterKeepsFootprintsTight) {
   // Depth noise moves points along their rays; a hull of them grows by about three sigma per
-  // side unless ranges are median-filtered first.
+  // side unless ranges are filtered first.
   double err_on = 0, err_off = 0;
   for (uint64_t seed = 1; seed <= 3; ++seed) {
     const Synthetic s = MakeScene(seed);
@@ -532,7 +532,7 @@ TEST(BuildSceneGraph, DepthFilterKeepsFootprintsTight) {
       (g == &*g_on ? err_on : err_off) = std::max(g == &*g_on ? err_on : err_off, err);
     }
   }
-  EXPECT_LT(err_on, 0.005);
+  EXPECT_LT(err_on, 0.002);
   EXPECT_LT(err_on, err_off);
 }
 

@@ -94,6 +94,11 @@ std::optional<Vector2> VisiblePointOf(const SceneGraph& graph, int object_id,
 /// outline's edges (FitRectangleToOutline of its MinAreaRectangle) and the covering disc
 /// (FitCoveringCircle).
 void SetFootprint(SceneObject& object, Polygon2 outline_S);
+/// SetFootprint with the rectangle and the disc fitted to `edge_S`, points of the object's
+/// silhouette in S (where it meets what lies behind or below it, not what hides it): each is
+/// off the true edge by its own noise, not by the largest noise of all like the outline's
+/// vertices. With fewer than 12 points, as SetFootprint(object, outline_S).
+void SetFootprint(SceneObject& object, Polygon2 outline_S, const std::vector<Vector2>& edge_S);
 
 /// The JSON of `spatialcot scenegraph --json` (docs/formats.md).
 Json ToJson(const SceneGraph& graph);
