@@ -445,6 +445,24 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
 // plan's later start on an object it set aside is drawn at its top, the earlier end on the table.
 constexpr double kSamePointNorm = 0.03;
 
+// Whether `to` can be reached from `from` along the edges of `graph`.
+bool Reaches(const std::map<std::string, std::vector<std::string>>& graph, const std::string& from,
+             const std::string& to) {
+  std::vector<std::string> stack = {from};
+  std::set<std::string> seen = {from};
+  while (!stack.empty()) {
+    const std::string v = stack.back();
+    stack.pop_back();
+    if (v == to) return true;
+    const auto it = graph.find(v);
+    if (it == graph.end()) continue;
+    for (const std::string& w : it->second) {
+      if (seen.insert(w).second) stack.push_back(w);
+    }
+  }
+  return false;
+}
+
 // The geometric layer: the reasoner's plan -> a feasible target layout -> sequenced moves -> the
 // first move, validated, in image coordinates.
 Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& camera,
@@ -615,6 +633,9 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   // Relations the answer states, else those its proposed positions imply.
   const std::vector<vlm::IntendedRelation> relations =
       out.relations.empty() ? vlm::ImpliedRelations(out, graph, camera) : out.relations;
+  // Orderings kept so far: an edge a -> b for "a left of b" (x) or "a in front of b" (y).
+  std::map<std::string, std::vector<std::string>> order_x, order_y;
+  int contradictory = 0;
   // "aligned" pairs join into rows (connected components), one predicate per row.
   std::map<std::string, std::string> row_of;
   std::function<std::string(const std::string&)> row = [&](const std::string& id) {
@@ -659,6 +680,22 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
       continue;
     }
     if (!problem.objects[si].movable && !problem.objects[ri].movable) continue;
+    // An ordering that closes a cycle with those kept so far (a noisy point grounded to the
+    // wrong one of two neighbours) contradicts them: it goes, the others stay.
+    if (rel.relation == Relation::kLeftOf || rel.relation == Relation::kRightOf ||
+        rel.relation == Relation::kInFrontOf || rel.relation == Relation::kBehind) {
+      const bool along_x = rel.relation == Relation::kLeftOf || rel.relation == Relation::kRightOf;
+      const bool forward =
+          rel.relation == Relation::kLeftOf || rel.relation == Relation::kInFrontOf;
+      auto& graph_of = along_x ? order_x : order_y;
+      const std::string& from = forward ? sid : rid;
+      const std::string& to = forward ? rid : sid;
+      if (Reaches(graph_of, to, from)) {
+        ++contradictory;
+        continue;
+      }
+      graph_of[from].push_back(to);
+    }
     Predicate p;
     p.relation = rel.relation;
     p.subjects = {sid};
@@ -682,8 +719,65 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     p.tolerance_m = options.aligned_tolerance_m;
     problem.constraints.push_back(p);
   }
+  // Minimal change: an object all of whose stated relations (as subject or reference) already
+  // hold where everything stands now has its place there as its candidate. A noisy answer
+  // proposes a whole new layout each step; without this each step moved a fork that was
+  // already left of its plate, or the plate, and partly undid the last.
+  int kept = 0;
+  if (!out.relations.empty()) {  // implied relations are the coordinates again
+    std::vector<Pose2> now;
+    for (const solvers::PlacementObject& o : problem.objects) now.push_back(o.current_pose);
+    std::set<std::string> involved, broken;
+    for (const Predicate& c : problem.constraints) {
+      solvers::PlacementProblem one = problem;
+      one.constraints = {c};
+      bool holds = true;
+      for (const solvers::Violation& v : solvers::CheckPlacement(one, now)) {
+        if (v.kind != "overlap" && v.kind != "region") holds = false;
+      }
+      std::vector<std::string> ids = c.subjects;
+      if (!c.reference.empty()) ids.push_back(c.reference);
+      for (const std::string& id : ids) {
+        involved.insert(id);
+        if (!holds) broken.insert(id);
+      }
+    }
+    for (solvers::PlacementObject& o : problem.objects) {
+      if (o.movable && involved.count(o.id) && !broken.count(o.id)) {
+        o.candidate_pose = o.current_pose;
+        ++kept;
+      }
+    }
+  }
   std::string note;
   auto solution = solvers::Refine(problem);
+  if (!solution.ok() && !problem.constraints.empty()) {
+    // Objects that the stated relations name but the answer leaves where they are may stand
+    // where no layout satisfies them (three of a row left 10 cm apart front to back): those with
+    // nothing on them may move too, from where they are, before any relation is given up.
+    solvers::PlacementProblem wider = problem;
+    std::set<std::string> named;
+    for (const Predicate& c : wider.constraints) {
+      named.insert(c.subjects.begin(), c.subjects.end());
+      if (!c.reference.empty()) named.insert(c.reference);
+    }
+    int freed = 0;
+    for (size_t i = 0; i < table_objects; ++i) {
+      solvers::PlacementObject& o = wider.objects[i];
+      if (o.movable || !named.count(o.id) || !target.ObjectsOn(o.id).empty()) continue;
+      o.movable = true;
+      o.candidate_pose = o.current_pose;
+      ++freed;
+    }
+    if (freed > 0) {
+      auto widened = solvers::Refine(wider);
+      if (widened.ok()) {
+        problem = std::move(wider);
+        solution = std::move(widened);
+        note = std::to_string(freed) + " object(s) the relations name freed to move; ";
+      }
+    }
+  }
   if (!solution.ok() && !problem.constraints.empty()) {
     note = "relations dropped (" + solution.status().message() + "); ";
     problem.constraints.clear();
@@ -709,9 +803,10 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     }
   }
   std::ostringstream ns;
+  if (contradictory > 0) ns << contradictory << " contradictory ordering(s) left out; ";
   ns << note << "refined " << table_objects << " table objects (" << problem.constraints.size()
-     << " relations, largest shift " << std::round(shift * 1000.0) << " mm, "
-     << solution->summary.solver_used << ")";
+     << " relations, " << kept << " kept in place, largest shift " << std::round(shift * 1000.0)
+     << " mm, " << solution->summary.solver_used << ")";
 
   // 4. Sequence; validate every move against the state before it and turn it into image
   // coordinates of the current camera.

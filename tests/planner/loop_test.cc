@@ -259,6 +259,160 @@ TEST(LoopTest, StatedAlignedObjectsEndInOneRow) {
   EXPECT_GE(checked, 3);
 }
 
+// Proposes moving `a` 6 cm further from `b` (a noisy answer's new layout), stating the relation
+// that `a` and `b` already stand in (left_of or right_of): nothing needs to move.
+class HoldingRelationReasoner : public OneCallReasoner {
+ public:
+  HoldingRelationReasoner(const TableObject& a, const TableObject& b) : a_(a), b_(b) {}
+  std::string name() const override { return "test"; }
+
+ protected:
+  Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
+    vlm::ReasonerOutput out;
+    const auto pa = TopPoint(in, a_.category), pb = TopPoint(in, b_.category);
+    if (!pa || !pb) return NotFoundError("objects not seen");
+    const bool left = a_.pose.x < b_.pose.x;
+    const Vector2 away = a_.pose.p() + Vector2(left ? -0.06 : 0.06, 0.0);
+    out.action = vlm::ActionKind::kMove;
+    out.move = vlm::ImageMove{*pa, *in.camera->ProjectToNormalized({away.x(), away.y(), 0.0}),
+                              a_.category};
+    out.relations = {NamedRelation(left ? Relation::kLeftOf : Relation::kRightOf, *pa, a_.category,
+                                   *pb, b_.category)};
+    out.raw_text = "Action: move";
+    return out;
+  }
+
+ private:
+  TableObject a_, b_;
+};
+
+TEST(LoopTest, AnObjectWhoseStatedRelationsHoldStaysWhereItIs) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const TabletopTask task = SomeTask(2, seed);
+    const auto pair = TwoLoneObjects(task.scene);
+    if (!pair) continue;
+    const auto& [a, b] = *pair;
+    // The relation must hold by a clear margin (the stated margin and perception noise).
+    const double gap = std::abs(a.pose.x - b.pose.x) - a.BoundingRadius() - b.BoundingRadius();
+    if (gap < 0.03) continue;
+    ++checked;
+    HoldingRelationReasoner reasoner(a, b);
+    const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
+    EXPECT_FALSE(e.collided) << e.message;
+    EXPECT_LT((e.final_scene.Get(a.id).pose.p() - a.pose.p()).norm(), 1e-6)
+        << "seed " << seed << ": " << e.message;
+  }
+  EXPECT_GE(checked, 3);
+}
+
+// Lone table-level objects (see TwoLoneObjects), all of them.
+std::vector<TableObject> LoneObjects(const TabletopScene& s) {
+  std::vector<TableObject> lone;
+  for (const auto& o : s.objects) {
+    int same = 0;
+    for (const auto& p : s.objects) same += p.category == o.category ? 1 : 0;
+    if (same == 1 && !o.on && s.ObjectsOn(o.id).empty()) lone.push_back(o);
+  }
+  return lone;
+}
+
+// Moves `a` 0.25 m right of `b` but states "a left of b" and then "b left of a" (a noisy
+// point grounded to the wrong object makes such a pair).
+class ContradictingReasoner : public OneCallReasoner {
+ public:
+  ContradictingReasoner(const TableObject& a, const TableObject& b) : a_(a), b_(b) {}
+  std::string name() const override { return "test"; }
+
+ protected:
+  Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
+    vlm::ReasonerOutput out;
+    const auto pa = TopPoint(in, a_.category), pb = TopPoint(in, b_.category);
+    if (!pa || !pb) return NotFoundError("objects not seen");
+    out.action = vlm::ActionKind::kMove;
+    const Vector2 to = b_.pose.p() + Vector2(0.25, 0.0);
+    out.move =
+        vlm::ImageMove{*pa, *in.camera->ProjectToNormalized({to.x(), to.y(), 0.0}), a_.category};
+    out.relations = {NamedRelation(Relation::kLeftOf, *pa, a_.category, *pb, b_.category),
+                     NamedRelation(Relation::kLeftOf, *pb, b_.category, *pa, a_.category)};
+    out.raw_text = "Action: move";
+    return out;
+  }
+
+ private:
+  TableObject a_, b_;
+};
+
+TEST(LoopTest, AContradictoryOrderingIsLeftOutAndTheFirstKept) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const TabletopTask task = SomeTask(2, seed);
+    const auto pair = TwoLoneObjects(task.scene);
+    if (!pair) continue;
+    const auto& [a, b] = *pair;
+    ContradictingReasoner reasoner(a, b);
+    const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
+    EXPECT_FALSE(e.collided) << e.message;
+    if (e.moves == 0) continue;  // refused with a reason
+    ++checked;
+    ASSERT_FALSE(e.log.empty());
+    EXPECT_NE(e.log.front().refinement.find("1 contradictory ordering(s) left out"),
+              std::string::npos)
+        << e.log.front().refinement;
+    EXPECT_EQ(e.log.front().refinement.find("relations dropped"), std::string::npos)
+        << e.log.front().refinement;
+    EXPECT_LT(e.final_scene.Get(a.id).pose.x, e.final_scene.Get(b.id).pose.x) << "seed " << seed;
+  }
+  EXPECT_GE(checked, 3);
+}
+
+// Moves `a` next to `b` and states `a`, `b` and `c` in one row; `b` and `c` stand where they
+// are, more than the row's tolerance apart front to back.
+class RowWithFixedReasoner : public OneCallReasoner {
+ public:
+  RowWithFixedReasoner(const TableObject& a, const TableObject& b, const TableObject& c)
+      : a_(a), b_(b), c_(c) {}
+  std::string name() const override { return "test"; }
+
+ protected:
+  Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
+    vlm::ReasonerOutput out;
+    const auto pa = TopPoint(in, a_.category), pb = TopPoint(in, b_.category),
+               pc = TopPoint(in, c_.category);
+    if (!pa || !pb || !pc) return NotFoundError("objects not seen");
+    out.action = vlm::ActionKind::kMove;
+    out.move = vlm::ImageMove{*pa, *in.camera->ProjectToNormalized({0.0, 0.0, 0.0}), a_.category};
+    out.relations = {NamedRelation(Relation::kAligned, *pa, a_.category, *pb, b_.category),
+                     NamedRelation(Relation::kAligned, *pa, a_.category, *pc, c_.category)};
+    out.raw_text = "Action: move";
+    return out;
+  }
+
+ private:
+  TableObject a_, b_, c_;
+};
+
+TEST(LoopTest, ObjectsTheRelationsNameMayMoveWhenTheyStandWhereNoLayoutHolds) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    const TabletopTask task = SomeTask(3, seed);
+    const std::vector<TableObject> lone = LoneObjects(task.scene);
+    if (lone.size() < 3 || std::abs(lone[1].pose.y - lone[2].pose.y) < 0.05) continue;
+    RowWithFixedReasoner reasoner(lone[0], lone[1], lone[2]);
+    const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
+    EXPECT_FALSE(e.collided) << e.message;
+    if (e.moves == 0) continue;  // refused with a reason
+    ++checked;
+    ASSERT_FALSE(e.log.empty());
+    EXPECT_NE(e.log.front().refinement.find("freed to move"), std::string::npos)
+        << "seed " << seed << ": " << e.log.front().refinement;
+    const double dy =
+        std::abs(e.final_scene.Get(lone[1].id).pose.y - e.final_scene.Get(lone[2].id).pose.y);
+    EXPECT_LT(dy, 0.025) << "seed " << seed << ": " << e.message;
+  }
+  EXPECT_GE(checked, 2);
+}
+
 // Sets an object aside at one point, then moves it from there to another: a plan whose last
 // move of the object is its target.
 class AsideReasoner : public OneCallReasoner {
