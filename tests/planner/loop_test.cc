@@ -150,16 +150,22 @@ class MisaimingReasoner : public OneCallReasoner {
   std::string named_, aimed_at_;
 };
 
-// Two table-level objects of categories that occur once, with nothing on them.
-std::optional<std::pair<TableObject, TableObject>> TwoLoneObjects(const TabletopScene& s) {
-  std::vector<const TableObject*> lone;
+// The table-level objects of categories that occur once, with nothing on them.
+std::vector<TableObject> LoneObjects(const TabletopScene& s) {
+  std::vector<TableObject> lone;
   for (const auto& o : s.objects) {
     int same = 0;
     for (const auto& p : s.objects) same += p.category == o.category ? 1 : 0;
-    if (same == 1 && !o.on && s.ObjectsOn(o.id).empty()) lone.push_back(&o);
+    if (same == 1 && !o.on && s.ObjectsOn(o.id).empty()) lone.push_back(o);
   }
+  return lone;
+}
+
+// The first two of LoneObjects.
+std::optional<std::pair<TableObject, TableObject>> TwoLoneObjects(const TabletopScene& s) {
+  const std::vector<TableObject> lone = LoneObjects(s);
   if (lone.size() < 2) return std::nullopt;
-  return std::make_pair(*lone[0], *lone[1]);
+  return std::make_pair(lone[0], lone[1]);
 }
 
 TEST(LoopTest, ANamedStartIsGroundedToTheObjectOfThatName) {
@@ -259,11 +265,13 @@ TEST(LoopTest, StatedAlignedObjectsEndInOneRow) {
   EXPECT_GE(checked, 3);
 }
 
-// Proposes moving `a` 6 cm further from `b` (a noisy answer's new layout), stating the relation
-// that `a` and `b` already stand in (left_of or right_of): nothing needs to move.
-class HoldingRelationReasoner : public OneCallReasoner {
+// Moves `a` to the table point `to_T`, stating `relations` between `a` and `b` (each: the
+// relation and whether `a` is its subject).
+class PairMoveReasoner : public OneCallReasoner {
  public:
-  HoldingRelationReasoner(const TableObject& a, const TableObject& b) : a_(a), b_(b) {}
+  PairMoveReasoner(const TableObject& a, const TableObject& b, const Vector2& to_T,
+                   std::vector<std::pair<Relation, bool>> relations)
+      : a_(a), b_(b), to_T_(to_T), relations_(std::move(relations)) {}
   std::string name() const override { return "test"; }
 
  protected:
@@ -271,19 +279,22 @@ class HoldingRelationReasoner : public OneCallReasoner {
     vlm::ReasonerOutput out;
     const auto pa = TopPoint(in, a_.category), pb = TopPoint(in, b_.category);
     if (!pa || !pb) return NotFoundError("objects not seen");
-    const bool left = a_.pose.x < b_.pose.x;
-    const Vector2 away = a_.pose.p() + Vector2(left ? -0.06 : 0.06, 0.0);
     out.action = vlm::ActionKind::kMove;
-    out.move = vlm::ImageMove{*pa, *in.camera->ProjectToNormalized({away.x(), away.y(), 0.0}),
+    out.move = vlm::ImageMove{*pa, *in.camera->ProjectToNormalized({to_T_.x(), to_T_.y(), 0.0}),
                               a_.category};
-    out.relations = {NamedRelation(left ? Relation::kLeftOf : Relation::kRightOf, *pa, a_.category,
-                                   *pb, b_.category)};
+    for (const auto& [relation, a_is_subject] : relations_) {
+      out.relations.push_back(a_is_subject
+                                  ? NamedRelation(relation, *pa, a_.category, *pb, b_.category)
+                                  : NamedRelation(relation, *pb, b_.category, *pa, a_.category));
+    }
     out.raw_text = "Action: move";
     return out;
   }
 
  private:
   TableObject a_, b_;
+  Vector2 to_T_;
+  std::vector<std::pair<Relation, bool>> relations_;
 };
 
 TEST(LoopTest, AnObjectWhoseStatedRelationsHoldStaysWhereItIs) {
@@ -297,7 +308,10 @@ TEST(LoopTest, AnObjectWhoseStatedRelationsHoldStaysWhereItIs) {
     const double gap = std::abs(a.pose.x - b.pose.x) - a.BoundingRadius() - b.BoundingRadius();
     if (gap < 0.03) continue;
     ++checked;
-    HoldingRelationReasoner reasoner(a, b);
+    // A noisy answer's new layout: `a` 6 cm further from `b`, with the relation they stand in.
+    const bool left = a.pose.x < b.pose.x;
+    PairMoveReasoner reasoner(a, b, a.pose.p() + Vector2(left ? -0.06 : 0.06, 0.0),
+                              {{left ? Relation::kLeftOf : Relation::kRightOf, true}});
     const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
     EXPECT_FALSE(e.collided) << e.message;
     EXPECT_LT((e.final_scene.Get(a.id).pose.p() - a.pose.p()).norm(), 1e-6)
@@ -306,43 +320,6 @@ TEST(LoopTest, AnObjectWhoseStatedRelationsHoldStaysWhereItIs) {
   EXPECT_GE(checked, 3);
 }
 
-// Lone table-level objects (see TwoLoneObjects), all of them.
-std::vector<TableObject> LoneObjects(const TabletopScene& s) {
-  std::vector<TableObject> lone;
-  for (const auto& o : s.objects) {
-    int same = 0;
-    for (const auto& p : s.objects) same += p.category == o.category ? 1 : 0;
-    if (same == 1 && !o.on && s.ObjectsOn(o.id).empty()) lone.push_back(o);
-  }
-  return lone;
-}
-
-// Moves `a` 0.25 m right of `b` but states "a left of b" and then "b left of a" (a noisy
-// point grounded to the wrong object makes such a pair).
-class ContradictingReasoner : public OneCallReasoner {
- public:
-  ContradictingReasoner(const TableObject& a, const TableObject& b) : a_(a), b_(b) {}
-  std::string name() const override { return "test"; }
-
- protected:
-  Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
-    vlm::ReasonerOutput out;
-    const auto pa = TopPoint(in, a_.category), pb = TopPoint(in, b_.category);
-    if (!pa || !pb) return NotFoundError("objects not seen");
-    out.action = vlm::ActionKind::kMove;
-    const Vector2 to = b_.pose.p() + Vector2(0.25, 0.0);
-    out.move =
-        vlm::ImageMove{*pa, *in.camera->ProjectToNormalized({to.x(), to.y(), 0.0}), a_.category};
-    out.relations = {NamedRelation(Relation::kLeftOf, *pa, a_.category, *pb, b_.category),
-                     NamedRelation(Relation::kLeftOf, *pb, b_.category, *pa, a_.category)};
-    out.raw_text = "Action: move";
-    return out;
-  }
-
- private:
-  TableObject a_, b_;
-};
-
 TEST(LoopTest, AContradictoryOrderingIsLeftOutAndTheFirstKept) {
   int checked = 0;
   for (uint64_t seed = 1; seed <= 8; ++seed) {
@@ -350,7 +327,10 @@ TEST(LoopTest, AContradictoryOrderingIsLeftOutAndTheFirstKept) {
     const auto pair = TwoLoneObjects(task.scene);
     if (!pair) continue;
     const auto& [a, b] = *pair;
-    ContradictingReasoner reasoner(a, b);
+    // `a` to 0.25 m right of `b`, stated "a left of b" and then "b left of a" (a noisy point
+    // grounded to the wrong object makes such a pair).
+    PairMoveReasoner reasoner(a, b, b.pose.p() + Vector2(0.25, 0.0),
+                              {{Relation::kLeftOf, true}, {Relation::kLeftOf, false}});
     const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
     EXPECT_FALSE(e.collided) << e.message;
     if (e.moves == 0) continue;  // refused with a reason
