@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace spatialcot {
@@ -27,6 +28,34 @@ void SetFootprint(SceneObject& object, Polygon2 outline_S) {
   SetFootprint(object, std::move(outline_S), {});
 }
 
+namespace {
+
+// The rim fitted to silhouette points (twice, the second time without points more than three
+// median residuals off the first fit), grown where the outline stands out by more than 8 mm;
+// nullopt when the points fit no circle.
+std::optional<Circle> FitRim(const std::vector<Vector2>& edge_S, const Polygon2& outline_S) {
+  Circle fit = FitCircle(edge_S);
+  if (!(fit.radius_m > 0.0)) return std::nullopt;
+  std::vector<double> residual;
+  residual.reserve(edge_S.size());
+  for (const Vector2& p : edge_S)
+    residual.push_back(std::abs((p - fit.centre).norm() - fit.radius_m));
+  std::vector<double> sorted = residual;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double cut = std::max(3.0 * sorted[sorted.size() / 2], 1e-4);
+  std::vector<Vector2> kept;
+  for (size_t i = 0; i < edge_S.size(); ++i) {
+    if (residual[i] <= cut) kept.push_back(edge_S[i]);
+  }
+  const Circle refit = FitCircle(kept);
+  if (refit.radius_m > 0.0) fit = refit;
+  for (const Vector2& v : outline_S)
+    fit.radius_m = std::max(fit.radius_m, (v - fit.centre).norm() - 0.008);
+  return fit;
+}
+
+}  // namespace
+
 void SetFootprint(SceneObject& object, Polygon2 outline_S, const std::vector<Vector2>& edge_S) {
   // Too few silhouette points to fit sides or a rim to: the outline's vertices.
   const bool use_edge = edge_S.size() >= 12;
@@ -36,32 +65,8 @@ void SetFootprint(SceneObject& object, Polygon2 outline_S, const std::vector<Vec
   const OrientedRectangle rect =
       use_edge ? FitRectangleToOutline(edge_S, MinAreaRectangle(outline_S), 0.012, 0.012)
                : FitRectangleToOutline(outline_S, MinAreaRectangle(outline_S));
-  Circle disc = FitCoveringCircle(outline_S);
-  if (use_edge) {
-    // The rim fitted to the silhouette (twice, the second time without points more than three
-    // median residuals off the first fit), then grown where the outline stands out by more
-    // than FitCoveringCircle's tolerance.
-    Circle fit = FitCircle(edge_S);
-    if (fit.radius_m > 0.0) {
-      std::vector<double> residual;
-      residual.reserve(edge_S.size());
-      for (const Vector2& p : edge_S)
-        residual.push_back(std::abs((p - fit.centre).norm() - fit.radius_m));
-      std::vector<double> sorted = residual;
-      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-      const double cut = std::max(3.0 * sorted[sorted.size() / 2], 1e-4);
-      std::vector<Vector2> kept;
-      for (size_t i = 0; i < edge_S.size(); ++i) {
-        if (residual[i] <= cut) kept.push_back(edge_S[i]);
-      }
-      const Circle refit = FitCircle(kept);
-      if (refit.radius_m > 0.0) fit = refit;
-      for (const Vector2& v : outline_S) {
-        fit.radius_m = std::max(fit.radius_m, (v - fit.centre).norm() - 0.008);
-      }
-      disc = fit;
-    }
-  }
+  const std::optional<Circle> rim = use_edge ? FitRim(edge_S, outline_S) : std::nullopt;
+  const Circle disc = rim ? *rim : FitCoveringCircle(outline_S);
   object.footprint_S = std::move(outline_S);
   object.footprint_pose_S = rect.pose;
   object.footprint_size_m = rect.size_m;

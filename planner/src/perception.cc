@@ -359,17 +359,18 @@ Result<TabletopScene> PerceivedScene(const SceneGraph& graph) {
     const double aspect = cover_size.maxCoeff() / cover_size.minCoeff();
     double radius = 0.5 * cover_size.maxCoeff();
     for (const Vector2& v : o.footprint_S) radius = std::max(radius, (v - cover.pose.p()).norm());
-    // The fitted circle, not the one about the rectangle's centre: one outline vertex pushed
-    // out by noise would make that one larger than the rectangle.
-    const double disc_radius = o.disc_radius_m > 0.0 ? std::min(o.disc_radius_m, radius) : radius;
+    // The fitted circle (where it lies within the covering one), not the one about the
+    // rectangle's centre: one outline vertex pushed out by noise would make that one larger than
+    // the rectangle.
+    const bool fitted = o.disc_radius_m > 0.0 && o.disc_radius_m <= radius;
+    const double disc_radius = fitted ? o.disc_radius_m : radius;
     const bool round = aspect < 1.15 && box_area > 0.0 && hull_area / box_area < 0.88 &&
                        M_PI * disc_radius * disc_radius < box_area;
     const double own_height = std::max(0.005, o.height_m - o.bottom_m);
     if (round) {
       // Sized by the circle fitted to the outline (the covering radius grows with the noise).
       t.shape = ShapeType::kCylinder;
-      const bool fitted = o.disc_radius_m > 0.0 && o.disc_radius_m <= radius;
-      const double d = 2.0 * (fitted ? o.disc_radius_m : radius);
+      const double d = 2.0 * disc_radius;
       const Vector2 c = fitted ? o.disc_centre_S : cover.pose.p();
       t.size_m = Vector3(d, d, own_height);
       t.pose = Pose2{c.x(), c.y(), 0.0};

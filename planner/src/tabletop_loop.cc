@@ -445,6 +445,19 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
 // plan's later start on an object it set aside is drawn at its top, the earlier end on the table.
 constexpr double kSamePointNorm = 0.03;
 
+// Whether `relation` orders two objects along x (left_of, right_of) or y (in_front_of, behind).
+bool IsOrdering(Relation relation) {
+  return relation == Relation::kLeftOf || relation == Relation::kRightOf ||
+         relation == Relation::kInFrontOf || relation == Relation::kBehind;
+}
+
+// The ids a predicate names: its subjects and its reference.
+std::vector<std::string> NamedIds(const Predicate& p) {
+  std::vector<std::string> ids = p.subjects;
+  if (!p.reference.empty()) ids.push_back(p.reference);
+  return ids;
+}
+
 // Whether `to` can be reached from `from` along the edges of `graph`.
 bool Reaches(const std::map<std::string, std::vector<std::string>>& graph, const std::string& from,
              const std::string& to) {
@@ -479,8 +492,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   // object -> what a stated left_of / right_of / in_front_of / behind puts it beside (so not on)
   std::set<std::pair<std::string, std::string>> stated_beside;
   for (const vlm::IntendedRelation& rel : out.relations) {
-    const bool beside = rel.relation == Relation::kLeftOf || rel.relation == Relation::kRightOf ||
-                        rel.relation == Relation::kInFrontOf || rel.relation == Relation::kBehind;
+    const bool beside = IsOrdering(rel.relation);
     if (rel.relation != Relation::kOn && !beside) continue;
     const SceneObject* s = GroundObject(graph, camera, rel.subject_norm, rel.subject_label);
     const SceneObject* r = GroundObject(graph, camera, rel.reference_norm, rel.reference_label);
@@ -682,8 +694,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     if (!problem.objects[si].movable && !problem.objects[ri].movable) continue;
     // An ordering that closes a cycle with those kept so far (a noisy point grounded to the
     // wrong one of two neighbours) contradicts them: it goes, the others stay.
-    if (rel.relation == Relation::kLeftOf || rel.relation == Relation::kRightOf ||
-        rel.relation == Relation::kInFrontOf || rel.relation == Relation::kBehind) {
+    if (IsOrdering(rel.relation)) {
       const bool along_x = rel.relation == Relation::kLeftOf || rel.relation == Relation::kRightOf;
       const bool forward =
           rel.relation == Relation::kLeftOf || rel.relation == Relation::kInFrontOf;
@@ -735,9 +746,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
       for (const solvers::Violation& v : solvers::CheckPlacement(one, now)) {
         if (v.kind != "overlap" && v.kind != "region") holds = false;
       }
-      std::vector<std::string> ids = c.subjects;
-      if (!c.reference.empty()) ids.push_back(c.reference);
-      for (const std::string& id : ids) {
+      for (const std::string& id : NamedIds(c)) {
         involved.insert(id);
         if (!holds) broken.insert(id);
       }
@@ -758,8 +767,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
     solvers::PlacementProblem wider = problem;
     std::set<std::string> named;
     for (const Predicate& c : wider.constraints) {
-      named.insert(c.subjects.begin(), c.subjects.end());
-      if (!c.reference.empty()) named.insert(c.reference);
+      for (const std::string& id : NamedIds(c)) named.insert(id);
     }
     int freed = 0;
     for (size_t i = 0; i < table_objects; ++i) {
