@@ -5,7 +5,9 @@
 #include <optional>
 #include <tuple>
 
+#include "spatialcot/scenegraph/builder.h"
 #include "spatialcot/sim/categories.h"
+#include "spatialcot/sim/render.h"
 
 namespace spatialcot::planner {
 
@@ -126,38 +128,121 @@ void CompleteStacking(SceneGraph& graph) {
   }
 }
 
-void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous) {
+ViewCheck CheckAgainstView(const SceneObject& remembered, const PointCloud& cloud_T,
+                           const PinholeCamera& camera, double see_through_m) {
+  ViewCheck check;
+  const Polygon2& outline = remembered.footprint_S;
+  if (outline.size() < 3 || !cloud_T.organized()) return check;
+  // A thin object's top is only millimetres above what lies under it: half its own height.
+  const double own_height = std::max(0.0, remembered.height_m - remembered.bottom_m);
+  const double margin_z = std::max(0.002, std::min(see_through_m, 0.5 * own_height));
+  Vector2 lo = outline.front(), hi = outline.front();
+  for (const Vector2& v : outline) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  // A grid of up to 9 x 9 samples over the footprint, kept 1 cm inside its outline (the
+  // footprint's own error); an object too small for that keeps its centre.
+  constexpr int kGrid = 9;
+  std::vector<Vector2> samples;
+  for (int i = 0; i < kGrid; ++i) {
+    for (int j = 0; j < kGrid; ++j) {
+      const Vector2 x(lo.x() + (hi.x() - lo.x()) * (i + 0.5) / kGrid,
+                      lo.y() + (hi.y() - lo.y()) * (j + 0.5) / kGrid);
+      if (SignedDistanceToPolygon(outline, x) <= -0.01) samples.push_back(x);
+    }
+  }
+  if (samples.empty()) samples.push_back(remembered.footprint_pose_S.p());
+  const int w = cloud_T.width, h = cloud_T.height;
+  for (const Vector2& x : samples) {
+    const Vector3 top(x.x(), x.y(), remembered.height_m);
+    const Result<Vector2> uv = camera.ProjectToPixel(top);
+    if (!uv.ok()) continue;
+    const int u = static_cast<int>(std::floor(uv->x())), v = static_cast<int>(std::floor(uv->y()));
+    if (u < 0 || v < 0 || u >= w || v >= h) continue;
+    const CloudPoint& q = cloud_T.points[static_cast<size_t>(v) * w + u];
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) continue;
+    ++check.samples_in_view;
+    // Along a ray from a camera above, what lies beyond the sample lies lower: the ray went
+    // through the place of the object's top.
+    if (q.z < remembered.height_m - margin_z) ++check.seen_through;
+  }
+  return check;
+}
+
+namespace {
+
+// How far apart two views of one object's top may be: under half the smallest height of its
+// category (a notebook on an equal notebook stands 10 mm higher), at most 12 mm.
+double TopTolerance(const std::string& category) {
+  constexpr double kMaxTopTolerance_m = 0.012;
+  const sim::CategoryInfo* info = sim::FindCategory(category);
+  if (info == nullptr) return kMaxTopTolerance_m;
+  return std::min(kMaxTopTolerance_m, 0.5 * info->min_size_m.z());
+}
+
+// A top the robot predicted (NoteMove: the support's measured top plus the object's own measured
+// height) carries the upward bias of two measured tops (each the 99th percentile of noisy
+// heights, 5-10 mm high at the far end of the table), where the next view measures one.
+constexpr double kPlacedTopTolerance_m = 0.025;
+
+// Whether `seen` may be a view of the remembered object `p` (same category, top within its
+// tolerance, centre within 5 cm or footprints overlapping by more than 1 cm); the cost of the
+// match (centre distance plus the difference of the tops) when it may.
+std::optional<double> MatchCost(const SceneObject& seen, const SceneObject& p, bool placed) {
+  if (seen.category != p.category) return std::nullopt;
+  const double dz = std::abs(seen.height_m - p.height_m);
+  if (dz > (placed ? kPlacedTopTolerance_m : TopTolerance(p.category))) return std::nullopt;
+  const double d = (seen.footprint_pose_S.p() - p.footprint_pose_S.p()).norm();
+  const bool overlap = seen.footprint_S.size() >= 3 && p.footprint_S.size() >= 3 &&
+                       ConvexPolygonSeparation(seen.footprint_S, p.footprint_S) < -0.01;
+  if (d >= 0.05 && !overlap) return std::nullopt;
+  return d + dz;
+}
+
+}  // namespace
+
+void RecallHidden(SceneGraph& graph, const PerceptionMemory& memory, const PointCloud& cloud_T,
+                  const PinholeCamera& camera) {
+  const std::vector<SceneObject>& previous = memory.objects;
   int next_id = 0;
   for (const SceneObject& o : graph.objects) next_id = std::max(next_id, o.id + 1);
   const size_t n_seen = graph.objects.size();
-  for (const SceneObject& p : previous) {
+  // One to one, nearest first: each object seen now is the view of at most one remembered.
+  std::vector<std::tuple<double, size_t, size_t>> pairs;
+  for (size_t j = 0; j < previous.size(); ++j) {
+    for (size_t i = 0; i < n_seen; ++i) {
+      const bool placed = j < memory.placed.size() && memory.placed[j];
+      if (const std::optional<double> cost = MatchCost(graph.objects[i], previous[j], placed))
+        pairs.emplace_back(*cost, i, j);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<bool> seen_taken(n_seen, false), matched(previous.size(), false);
+  for (const auto& [cost, i, j] : pairs) {
+    if (seen_taken[i] || matched[j]) continue;
+    seen_taken[i] = matched[j] = true;
+  }
+  for (size_t j = 0; j < previous.size(); ++j) {
+    if (matched[j]) continue;
+    const SceneObject& p = previous[j];
+    if (CheckAgainstView(p, cloud_T, camera).Contradicts()) continue;
+    // A cover stands on it: its bottom is at the hidden object's top.
     const Vector2 c = p.footprint_pose_S.p();
-    bool seen = false;
     const SceneObject* cover = nullptr;
     for (size_t i = 0; i < n_seen; ++i) {
       const SceneObject& o = graph.objects[i];
-      // Seen again: an object of its category near its centre, or over its old footprint (a
-      // part of it still shows).
-      if (o.category == p.category &&
-          ((o.footprint_pose_S.p() - c).norm() < 0.05 ||
-           (o.footprint_S.size() >= 3 && p.footprint_S.size() >= 3 &&
-            ConvexPolygonSeparation(o.footprint_S, p.footprint_S) < -0.01))) {
-        seen = true;
-      }
-      // A cover stands on it: its bottom is at the hidden object's top.
       if (o.height_m > p.height_m && o.bottom_m >= std::max(0.004, p.height_m - 0.01) &&
           o.footprint_S.size() >= 3 && PolygonContains(o.footprint_S, c, 0.01) &&
           (cover == nullptr || o.height_m < cover->height_m)) {
         cover = &o;
       }
     }
-    if (seen || cover == nullptr) continue;
     SceneObject hidden = p;
     hidden.id = next_id++;
     hidden.on.reset();
     hidden.n_points = 0;
-    const int cover_id = cover->id;
+    const bool covered = cover != nullptr;
+    const int cover_id = covered ? cover->id : -1;
     graph.objects.push_back(std::move(hidden));
+    if (!covered) continue;
     SceneObject& c_obj = *std::find_if(graph.objects.begin(), graph.objects.end(),
                                        [&](const SceneObject& o) { return o.id == cover_id; });
     if (!c_obj.on) {
@@ -165,6 +250,60 @@ void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous) {
       graph.relations.push_back({cover_id, "on", graph.objects.back().id, 0.0});
       graph.relations.push_back({graph.objects.back().id, "supports", cover_id, 0.0});
     }
+  }
+}
+
+Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
+                            PerceptionMemory* memory) {
+  scenegraph::BuilderOptions builder;
+  builder.segment_by_labels = perception == Perception::kLabels;
+  // Thin objects (a phone, a napkin) stand only millimetres above the table: keep the support
+  // band tight so that their points are not taken for the table.
+  builder.plane_distance_threshold_m = 0.004;
+  builder.min_object_height_m = 0.003;
+  // A fork at the back of the table shows only ~300 pixels: keep every pixel and small objects.
+  builder.organized_stride = 1;
+  builder.min_object_points = 30;
+  for (const sim::LabelInfo& l : obs.labels) builder.label_categories[l.label] = l.category;
+  builder.viewpoint_F = obs.camera.X_WC().translation();
+  builder.up_hint_F = Vector3::UnitZ();
+  const PointCloud cloud_T = TransformCloud(obs.cloud, obs.camera.X_WC(), -0.03);
+  Result<SceneGraph> graph = scenegraph::BuildSceneGraph(cloud_T, builder);
+  if (!graph.ok()) return graph;
+  RecallHidden(*graph, *memory, cloud_T, obs.camera);
+  CompleteStacking(*graph);
+  std::vector<bool> whole = RecallCoveredFootprints(*graph, *memory);
+  memory->views = FuseFootprints(*graph, whole, *memory);
+  memory->whole = std::move(whole);
+  memory->objects = graph->objects;
+  memory->placed.assign(memory->objects.size(), false);
+  return graph;
+}
+
+void NoteMove(PerceptionMemory& memory, int object_id, const Pose2& from_T, const Pose2& to_T,
+              double bottom_m, double top_m) {
+  for (size_t j = 0; j < memory.objects.size(); ++j) {
+    SceneObject& o = memory.objects[j];
+    if (o.id != object_id) continue;
+    const double turn = to_T.yaw_rad - from_T.yaw_rad;
+    const Eigen::Rotation2Dd R(turn);
+    const auto carry = [&](const Vector2& x) -> Vector2 {
+      return to_T.p() + R * (x - from_T.p());
+    };
+    for (Vector2& v : o.footprint_S) v = carry(v);
+    o.footprint_pose_S =
+        Pose2{carry(o.footprint_pose_S.p()).x(), carry(o.footprint_pose_S.p()).y(),
+              o.footprint_pose_S.yaw_rad + turn};
+    o.disc_centre_S = carry(o.disc_centre_S);
+    o.bottom_m = bottom_m;
+    o.height_m = top_m;
+    o.on.reset();
+    o.n_points = 0;
+    if (j < memory.whole.size()) memory.whole[j] = false;
+    if (j < memory.views.size()) memory.views[j] = 1;
+    memory.placed.resize(memory.objects.size(), false);
+    memory.placed[j] = true;
+    return;
   }
 }
 

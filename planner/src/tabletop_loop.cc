@@ -168,37 +168,6 @@ std::pair<Vector2, std::optional<std::string>> ResolveEnd(const TabletopScene& s
   return {hit.table_xy, std::nullopt};
 }
 
-// Perception: the cloud in the table frame (W = T in the world; the robot knows where its table
-// is), without what lies below the table top, then the scene graph with what the last
-// observation (`memory`) saw and is now covered, its stacking completed, covered objects
-// keeping the footprints they showed when seen whole, and the sizes of objects that stay where
-// they are averaged over the views.
-Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
-                            PerceptionMemory* memory) {
-  scenegraph::BuilderOptions builder;
-  builder.segment_by_labels = perception == Perception::kLabels;
-  // Thin objects (a phone, a napkin) stand only millimetres above the table: keep the support
-  // band tight so that their points are not taken for the table.
-  builder.plane_distance_threshold_m = 0.004;
-  builder.min_object_height_m = 0.003;
-  // A fork at the back of the table shows only ~300 pixels: keep every pixel and small objects.
-  builder.organized_stride = 1;
-  builder.min_object_points = 30;
-  for (const sim::LabelInfo& l : obs.labels) builder.label_categories[l.label] = l.category;
-  builder.viewpoint_F = obs.camera.X_WC().translation();
-  builder.up_hint_F = Vector3::UnitZ();
-  Result<SceneGraph> graph =
-      scenegraph::BuildSceneGraph(TransformCloud(obs.cloud, obs.camera.X_WC(), -0.03), builder);
-  if (!graph.ok()) return graph;
-  RecallHidden(*graph, memory->objects);
-  CompleteStacking(*graph);
-  std::vector<bool> whole = RecallCoveredFootprints(*graph, *memory);
-  memory->views = FuseFootprints(*graph, whole, *memory);
-  memory->whole = std::move(whole);
-  memory->objects = graph->objects;
-  return graph;
-}
-
 // Where an object stacked on `support` goes: the support's centre, moved towards the table's
 // centre while its footprint would stick out of the table there (the world counts that as leaving
 // the table), as long as its centre stays 1 cm inside the support.
@@ -339,9 +308,16 @@ std::optional<std::string> UncoveredSupportChange(const SceneGraph& planned_on,
 // support again by their expected places, checks the move against the perceived scene with
 // `clearance_m`, and returns image points the world will interpret as intended: the start on a
 // visible pixel of the object (nothing in front of it), the end at the target footprint centre on
-// the support's top surface.
-Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera& camera,
-                                      const RefinedMove& planned, double clearance_m) {
+// the support's top surface; with the graph id of the object and where it will stand, for the
+// perception memory (NoteMove).
+struct CheckedMove {
+  vlm::ImageMove move;
+  int graph_id = -1;
+  Pose2 from_T, to_T;
+  double bottom_m = 0.0, top_m = 0.0;
+};
+Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera& camera,
+                                   const RefinedMove& planned, double clearance_m) {
   SPATIALCOT_ASSIGN_OR_RETURN(const TabletopScene perceived, PlanningScene(graph, camera));
   const TableObject* o = MatchObject(perceived, planned.from.p(), planned.category);
   if (o == nullptr)
@@ -384,6 +360,7 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
   }
   Status why = Status::Ok();
   std::optional<vlm::ImageMove> image;
+  Pose2 landed_T;
   for (const Vector2& spot : spots) {
     m.to = Pose2{spot.x(), spot.y(), o->pose.yaw_rad};
     Status checked = solvers::CheckMove(perceived, m, clearance_m);
@@ -418,6 +395,7 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
       continue;
     }
     image = *projected;
+    landed_T = landed.to;
     break;
   }
   if (!image) return why;
@@ -438,7 +416,21 @@ Result<vlm::ImageMove> RevalidateMove(const SceneGraph& graph, const PinholeCame
                                      " to move is hidden from this view (behind another object)");
     }
   }
-  return *image;
+  // Heights as the graph measured them (tops, which the next view measures again): the object's
+  // top above what it stands on, carried onto the target's top.
+  const auto top_of = [&](const std::optional<std::string>& perceived_id) {
+    for (const SceneObject& so : graph.objects)
+      if (perceived_id && PerceivedId(so.id) == *perceived_id) return so.height_m;
+    return 0.0;
+  };
+  CheckedMove checked;
+  checked.move = *image;
+  checked.graph_id = graph_id;
+  checked.from_T = o->pose;
+  checked.to_T = landed_T;
+  checked.bottom_m = top_of(m.to_on);
+  checked.top_m = checked.bottom_m + top_of(o->id) - top_of(o->on);
+  return checked;
 }
 
 // Image points closer than this (normalized units, ~20 px on a 640 px image) name one place: a
@@ -1003,15 +995,17 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
     // observation (the world interprets points in the last observation's camera).
     for (size_t k = 0; k < to_execute.size() && !world.finished(); ++k) {
       vlm::ImageMove execute = to_execute[k];
+      std::optional<CheckedMove> checked;
       if (options.refine && k == 0) {
-        const Result<vlm::ImageMove> first =
+        Result<CheckedMove> first =
             RevalidateMove(*graph, obs.camera, planned_moves[0], options.clearance_m);
         if (!first.ok()) {
           step.refinement += "; not executed: " + first.status().message();
           step.result = "skipped";
           break;
         }
-        execute = *first;
+        checked = std::move(*first);
+        execute = checked->move;
       }
       if (k > 0) {
         // Close the loop at every move: perceive again and re-check the next planned move; when
@@ -1025,14 +1019,15 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
                              *change + "; asking again";
           break;
         }
-        const Result<vlm::ImageMove> again =
+        Result<CheckedMove> again =
             RevalidateMove(*fresh_graph, fresh.camera, planned_moves[k], 0.5 * options.clearance_m);
         if (!again.ok()) {
           step.refinement += "; plan stopped before move " + std::to_string(k + 1) + ": " +
                              again.status().message();
           break;
         }
-        execute = *again;
+        checked = std::move(*again);
+        execute = checked->move;
         StepRecord next;
         next.step = call;
         next.prompt_id = prompt_id;
@@ -1061,8 +1056,13 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
       const sim::MoveOutcome outcome = world.Move(execute.start_norm, execute.end_norm);
       step.result = sim::MoveStatusName(outcome.status) +
                     (outcome.message.empty() ? "" : ": " + outcome.message);
-      if (outcome.status == sim::MoveStatus::kOk) ++record.moves;
       if (outcome.status != sim::MoveStatus::kOk) break;
+      ++record.moves;
+      // The robot knows what it moved and where to: the next view matches the object there.
+      if (checked) {
+        NoteMove(memory, checked->graph_id, checked->from_T, checked->to_T, checked->bottom_m,
+                 checked->top_m);
+      }
     }
     record.log.push_back(std::move(step));
   }

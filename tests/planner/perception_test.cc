@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "spatialcot/sim/render.h"
+#include "spatialcot/sim/world.h"
+
 namespace spatialcot::planner {
 namespace {
 
@@ -88,38 +93,142 @@ TEST(PerceptionTest, CompleteStackingNeverMakesACycle) {
   EXPECT_TRUE(PerceivedScene(g).ok());
 }
 
-TEST(PerceptionTest, RecallHiddenKeepsWhatIsCoveredNow) {
-  SceneObject napkin = Square(3, {0.0, 0.0}, 0.16, 0.0, 0.009);
-  napkin.category = "napkin";
-  SceneObject box = Square(4, {0.3, 0.1}, 0.2, 0.0, 0.15);
-  box.category = "box";
-  const std::vector<SceneObject> previous = {napkin, box};
-  SceneGraph g;
-  g.support.hull_S = {{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {-0.6, 0.4}};
-  SceneObject plate = Square(0, {0.01, 0.0}, 0.26, 0.008, 0.032);  // now on the napkin
-  plate.category = "plate";
-  SceneObject moved_box = Square(1, {0.35, 0.1}, 0.2, 0.0, 0.151);  // moved by 5 cm: seen
-  moved_box.category = "box";
-  SceneObject far_box = Square(2, {-0.3, 0.1}, 0.2, 0.0, 0.16);  // another one
-  far_box.category = "box";
-  g.objects = {plate, moved_box, far_box};
-  RecallHidden(g, previous);
-  ASSERT_EQ(g.objects.size(), 4u);
-  const SceneObject& hidden = g.objects.back();
-  EXPECT_EQ(hidden.category, "napkin");
-  EXPECT_EQ(hidden.id, 3);
-  EXPECT_EQ(g.objects[0].on, std::optional<int>(3));
+// A world of `objects` on a 1.4 x 0.9 m table; depth noise from `seed` when > 0.
+sim::TabletopWorld World(std::vector<TableObject> objects, uint64_t seed = 0) {
+  TabletopTask t;
+  t.scene.table.polygon_T = {{-0.7, -0.45}, {0.7, -0.45}, {0.7, 0.45}, {-0.7, 0.45}};
+  t.scene.objects = std::move(objects);
+  t.step_limit = 10;
+  sim::WorldOptions o;
+  o.render.depth_noise = seed > 0;
+  o.render.seed = seed;
+  return sim::TabletopWorld(std::move(t), o);
+}
 
-  // A box moved 30 cm: its old centre lies in no raised object's footprint; not recalled, and
-  // never recalled under itself (its bottom is on the table).
-  SceneGraph h;
-  h.support = g.support;
-  SceneObject big_box = Square(0, {0.25, 0.1}, 0.3, 0.0, 0.16);
-  big_box.category = "box";
-  h.objects = {big_box};
-  RecallHidden(h, {box});
-  EXPECT_EQ(h.objects.size(), 1u);
-  EXPECT_FALSE(h.objects[0].on.has_value());
+TableObject Object(const std::string& id, const std::string& category, ShapeType shape,
+                   const Vector3& size_m, const Vector2& xy, std::optional<std::string> on = {}) {
+  TableObject o;
+  o.id = id;
+  o.category = category;
+  o.shape = shape;
+  o.size_m = size_m;
+  o.pose = Pose2{xy.x(), xy.y(), 0.0};
+  o.on = std::move(on);
+  return o;
+}
+
+int CountCategory(const SceneGraph& g, const std::string& category) {
+  return static_cast<int>(std::count_if(g.objects.begin(), g.objects.end(),
+                                        [&](const SceneObject& o) { return o.category == category; }));
+}
+
+// The object of `category` nearest `xy` (its footprint centre), or nullptr.
+const SceneObject* Nearest(const SceneGraph& g, const std::string& category, const Vector2& xy) {
+  const SceneObject* best = nullptr;
+  for (const SceneObject& o : g.objects) {
+    if (o.category != category) continue;
+    if (best == nullptr || (o.footprint_pose_S.p() - xy).norm() <
+                               (best->footprint_pose_S.p() - xy).norm())
+      best = &o;
+  }
+  return best;
+}
+
+// A plate put on an equal (or a larger on a smaller) plate hides it in part or whole: the plate
+// below must not be taken for the one on top (same category, same place), nor forgotten and then
+// planned through; what the robot moved must not leave a ghost where it stood.
+TEST(PerceptionTest, APlateCoveredByAnEqualPlateIsRemembered) {
+  for (const double top_diameter : {0.24, 0.28}) {
+    for (const bool noted : {false, true}) {
+      for (const uint64_t seed : {0u, 7u}) {
+        SCOPED_TRACE(::testing::Message()
+                     << "top " << top_diameter << " noted " << noted << " seed " << seed);
+        const Vector3 lower(0.24, 0.24, 0.022), upper(top_diameter, top_diameter, 0.022);
+        PerceptionMemory memory;
+        sim::TabletopWorld before =
+            World({Object("a", "plate", ShapeType::kCylinder, upper, {-0.3, 0.0}),
+                   Object("b", "plate", ShapeType::kCylinder, lower, {0.15, 0.05})},
+                  seed);
+        const Result<SceneGraph> g1 = Perceive(before.Observe(), Perception::kLabels, &memory);
+        ASSERT_TRUE(g1.ok()) << g1.status();
+        ASSERT_EQ(CountCategory(*g1, "plate"), 2);
+        if (noted) {
+          // The robot put plate a onto plate b.
+          const SceneObject* a = Nearest(*g1, "plate", {-0.3, 0.0});
+          const SceneObject* b = Nearest(*g1, "plate", {0.15, 0.05});
+          NoteMove(memory, a->id, a->footprint_pose_S, b->footprint_pose_S, b->height_m,
+                   b->height_m + a->height_m);
+        }
+        sim::TabletopWorld after =
+            World({Object("b", "plate", ShapeType::kCylinder, lower, {0.15, 0.05}),
+                   Object("a", "plate", ShapeType::kCylinder, upper, {0.15, 0.05}, "b")},
+                  seed + 1);
+        const Result<SceneGraph> g2 = Perceive(after.Observe(), Perception::kLabels, &memory);
+        ASSERT_TRUE(g2.ok()) << g2.status();
+        ASSERT_EQ(CountCategory(*g2, "plate"), 2);
+        // One stands on the other, at b's place; nothing is left at a's old place.
+        const SceneObject* top = nullptr;
+        for (const SceneObject& o : g2->objects) {
+          if (o.on) top = &o;
+        }
+        ASSERT_NE(top, nullptr);
+        const SceneObject& below = g2->Get(*top->on);
+        EXPECT_EQ(below.category, "plate");
+        EXPECT_LT((below.footprint_pose_S.p() - Vector2(0.15, 0.05)).norm(), 0.02);
+        EXPECT_LT(below.height_m, top->height_m - 0.01);
+        // The larger plate on top hides the lower one whole: it is remembered, not seen.
+        if (top_diameter > 0.25) EXPECT_EQ(below.n_points, 0);
+        // The planning scene has the lower plate: a plate put back on the table there collides.
+        const Result<TabletopScene> scene = PlanningScene(*g2, after.camera());
+        ASSERT_TRUE(scene.ok()) << scene.status();
+        EXPECT_TRUE(scene->Has(PerceivedId(below.id)));
+      }
+    }
+  }
+}
+
+// An object that a taller one now hides from the camera (behind it), and one outside the image,
+// are still there; one whose place the view sees empty is not.
+TEST(PerceptionTest, HiddenObjectsAreKeptAndObjectsSeenGoneAreNot) {
+  PerceptionMemory memory;
+  const Vector3 mouse(0.065, 0.11, 0.035), box(0.25, 0.2, 0.15);
+  sim::TabletopWorld before =
+      World({Object("mouse", "mouse", ShapeType::kBox, mouse, {0.0, 0.28}),
+             Object("apple", "apple", ShapeType::kCylinder, Vector3(0.08, 0.08, 0.08),
+                    {-0.4, -0.1})});
+  const Result<SceneGraph> g1 = Perceive(before.Observe(), Perception::kLabels, &memory);
+  ASSERT_TRUE(g1.ok()) << g1.status();
+  ASSERT_EQ(CountCategory(*g1, "mouse"), 1);
+  ASSERT_EQ(CountCategory(*g1, "apple"), 1);
+  // A remembered cup far outside the view: nothing says it is gone.
+  SceneObject cup = *Nearest(*g1, "mouse", {0.0, 0.28});
+  cup.category = "cup";
+  for (Vector2& v : cup.footprint_S) v += Vector2(0.0, 3.0);
+  cup.footprint_pose_S.y += 3.0;
+  memory.objects.push_back(cup);
+  // Now a tall box stands in front of the mouse (camera side), and the apple is gone.
+  sim::TabletopWorld after =
+      World({Object("mouse", "mouse", ShapeType::kBox, mouse, {0.0, 0.28}),
+             Object("box", "box", ShapeType::kBox, box, {0.0, 0.12})});
+  const sim::Observation& view = after.Observe();
+  const Result<SceneGraph> g2 = Perceive(view, Perception::kLabels, &memory);
+  ASSERT_TRUE(g2.ok()) << g2.status();
+  EXPECT_EQ(CountCategory(*g2, "box"), 1);
+  EXPECT_EQ(CountCategory(*g2, "mouse"), 1);
+  EXPECT_EQ(CountCategory(*g2, "apple"), 0);
+  EXPECT_EQ(CountCategory(*g2, "cup"), 1);
+  const SceneObject* o = Nearest(*g2, "mouse", {0.0, 0.28});
+  ASSERT_NE(o, nullptr);
+  EXPECT_EQ(o->n_points, 0);         // not seen: recalled
+  EXPECT_FALSE(o->on.has_value());  // behind the box, not under it
+  // What the view says of each, directly.
+  const PointCloud cloud_T = TransformCloud(view.cloud, view.camera.X_WC(), -0.03);
+  const SceneObject* apple = Nearest(*g1, "apple", {-0.4, -0.1});
+  EXPECT_TRUE(CheckAgainstView(*apple, cloud_T, view.camera).Contradicts());
+  const ViewCheck behind = CheckAgainstView(*o, cloud_T, view.camera);
+  EXPECT_GT(behind.samples_in_view, 3);
+  EXPECT_FALSE(behind.Contradicts());
+  EXPECT_EQ(CheckAgainstView(cup, cloud_T, view.camera).samples_in_view, 0);
 }
 
 TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {

@@ -13,7 +13,17 @@
 #include "spatialcot/core/status.h"
 #include "spatialcot/core/tabletop.h"
 
+namespace spatialcot::sim {
+struct Observation;
+}  // namespace spatialcot::sim
+
 namespace spatialcot::planner {
+
+/// How the scene graph is segmented from the simulated cloud.
+enum class Perception {
+  kLabels,  // instance labels of the simulated sensor (oracle segmentation), geometry from points
+  kGeometric,  // the geometric pipeline, labels used only for categories
+};
 
 /// Expresses every valid point of `cloud_C` (camera frame) in the frame T of X_TC. Points lower
 /// than min_z_T (e.g. the floor below a table whose top is z = 0 in T) become invalid (NaN), so
@@ -35,12 +45,24 @@ Polygon2 ErodeConvex(const Polygon2& polygon, double d);
 /// it (what covers it hides its extent).
 void CompleteStacking(SceneGraph& graph);
 
-/// Object permanence: every object of the `previous` observation's graph that is not seen again
-/// (no object of its category within 5 cm or overlapping its old footprint) while an object whose
-/// bottom is at its top (within 1 cm) now covers its footprint centre is added back (new id, no
-/// pixels), and the covering object stands on it (unless it stands on something else already). Call
-/// before CompleteStacking.
-void RecallHidden(SceneGraph& graph, const std::vector<SceneObject>& previous);
+/// What a view says of where an object was remembered: whether its top face would be seen
+/// through. The top face is sampled (a grid over its footprint, eroded by 1 cm, at its top
+/// height) and each sample projected into the view; where the view's point at that pixel lies
+/// lower than the sample by more than `see_through_m` (at most half the object's own height),
+/// the ray passed through the place where the object's top would be, so it is not there.
+/// Samples in front of which something stands (covered, or behind a taller object) and samples
+/// outside the image or without a return say nothing.
+struct ViewCheck {
+  int samples_in_view = 0;
+  int seen_through = 0;
+  /// Whether the view contradicts the object: at least `min_samples` samples in view and at least
+  /// `min_fraction` of them seen through.
+  bool Contradicts(int min_samples = 3, double min_fraction = 0.5) const {
+    return samples_in_view >= min_samples && seen_through >= min_fraction * samples_in_view;
+  }
+};
+ViewCheck CheckAgainstView(const SceneObject& remembered, const PointCloud& cloud_T,
+                           const PinholeCamera& camera, double see_through_m = 0.008);
 
 /// What the loop keeps of the last observation: its graph's objects, and for each whether its
 /// footprint is a whole view (nothing stood on it, or it kept a footprint seen so).
@@ -49,7 +71,39 @@ struct PerceptionMemory {
   std::vector<bool> whole;
   /// Views averaged into each object's box sides and disc radius (FuseFootprints); empty = 1.
   std::vector<int> views;
+  /// Whether the robot placed the object since it was last seen (NoteMove); empty = none.
+  std::vector<bool> placed;
 };
+
+/// Object permanence: the table changes only by the robot's own moves, so an object seen before
+/// that is not seen again is still there unless the view contradicts it. Each object of
+/// `memory` (the last graph) is matched one to one with an object seen now (same category; top
+/// within the category's stacking step, under half its smallest height and at most 12 mm, or
+/// 25 mm for an object the robot placed, whose top is predicted; centre within 5 cm or
+/// footprints overlapping by more than 1 cm; nearest first), so that a plate put on an equal
+/// plate is not taken for the plate below it. Each one left over is added back (new id, no
+/// pixels) unless CheckAgainstView(`cloud_T`, `camera`) contradicts it: it is covered (a plate
+/// under an equal plate, a napkin under a plate), behind a taller object or out of the image. An
+/// object whose bottom is at its top (within 1 cm) and that covers its footprint centre stands on
+/// it (unless it stands on something else already). Call before CompleteStacking.
+void RecallHidden(SceneGraph& graph, const PerceptionMemory& memory, const PointCloud& cloud_T,
+                  const PinholeCamera& camera);
+
+/// Perception of one observation: the cloud in the table frame (the robot knows where its table
+/// is; what lies more than 3 cm below the top, the floor, is dropped), the scene graph, then what
+/// `memory` (the last observation's objects) saw and is now hidden (RecallHidden), the stacking
+/// completed, covered objects keeping the footprints they showed when seen whole, and the sizes
+/// of objects that stay where they are averaged over the views. Updates `memory`.
+Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
+                            PerceptionMemory* memory);
+
+/// The robot moved the remembered object `object_id` (an id of `memory.objects`): it now stands
+/// with its footprint centre at `to_T` (its outline turned by the change of yaw from `from_T`),
+/// its bottom at `bottom_m` and its top at `top_m`, so that the next view matches it there and
+/// does not take it for what it covers. Its view is no longer whole (nor averaged). No-op when
+/// the id is unknown.
+void NoteMove(PerceptionMemory& memory, int object_id, const Pose2& from_T, const Pose2& to_T,
+              double bottom_m, double top_m);
 
 /// Footprint permanence: an object that something stands on shows only part of itself, and
 /// CompleteStacking grows it to cover what stands on it, which overestimates it when that

@@ -14,15 +14,10 @@
 #include "spatialcot/core/image.h"
 #include "spatialcot/core/io.h"
 #include "spatialcot/core/tabletop.h"
+#include "spatialcot/planner/perception.h"
 #include "spatialcot/vlm/reasoner.h"
 
 namespace spatialcot::planner {
-
-/// How the scene graph is segmented from the simulated cloud.
-enum class Perception {
-  kLabels,  // instance labels of the simulated sensor (oracle segmentation), geometry from points
-  kGeometric,  // the geometric pipeline, labels used only for categories
-};
 
 struct LoopOptions {
   /// Refine with the geometric layer (ours); off = execute the reasoner's move as given.
