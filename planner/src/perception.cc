@@ -287,13 +287,10 @@ void NoteMove(PerceptionMemory& memory, int object_id, const Pose2& from_T, cons
     if (o.id != object_id) continue;
     const double turn = to_T.yaw_rad - from_T.yaw_rad;
     const Eigen::Rotation2Dd R(turn);
-    const auto carry = [&](const Vector2& x) -> Vector2 {
-      return to_T.p() + R * (x - from_T.p());
-    };
+    const auto carry = [&](const Vector2& x) -> Vector2 { return to_T.p() + R * (x - from_T.p()); };
     for (Vector2& v : o.footprint_S) v = carry(v);
-    o.footprint_pose_S =
-        Pose2{carry(o.footprint_pose_S.p()).x(), carry(o.footprint_pose_S.p()).y(),
-              o.footprint_pose_S.yaw_rad + turn};
+    o.footprint_pose_S = Pose2{carry(o.footprint_pose_S.p()).x(), carry(o.footprint_pose_S.p()).y(),
+                               o.footprint_pose_S.yaw_rad + turn};
     o.disc_centre_S = carry(o.disc_centre_S);
     o.bottom_m = bottom_m;
     o.height_m = top_m;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "spatialcot/planner/tabletop_loop.h"
 #include "spatialcot/sim/categories.h"
 #include "spatialcot/sim/generator.h"
@@ -506,6 +508,77 @@ TEST(LoopTest, AnEndOnWhatTheAnswerPutsTheObjectBesideMeansTheTable) {
     EXPECT_FALSE(on[1].has_value()) << "seed " << seed << ": stated right of, put on it";
   }
   EXPECT_GE(checked, 2);
+}
+
+// Stacks a larger plate on a smaller one (hiding it whole), then asks to put the top plate back on
+// the table 17 cm beside the stack's centre (a point the camera sees on the table), where it would
+// overlap the plate it hid by 9 cm; then done.
+class RestackingReasoner : public vlm::Reasoner {
+ public:
+  std::string name() const override { return "test"; }
+  Result<vlm::ReasonerOutput> Propose(const vlm::ReasonerInput& in) override {
+    ++calls_;
+    vlm::ReasonerOutput out;
+    out.raw_text = "Action: move";
+    const SceneGraph& g = *in.scene_graph;
+    auto top_of = [&](const SceneObject& o) {
+      return *in.camera->ProjectToNormalized(
+          {o.footprint_pose_S.x, o.footprint_pose_S.y, o.height_m});
+    };
+    const SceneObject* left = nullptr;
+    const SceneObject* right = nullptr;
+    const SceneObject* stacked = nullptr;
+    for (const SceneObject& o : g.objects) {
+      if (!stacked || o.height_m > stacked->height_m) stacked = &o;  // the top of the stack
+      if (!left || o.footprint_pose_S.x < left->footprint_pose_S.x) left = &o;
+      if (!right || o.footprint_pose_S.x > right->footprint_pose_S.x) right = &o;
+    }
+    if (calls_ == 1 && left && right && left != right) {
+      out.action = vlm::ActionKind::kMove;
+      out.move = vlm::ImageMove{top_of(*left), top_of(*right), "plate"};
+      return out;
+    }
+    if (calls_ == 2 && stacked) {
+      out.action = vlm::ActionKind::kMove;
+      const Vector3 beside(stacked->footprint_pose_S.x + 0.17, stacked->footprint_pose_S.y, 0.0);
+      out.move = vlm::ImageMove{top_of(*stacked), *in.camera->ProjectToNormalized(beside), "plate"};
+      return out;
+    }
+    out.action = vlm::ActionKind::kDone;
+    out.raw_text = "Action: done";
+    return out;
+  }
+
+ private:
+  int calls_ = 0;
+};
+
+TEST(LoopTest, APlateTakenOffTheStackIsNotPutOntoThePlateItHid) {
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    TabletopTask task;
+    task.id = "restack";
+    task.seed = seed;
+    task.step_limit = 10;
+    task.scene.table.polygon_T = {{-0.7, -0.45}, {0.7, -0.45}, {0.7, 0.45}, {-0.7, 0.45}};
+    for (const auto& [id, d, x] :
+         {std::tuple<const char*, double, double>{"a", 0.28, -0.35}, {"b", 0.24, 0.2}}) {
+      TableObject o;
+      o.id = id;
+      o.category = "plate";
+      o.shape = ShapeType::kCylinder;
+      o.size_m = Vector3(d, d, 0.022);
+      o.pose = Pose2{x, 0.05, 0.0};
+      task.scene.objects.push_back(o);
+    }
+    RestackingReasoner reasoner;
+    const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
+    EXPECT_FALSE(e.collided) << e.message;
+    // Both moves were made: the top plate went back to the table, clear of the one it hid.
+    EXPECT_EQ(e.moves, 2) << e.message;
+    EXPECT_FALSE(e.final_scene.Get("a").on.has_value());
+    EXPECT_FALSE(e.final_scene.Get("b").on.has_value());
+  }
 }
 
 }  // namespace

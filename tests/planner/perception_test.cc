@@ -118,8 +118,9 @@ TableObject Object(const std::string& id, const std::string& category, ShapeType
 }
 
 int CountCategory(const SceneGraph& g, const std::string& category) {
-  return static_cast<int>(std::count_if(g.objects.begin(), g.objects.end(),
-                                        [&](const SceneObject& o) { return o.category == category; }));
+  return static_cast<int>(
+      std::count_if(g.objects.begin(), g.objects.end(),
+                    [&](const SceneObject& o) { return o.category == category; }));
 }
 
 // The object of `category` nearest `xy` (its footprint centre), or nullptr.
@@ -127,8 +128,8 @@ const SceneObject* Nearest(const SceneGraph& g, const std::string& category, con
   const SceneObject* best = nullptr;
   for (const SceneObject& o : g.objects) {
     if (o.category != category) continue;
-    if (best == nullptr || (o.footprint_pose_S.p() - xy).norm() <
-                               (best->footprint_pose_S.p() - xy).norm())
+    if (best == nullptr ||
+        (o.footprint_pose_S.p() - xy).norm() < (best->footprint_pose_S.p() - xy).norm())
       best = &o;
   }
   return best;
@@ -192,10 +193,9 @@ TEST(PerceptionTest, APlateCoveredByAnEqualPlateIsRemembered) {
 TEST(PerceptionTest, HiddenObjectsAreKeptAndObjectsSeenGoneAreNot) {
   PerceptionMemory memory;
   const Vector3 mouse(0.065, 0.11, 0.035), box(0.25, 0.2, 0.15);
-  sim::TabletopWorld before =
-      World({Object("mouse", "mouse", ShapeType::kBox, mouse, {0.0, 0.28}),
-             Object("apple", "apple", ShapeType::kCylinder, Vector3(0.08, 0.08, 0.08),
-                    {-0.4, -0.1})});
+  sim::TabletopWorld before = World(
+      {Object("mouse", "mouse", ShapeType::kBox, mouse, {0.0, 0.28}),
+       Object("apple", "apple", ShapeType::kCylinder, Vector3(0.08, 0.08, 0.08), {-0.4, -0.1})});
   const Result<SceneGraph> g1 = Perceive(before.Observe(), Perception::kLabels, &memory);
   ASSERT_TRUE(g1.ok()) << g1.status();
   ASSERT_EQ(CountCategory(*g1, "mouse"), 1);
@@ -207,9 +207,8 @@ TEST(PerceptionTest, HiddenObjectsAreKeptAndObjectsSeenGoneAreNot) {
   cup.footprint_pose_S.y += 3.0;
   memory.objects.push_back(cup);
   // Now a tall box stands in front of the mouse (camera side), and the apple is gone.
-  sim::TabletopWorld after =
-      World({Object("mouse", "mouse", ShapeType::kBox, mouse, {0.0, 0.28}),
-             Object("box", "box", ShapeType::kBox, box, {0.0, 0.12})});
+  sim::TabletopWorld after = World({Object("mouse", "mouse", ShapeType::kBox, mouse, {0.0, 0.28}),
+                                    Object("box", "box", ShapeType::kBox, box, {0.0, 0.12})});
   const sim::Observation& view = after.Observe();
   const Result<SceneGraph> g2 = Perceive(view, Perception::kLabels, &memory);
   ASSERT_TRUE(g2.ok()) << g2.status();
@@ -219,7 +218,7 @@ TEST(PerceptionTest, HiddenObjectsAreKeptAndObjectsSeenGoneAreNot) {
   EXPECT_EQ(CountCategory(*g2, "cup"), 1);
   const SceneObject* o = Nearest(*g2, "mouse", {0.0, 0.28});
   ASSERT_NE(o, nullptr);
-  EXPECT_EQ(o->n_points, 0);         // not seen: recalled
+  EXPECT_EQ(o->n_points, 0);        // not seen: recalled
   EXPECT_FALSE(o->on.has_value());  // behind the box, not under it
   // What the view says of each, directly.
   const PointCloud cloud_T = TransformCloud(view.cloud, view.camera.X_WC(), -0.03);
