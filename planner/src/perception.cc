@@ -422,7 +422,21 @@ Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera
   // extent there, about the seen centre (the world puts the centre where a move's end lands).
   for (TableObject& o : scene.objects) {
     const sim::CategoryInfo* info = sim::FindCategory(o.category);
-    if (info == nullptr || info->shape != o.shape) continue;
+    if (info == nullptr) continue;
+    if (info->shape != o.shape) {
+      // Seen with another outline than its kind's (a part of a plate is no disc; a segment of a
+      // fork, cut off by what lies across it, may be turned any way): only a part shows, in an
+      // orientation the view does not tell. Plan it as the disc that covers its kind's largest
+      // at any yaw, about the seen centre, unless what is seen is larger still.
+      const Vector2 largest = info->max_size_m.head<2>();
+      const double d = info->shape == ShapeType::kCylinder ? largest.maxCoeff() : largest.norm();
+      const double seen_d =
+          o.shape == ShapeType::kCylinder ? o.size_m.x() : o.size_m.head<2>().norm();
+      o.shape = ShapeType::kCylinder;
+      o.size_m.x() = o.size_m.y() = std::max(d, seen_d);
+      o.pose.yaw_rad = 0.0;
+      continue;
+    }
     if (o.shape == ShapeType::kCylinder) {
       if (o.size_m.x() < info->min_size_m.x() - 0.005) {
         o.size_m.x() = o.size_m.y() = info->max_size_m.x();

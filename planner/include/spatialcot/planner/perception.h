@@ -148,7 +148,9 @@ inline constexpr const char* kHiddenZoneCategory = "hidden";
 /// table-level object "hidden_<cover id>" of category kHiddenZoneCategory that nothing may be
 /// placed into; the zone goes when the cover is taken off. An object seen smaller than the
 /// smallest of its category (sim::FindCategory; by 5 mm) is partly hidden: its extent there
-/// becomes the category's largest, about the seen centre. Errors as PerceivedScene.
+/// becomes the category's largest, about the seen centre. An object seen with another outline
+/// than its category's (a part of a plate is no disc; a segment of a fork may be turned any way)
+/// becomes the disc that covers the category's largest at any yaw. Errors as PerceivedScene.
 Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera& camera);
 
 }  // namespace spatialcot::planner
