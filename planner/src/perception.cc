@@ -128,6 +128,52 @@ void CompleteStacking(SceneGraph& graph) {
   }
 }
 
+void MergeFragments(SceneGraph& graph, double top_tolerance_m, double touch_m) {
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t i = 0; i < graph.objects.size() && !merged; ++i) {
+      for (size_t j = i + 1; j < graph.objects.size() && !merged; ++j) {
+        const SceneObject& a = graph.objects[i];
+        const SceneObject& b = graph.objects[j];
+        if (a.footprint_S.size() < 3 || b.footprint_S.size() < 3) continue;
+        if (std::abs(a.height_m - b.height_m) > top_tolerance_m) continue;
+        // Parts cut apart at a crease touch (a pixel apart); parts of one top seen twice overlap.
+        if (ConvexPolygonSeparation(a.footprint_S, b.footprint_S) > touch_m) continue;
+        // The larger part keeps its id and names the object.
+        const size_t keep = a.n_points >= b.n_points ? i : j, gone = keep == i ? j : i;
+        SceneObject& k = graph.objects[keep];
+        const SceneObject g = graph.objects[gone];
+        std::vector<Vector2> points = k.footprint_S;
+        points.insert(points.end(), g.footprint_S.begin(), g.footprint_S.end());
+        const double wk = k.n_points, wg = g.n_points;
+        if (wk + wg > 0) {
+          k.centroid_F = (wk * k.centroid_F + wg * g.centroid_F) / (wk + wg);
+          k.mean_rgb = (wk * k.mean_rgb + wg * g.mean_rgb) / (wk + wg);
+        }
+        k.bbox_min_F = k.bbox_min_F.cwiseMin(g.bbox_min_F);
+        k.bbox_max_F = k.bbox_max_F.cwiseMax(g.bbox_max_F);
+        k.bottom_m = std::min(k.bottom_m, g.bottom_m);
+        k.height_m = std::max(k.height_m, g.height_m);
+        k.n_points += g.n_points;
+        if (!k.on) k.on = g.on;
+        SetFootprint(k, ConvexHull(std::move(points)));
+        for (int& id : graph.point_object) {
+          if (id == g.id) id = k.id;
+        }
+        for (SceneObject& o : graph.objects) {
+          if (o.on && *o.on == g.id) o.on = k.id;
+        }
+        if (k.on && *k.on == k.id) k.on.reset();
+        std::erase_if(graph.relations, [&](const SceneRelation& r) {
+          return r.subject == g.id || r.object == g.id;
+        });
+        graph.objects.erase(graph.objects.begin() + static_cast<std::ptrdiff_t>(gone));
+        merged = true;
+      }
+    }
+  }
+}
+
 ViewCheck CheckAgainstView(const SceneObject& remembered, const PointCloud& cloud_T,
                            const PinholeCamera& camera, double see_through_m) {
   ViewCheck check;
@@ -136,20 +182,22 @@ ViewCheck CheckAgainstView(const SceneObject& remembered, const PointCloud& clou
   // A thin object's top is only millimetres above what lies under it: half its own height.
   const double own_height = std::max(0.0, remembered.height_m - remembered.bottom_m);
   const double margin_z = std::max(0.002, std::min(see_through_m, 0.5 * own_height));
-  Vector2 lo = outline.front(), hi = outline.front();
-  for (const Vector2& v : outline) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  // A grid of up to 9 x 9 samples over the footprint, kept 1 cm inside its outline (the
-  // footprint's own error); an object too small for that keeps its centre.
+  // A grid of up to 9 x 9 samples over the footprint's box, kept inside its outline by a margin
+  // for the footprint's own error (1 cm, or a quarter of a thin object's width: a pen is 1.2 cm
+  // wide); an object too small for that keeps its centre.
   constexpr int kGrid = 9;
+  const Pose2& box = remembered.footprint_pose_S;
+  const Vector2 size = remembered.footprint_size_m;
+  const double margin = std::min(0.01, 0.25 * size.minCoeff());
   std::vector<Vector2> samples;
   for (int i = 0; i < kGrid; ++i) {
     for (int j = 0; j < kGrid; ++j) {
-      const Vector2 x(lo.x() + (hi.x() - lo.x()) * (i + 0.5) / kGrid,
-                      lo.y() + (hi.y() - lo.y()) * (j + 0.5) / kGrid);
-      if (SignedDistanceToPolygon(outline, x) <= -0.01) samples.push_back(x);
+      const Vector2 x = box.Transform(
+          Vector2(size.x() * ((i + 0.5) / kGrid - 0.5), size.y() * ((j + 0.5) / kGrid - 0.5)));
+      if (SignedDistanceToPolygon(outline, x) <= -margin) samples.push_back(x);
     }
   }
-  if (samples.empty()) samples.push_back(remembered.footprint_pose_S.p());
+  if (samples.empty()) samples.push_back(box.p());
   const int w = cloud_T.width, h = cloud_T.height;
   for (const Vector2& x : samples) {
     const Vector3 top(x.x(), x.y(), remembered.height_m);
@@ -253,6 +301,9 @@ void RecallHidden(SceneGraph& graph, const PerceptionMemory& memory, const Point
   }
 }
 
+// Fewest pixels of a segment that geometric segmentation takes for an object (see Perceive).
+constexpr int kGeometricMinObjectPoints = 100;
+
 Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
                             PerceptionMemory* memory) {
   scenegraph::BuilderOptions builder;
@@ -264,12 +315,20 @@ Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
   // A fork at the back of the table shows only ~300 pixels: keep every pixel and small objects.
   builder.organized_stride = 1;
   builder.min_object_points = 30;
+  if (perception == Perception::kGeometric) {
+    // Without labels a segment is an object only when it is large enough not to be noise: at
+    // sigma = 2 mm per m^2 the table's far end scatters points 5-9 mm above its plane in
+    // blobs of 30-80 pixels, and a flat top's noisy normals crease it into parts of 50-250;
+    // the smallest object seen whole (a fork at the far end) shows about 300.
+    builder.min_object_points = kGeometricMinObjectPoints;
+  }
   for (const sim::LabelInfo& l : obs.labels) builder.label_categories[l.label] = l.category;
   builder.viewpoint_F = obs.camera.X_WC().translation();
   builder.up_hint_F = Vector3::UnitZ();
   const PointCloud cloud_T = TransformCloud(obs.cloud, obs.camera.X_WC(), -0.03);
   Result<SceneGraph> graph = scenegraph::BuildSceneGraph(cloud_T, builder);
   if (!graph.ok()) return graph;
+  if (perception == Perception::kGeometric) MergeFragments(*graph);
   RecallHidden(*graph, *memory, cloud_T, obs.camera);
   CompleteStacking(*graph);
   std::vector<bool> whole = RecallCoveredFootprints(*graph, *memory);
@@ -423,7 +482,17 @@ Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera
   for (TableObject& o : scene.objects) {
     const sim::CategoryInfo* info = sim::FindCategory(o.category);
     if (info == nullptr) continue;
-    if (info->shape != o.shape) {
+    // The seen part of a box about as elongated as its kind (a pen half behind a box) has the
+    // object's yaw. A part much squarer than the least elongated of its kind (a fork's head,
+    // its handle cut off) tells no yaw.
+    const auto aspect = [](const Vector2& v) {
+      return v.maxCoeff() / std::max(1e-3, v.minCoeff());
+    };
+    const double least_aspect =
+        info->min_size_m.head<2>().maxCoeff() / info->max_size_m.head<2>().minCoeff();
+    const bool yaw_unknown = info->shape == ShapeType::kBox && o.shape == ShapeType::kBox &&
+                             aspect(o.size_m.head<2>()) < 0.5 * least_aspect;
+    if (info->shape != o.shape || yaw_unknown) {
       // Seen with another outline than its kind's (a part of a plate is no disc; a segment of a
       // fork, cut off by what lies across it, may be turned any way): only a part shows, in an
       // orientation the view does not tell. Plan it as the disc that covers its kind's largest

@@ -407,15 +407,14 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
   std::optional<Vector2> pixel;
   for (int margin_px = 2; margin_px >= 0 && !pixel; --margin_px)
     pixel = VisiblePointOf(graph, graph_id, image->start_norm, margin_px);
-  if (pixel) {
-    image->start_norm = *pixel;
-  } else {
-    const RayHit hit = FirstHit(perceived, camera, image->start_norm, "");
-    if (hit.object == nullptr || hit.object->id != o->id) {
-      return FailedPreconditionError("the " + planned.category +
-                                     " to move is hidden from this view (behind another object)");
-    }
+  // An object that shows no pixel (remembered where it was last seen) is not picked: the start
+  // ray would meet whatever the view does show there (a remembered pen on a book: the world
+  // picked the book, and put it where the pen was to go).
+  if (!pixel) {
+    return FailedPreconditionError("the " + planned.category +
+                                   " to move is not seen from this view (hidden or covered)");
   }
+  image->start_norm = *pixel;
   // Heights as the graph measured them (tops, which the next view measures again): the object's
   // top above what it stands on, carried onto the target's top.
   const auto top_of = [&](const std::optional<std::string>& perceived_id) {

@@ -178,7 +178,9 @@ TEST(PerceptionTest, APlateCoveredByAnEqualPlateIsRemembered) {
         EXPECT_LT((below.footprint_pose_S.p() - Vector2(0.15, 0.05)).norm(), 0.02);
         EXPECT_LT(below.height_m, top->height_m - 0.01);
         // The larger plate on top hides the lower one whole: it is remembered, not seen.
-        if (top_diameter > 0.25) EXPECT_EQ(below.n_points, 0);
+        if (top_diameter > 0.25) {
+          EXPECT_EQ(below.n_points, 0);
+        }
         // The planning scene has the lower plate: a plate put back on the table there collides.
         const Result<TabletopScene> scene = PlanningScene(*g2, after.camera());
         ASSERT_TRUE(scene.ok()) << scene.status();
@@ -230,12 +232,36 @@ TEST(PerceptionTest, HiddenObjectsAreKeptAndObjectsSeenGoneAreNot) {
   EXPECT_EQ(CheckAgainstView(cup, cloud_T, view.camera).samples_in_view, 0);
 }
 
+// A pen the robot took off a book leaves no ghost on the book: its thin top is sampled along its
+// length, and the book's top is seen where the pen's would be.
+TEST(PerceptionTest, AThinObjectSeenGoneIsNotRemembered) {
+  PerceptionMemory memory;
+  const Vector3 book(0.2, 0.26, 0.04), pen(0.012, 0.14, 0.012);
+  for (const uint64_t seed : {0u, 3u}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    sim::TabletopWorld before =
+        World({Object("book", "book", ShapeType::kBox, book, {-0.2, 0.1}),
+               Object("pen", "pen", ShapeType::kBox, pen, {-0.2, 0.1}, "book")},
+              seed);
+    ASSERT_TRUE(Perceive(before.Observe(), Perception::kLabels, &memory).ok());
+    ASSERT_EQ(std::count_if(memory.objects.begin(), memory.objects.end(),
+                            [](const SceneObject& o) { return o.category == "pen"; }),
+              1);
+    sim::TabletopWorld after =
+        World({Object("book", "book", ShapeType::kBox, book, {-0.2, 0.1})}, seed + 1);
+    const Result<SceneGraph> g = Perceive(after.Observe(), Perception::kLabels, &memory);
+    ASSERT_TRUE(g.ok()) << g.status();
+    EXPECT_EQ(CountCategory(*g, "pen"), 0);
+    EXPECT_EQ(CountCategory(*g, "book"), 1);
+  }
+}
+
 TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   // Seen whole: two books on the table. Now a long pen lies across the first, overhanging on
   // both sides, so stacking completion grows that book to cover the pen.
   const SceneObject book = Named("book", Square(0, {0.0, 0.0}, 0.14, 0.0, 0.03));
   const SceneObject other = Named("book", Square(1, {0.3, 0.0}, 0.16, 0.0, 0.03));
-  PerceptionMemory previous{{book, other}, {true, true}, {}};
+  PerceptionMemory previous{{book, other}, {true, true}, {}, {}};
   SceneGraph g = Table();
   const SceneObject now = Named("book", Square(5, {0.004, 0.0}, 0.14, 0.0, 0.031));
   SceneObject pen = Named("pen", Square(6, {0.0, 0.0}, 0.015, 0.03, 0.042));
@@ -257,11 +283,11 @@ TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   h.objects[0] = now;
   CompleteStacking(h);
   const Vector2 grown = h.objects[0].footprint_size_m;
-  EXPECT_FALSE(RecallCoveredFootprints(h, {{book, other}, {false, true}, {}})[0]);
+  EXPECT_FALSE(RecallCoveredFootprints(h, {{book, other}, {false, true}, {}, {}})[0]);
   EXPECT_EQ(h.objects[0].footprint_size_m, grown);
   SceneObject tall = book;
   tall.height_m = 0.05;
-  EXPECT_FALSE(RecallCoveredFootprints(h, {{tall, other}, {true, true}, {}})[0]);
+  EXPECT_FALSE(RecallCoveredFootprints(h, {{tall, other}, {true, true}, {}, {}})[0]);
   EXPECT_EQ(h.objects[0].footprint_size_m, grown);
 
   // A smaller notebook seen whole on a larger one is, in the next view, the cover again, not the
@@ -274,7 +300,7 @@ TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   k.objects = {under, cover};
   CompleteStacking(k);
   const Vector2 under_size = k.objects[0].footprint_size_m;
-  const std::vector<bool> kept = RecallCoveredFootprints(k, {{cover_seen}, {true}, {}});
+  const std::vector<bool> kept = RecallCoveredFootprints(k, {{cover_seen}, {true}, {}, {}});
   EXPECT_FALSE(kept[0]);
   EXPECT_EQ(k.objects[0].footprint_size_m, under_size);
 }
@@ -283,7 +309,7 @@ TEST(PerceptionTest, FootprintsOfObjectsThatStayAreAveragedOverViews) {
   SceneObject seen = Named("box", Square(0, {0.1, 0.0}, 0.10, 0.0, 0.05));
   seen.footprint_size_m = Vector2(0.104, 0.098);
   seen.disc_radius_m = 0.05;
-  PerceptionMemory previous{{seen}, {true}, {3}};
+  PerceptionMemory previous{{seen}, {true}, {3}, {}};
   SceneGraph g = Table();
   SceneObject now = Named("box", Square(4, {0.103, 0.001}, 0.10, 0.0, 0.051));
   now.footprint_size_m = Vector2(0.100, 0.102);

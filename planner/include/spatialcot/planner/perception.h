@@ -45,6 +45,16 @@ Polygon2 ErodeConvex(const Polygon2& polygon, double d);
 /// it (what covers it hides its extent).
 void CompleteStacking(SceneGraph& graph);
 
+/// Geometric segmentation cuts one object into parts (a noisy flat top creased by its noisy
+/// normals, a mouse split at its ridge), and a part is smaller than its object. Objects on one
+/// support stand apart, and one standing on another is higher by its own height: two segments
+/// whose footprints touch (at most `touch_m` apart: parts cut at a crease lie a pixel apart) or
+/// overlap, with tops within `top_tolerance_m` (the noise of two measured tops), are parts of one
+/// object, merged into the larger part (outline hull, heights, points, pixels). Thin objects
+/// touching at one height merge too (a phone on a napkin): the merged object covers both, which
+/// keeps placements clear of either. Not for instance labels, which are exact.
+void MergeFragments(SceneGraph& graph, double top_tolerance_m = 0.008, double touch_m = 0.003);
+
 /// What a view says of where an object was remembered: whether its top face would be seen
 /// through. The top face is sampled (a grid over its footprint, eroded by 1 cm, at its top
 /// height) and each sample projected into the view; where the view's point at that pixel lies
