@@ -336,7 +336,90 @@ Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
   memory->whole = std::move(whole);
   memory->objects = graph->objects;
   memory->placed.assign(memory->objects.size(), false);
+  memory->cloud_T = cloud_T;
   return graph;
+}
+
+CloudTarget TargetInCloud(const PointCloud& cloud_T, const SceneGraph& graph,
+                          const PinholeCamera& camera, const Vector2& end_norm,
+                          const Footprint& footprint, const Pose2& pose,
+                          std::optional<int> support_id, int moved_id,
+                          const Footprint& moved_footprint, const Pose2& moved_pose,
+                          double above_m) {
+  CloudTarget out;
+  out.end_z_m = std::numeric_limits<double>::quiet_NaN();
+  if (!cloud_T.organized()) return out;
+  const int w = cloud_T.width, h = cloud_T.height;
+  const auto valid = [&](size_t i) {
+    const CloudPoint& q = cloud_T.points[i];
+    return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+  };
+  const bool labelled = graph.point_object.size() == cloud_T.points.size();
+  // The surface it is put on: the table plane, or the median height of the support's pixels (its
+  // top face; the 99th percentile the graph keeps stands 5-10 mm higher, as high as a phone
+  // lying on a plate).
+  double base_z = 0.0;
+  if (support_id && labelled) {
+    std::vector<double> zs;
+    for (size_t i = 0; i < cloud_T.points.size(); ++i)
+      if (graph.point_object[i] == *support_id && valid(i)) zs.push_back(cloud_T.points[i].z);
+    if (!zs.empty()) {
+      std::nth_element(zs.begin(), zs.begin() + zs.size() / 2, zs.end());
+      base_z = zs[zs.size() / 2];
+    } else if (const SceneObject* s = graph.Find(*support_id)) {
+      base_z = s->height_m;
+    }
+  } else if (support_id) {
+    if (const SceneObject* s = graph.Find(*support_id)) base_z = s->height_m;
+  }
+  out.base_z_m = base_z;
+  // Heights averaged over 5 x 5 pixels (integral images of z and of valid points): depth noise
+  // is drawn per pixel, 4-8 mm in height at the table's far end, more than a knife is thick.
+  constexpr int kHalfWindow = 2;
+  std::vector<Vector3> sum(static_cast<size_t>(w + 1) * (h + 1), Vector3::Zero());
+  std::vector<int> count(sum.size(), 0);
+  const auto at = [&](int x, int y) { return static_cast<size_t>(y) * (w + 1) + x; };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      const bool ok = valid(i);
+      const CloudPoint& q = cloud_T.points[i];
+      sum[at(x + 1, y + 1)] = (ok ? Vector3(q.x, q.y, q.z) : Vector3::Zero()) + sum[at(x, y + 1)] +
+                              sum[at(x + 1, y)] - sum[at(x, y)];
+      count[at(x + 1, y + 1)] =
+          (ok ? 1 : 0) + count[at(x, y + 1)] + count[at(x + 1, y)] - count[at(x, y)];
+    }
+  }
+  const auto mean = [&](int x, int y) -> Vector3 {
+    const int x0 = std::max(0, x - kHalfWindow), x1 = std::min(w, x + kHalfWindow + 1);
+    const int y0 = std::max(0, y - kHalfWindow), y1 = std::min(h, y + kHalfWindow + 1);
+    const int n = count[at(x1, y1)] - count[at(x0, y1)] - count[at(x1, y0)] + count[at(x0, y0)];
+    const Vector3 p = sum[at(x1, y1)] - sum[at(x0, y1)] - sum[at(x1, y0)] + sum[at(x0, y0)];
+    return n > 0 ? Vector3(p / n) : Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
+  };
+  const auto mean_z = [&](int x, int y) { return mean(x, y).z(); };
+  const Vector2 uv = camera.NormalizedToPixel(end_norm);
+  const int u = static_cast<int>(std::floor(uv.x())), v = static_cast<int>(std::floor(uv.y()));
+  out.end_xy_m = Vector2::Constant(std::numeric_limits<double>::quiet_NaN());
+  if (u >= 0 && v >= 0 && u < w && v < h) {
+    const Vector3 e = mean(u, v);
+    out.end_z_m = e.z();
+    out.end_xy_m = e.head<2>();
+  }
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (!valid(i)) continue;
+      const CloudPoint& q = cloud_T.points[i];
+      const Vector2 xy(q.x, q.y);
+      if (!FootprintContainsPoint(footprint, pose, xy)) continue;
+      if (labelled && graph.point_object[i] == moved_id) continue;
+      if (FootprintPointSignedDistance(moved_footprint, moved_pose, xy) < 0.01) continue;
+      ++out.points;
+      if (mean_z(x, y) > base_z + above_m) ++out.above;
+    }
+  }
+  return out;
 }
 
 void NoteMove(PerceptionMemory& memory, int object_id, const Pose2& from_T, const Pose2& to_T,
@@ -474,6 +557,10 @@ std::vector<int> FuseFootprints(SceneGraph& graph, const std::vector<bool>& whol
   return views;
 }
 
+// An object whose lowest points (the graph's 2nd percentile) stand this high stands on
+// something: on the table they lie within 0-9 mm.
+constexpr double kRaisedBottom_m = 0.015;
+
 Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera& camera) {
   SPATIALCOT_ASSIGN_OR_RETURN(TabletopScene scene, PerceivedScene(graph));
   // Seen smaller than any object of its kind: the rest is hidden (a pen half behind a box
@@ -547,6 +634,30 @@ Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera
     zone.category = kHiddenZoneCategory;
     zone.shape = ShapeType::kBox;
     zone.size_m = Vector3(box.size_m.x(), box.size_m.y(), std::max(z_s, 0.002));
+    zone.pose = box.pose;
+    zones.push_back(std::move(zone));
+  }
+  // An object clearly raised off the table with nothing seen under it stands on something the
+  // view does not show (a plate under a larger plate, hidden whole from the first view; a stack
+  // whose top was taken off showed only the next plate): under it, and as far back as its
+  // shadow from its bottom reaches on the table, is occupied up to its bottom.
+  for (const SceneObject& g : graph.objects) {
+    if (g.on || g.bottom_m < kRaisedBottom_m || !(eye.z() > g.bottom_m)) continue;
+    const TableObject* c = scene.Find(PerceivedId(g.id));
+    if (c == nullptr || c->on) continue;
+    const double t = eye.z() / (eye.z() - g.bottom_m);
+    std::vector<Vector2> points = FootprintOutline(c->footprint(), c->pose, 16);
+    const size_t n = points.size();
+    for (size_t k = 0; k < n; ++k) {
+      const Vector3 v(points[k].x(), points[k].y(), g.bottom_m);
+      points.push_back((eye + t * (v - eye)).head<2>());
+    }
+    const OrientedRectangle box = MinAreaRectangle(ConvexHull(std::move(points)));
+    TableObject zone;
+    zone.id = "under_" + c->id;
+    zone.category = kHiddenZoneCategory;
+    zone.shape = ShapeType::kBox;
+    zone.size_m = Vector3(box.size_m.x(), box.size_m.y(), g.bottom_m);
     zone.pose = box.pose;
     zones.push_back(std::move(zone));
   }

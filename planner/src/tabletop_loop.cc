@@ -316,8 +316,23 @@ struct CheckedMove {
   Pose2 from_T, to_T;
   double bottom_m = 0.0, top_m = 0.0;
 };
+
+// How far the height seen at the end pixel (a 5 x 5 mean, within 2-3 mm) may lie from the surface
+// the object is to be put on (the table, or the median of its support's pixels): a phone lying
+// on a plate is 8-10 mm higher, and the world puts nothing on a phone.
+constexpr double kLandingTolerance_m = 0.006;
+// A target holds something when at least this many of its points stand above what it is put on
+// (heights averaged over 5 x 5 pixels: the table's noise then stays within 2-3 mm, while a knife
+// that a target overlaps by 2 cm shows some 30 points 6 mm up).
+constexpr int kMinPointsAbove = 12;
+
+std::string Millimetres(double z_m) {
+  return std::to_string(static_cast<int>(std::lround(1000.0 * z_m))) + " mm";
+}
+
 Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera& camera,
-                                   const RefinedMove& planned, double clearance_m) {
+                                   const RefinedMove& planned, double clearance_m,
+                                   const PointCloud* verify_cloud) {
   SPATIALCOT_ASSIGN_OR_RETURN(const TabletopScene perceived, PlanningScene(graph, camera));
   const TableObject* o = MatchObject(perceived, planned.from.p(), planned.category);
   if (o == nullptr)
@@ -358,6 +373,16 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
     const std::vector<Vector2> others = SpotsOnTop(*s, first);
     spots.insert(spots.end(), others.begin(), others.end());
   }
+  int graph_id = -1;
+  for (const SceneObject& so : graph.objects) {
+    if (PerceivedId(so.id) == o->id) graph_id = so.id;
+  }
+  // Heights as the graph measured them (tops, which the next view measures again).
+  const auto top_of = [&](const std::optional<std::string>& perceived_id) {
+    for (const SceneObject& so : graph.objects)
+      if (perceived_id && PerceivedId(so.id) == *perceived_id) return so.height_m;
+    return 0.0;
+  };
   Status why = Status::Ok();
   std::optional<vlm::ImageMove> image;
   Pose2 landed_T;
@@ -394,15 +419,56 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
       if (why.ok()) why = checked.WithContext("where the end point lands");
       continue;
     }
+    if (verify_cloud != nullptr) {
+      // The data, not the model: what the view's points show at the end pixel and in the target.
+      std::optional<int> support_graph_id;
+      for (const SceneObject& so : graph.objects)
+        if (m.to_on && PerceivedId(so.id) == *m.to_on) support_graph_id = so.id;
+      // Where the world will put it: the place the end pixel shows, the footprint grown by the
+      // clearance kept now (the world's own footprint is not the perceived one).
+      Footprint target = o->footprint();
+      target.size_m += Vector2::Constant(clearance_m);
+      const CloudTarget at_plan =
+          TargetInCloud(*verify_cloud, graph, camera, projected->end_norm, target, landed.to,
+                        support_graph_id, graph_id, o->footprint(), o->pose);
+      const Pose2 shown{at_plan.end_xy_m.x(), at_plan.end_xy_m.y(), landed.to.yaw_rad};
+      const CloudTarget seen =
+          std::isfinite(shown.x) && std::isfinite(shown.y)
+              ? TargetInCloud(*verify_cloud, graph, camera, projected->end_norm, target, shown,
+                              support_graph_id, graph_id, o->footprint(), o->pose)
+              : at_plan;
+      const double base_z = seen.base_z_m;
+      if (!std::isfinite(seen.end_z_m) || std::abs(seen.end_z_m - base_z) > kLandingTolerance_m) {
+        if (why.ok()) {
+          why = FailedPreconditionError(
+              "the cloud shows the end point for the " + planned.category + " at " +
+              (std::isfinite(seen.end_z_m) ? Millimetres(seen.end_z_m) : std::string("no point")) +
+              ", not on the surface planned at " + Millimetres(base_z));
+        }
+        continue;
+      }
+      if ((seen.end_xy_m - landed.to.p()).norm() > 0.5 * clearance_m + 0.01) {
+        if (why.ok()) {
+          why = FailedPreconditionError(
+              "the cloud shows the end point for the " + planned.category + " " +
+              Millimetres((seen.end_xy_m - landed.to.p()).norm()) + " from where it was planned");
+        }
+        continue;
+      }
+      if (seen.above >= kMinPointsAbove) {
+        if (why.ok()) {
+          why = FailedPreconditionError("the cloud shows something where the " + planned.category +
+                                        " is to go (" + std::to_string(seen.above) + " of " +
+                                        std::to_string(seen.points) + " points above its surface)");
+        }
+        continue;
+      }
+    }
     image = *projected;
     landed_T = landed.to;
     break;
   }
   if (!image) return why;
-  int graph_id = -1;
-  for (const SceneObject& so : graph.objects) {
-    if (PerceivedId(so.id) == o->id) graph_id = so.id;
-  }
   // The world picks what the start ray meets first: a pixel where the object itself is seen.
   std::optional<Vector2> pixel;
   for (int margin_px = 2; margin_px >= 0 && !pixel; --margin_px)
@@ -415,13 +481,7 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
                                    " to move is not seen from this view (hidden or covered)");
   }
   image->start_norm = *pixel;
-  // Heights as the graph measured them (tops, which the next view measures again): the object's
-  // top above what it stands on, carried onto the target's top.
-  const auto top_of = [&](const std::optional<std::string>& perceived_id) {
-    for (const SceneObject& so : graph.objects)
-      if (perceived_id && PerceivedId(so.id) == *perceived_id) return so.height_m;
-    return 0.0;
-  };
+  // The object's measured top above what it stands on, carried onto the target's top.
   CheckedMove checked;
   checked.move = *image;
   checked.graph_id = graph_id;
@@ -997,7 +1057,8 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
       std::optional<CheckedMove> checked;
       if (options.refine && k == 0) {
         Result<CheckedMove> first =
-            RevalidateMove(*graph, obs.camera, planned_moves[0], options.clearance_m);
+            RevalidateMove(*graph, obs.camera, planned_moves[0], options.clearance_m,
+                           options.VerifyTargets() ? &memory.cloud_T : nullptr);
         if (!first.ok()) {
           step.refinement += "; not executed: " + first.status().message();
           step.result = "skipped";
@@ -1019,7 +1080,8 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
           break;
         }
         Result<CheckedMove> again =
-            RevalidateMove(*fresh_graph, fresh.camera, planned_moves[k], 0.5 * options.clearance_m);
+            RevalidateMove(*fresh_graph, fresh.camera, planned_moves[k], 0.5 * options.clearance_m,
+                           options.VerifyTargets() ? &memory.cloud_T : nullptr);
         if (!again.ok()) {
           step.refinement += "; plan stopped before move " + std::to_string(k + 1) + ": " +
                              again.status().message();

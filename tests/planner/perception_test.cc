@@ -28,6 +28,16 @@ SceneObject Named(const std::string& category, SceneObject o) {
   return o;
 }
 
+// A perception memory of `objects`, each seen whole or not, with the views averaged.
+PerceptionMemory Memory(std::vector<SceneObject> objects, std::vector<bool> whole,
+                        std::vector<int> views = {}) {
+  PerceptionMemory m;
+  m.objects = std::move(objects);
+  m.whole = std::move(whole);
+  m.views = std::move(views);
+  return m;
+}
+
 // A graph whose support is a 1.2 x 0.8 m table.
 SceneGraph Table() {
   SceneGraph g;
@@ -256,12 +266,77 @@ TEST(PerceptionTest, AThinObjectSeenGoneIsNotRemembered) {
   }
 }
 
+// The raw cloud at a target: a knife at the far end of the table (8 mm thin, a few hundred
+// pixels) stands in a plate's target; an empty spot holds only the table's noise; the end pixel
+// on a book shows the book's top.
+TEST(PerceptionTest, TheCloudShowsWhatStandsAtATarget) {
+  const Vector3 knife(0.02, 0.21, 0.009), book(0.2, 0.26, 0.04);
+  sim::TabletopWorld world = World({Object("knife", "knife", ShapeType::kBox, knife, {0.3, 0.35}),
+                                    Object("book", "book", ShapeType::kBox, book, {-0.3, 0.0})},
+                                   5);
+  PerceptionMemory memory;
+  const sim::Observation& view = world.Observe();
+  const Result<SceneGraph> g = Perceive(view, Perception::kLabels, &memory);
+  ASSERT_TRUE(g.ok()) << g.status();
+  const Footprint plate = Footprint::Disc(0.26);
+  const Footprint far_away = Footprint::Disc(0.02);
+  const Pose2 elsewhere{-0.6, -0.4, 0.0};
+  auto at = [&](const Vector2& xy, double z) {
+    return *view.camera.ProjectToNormalized(Vector3(xy.x(), xy.y(), z));
+  };
+  const CloudTarget on_knife =
+      TargetInCloud(memory.cloud_T, *g, view.camera, at({0.25, 0.35}, 0.0), plate,
+                    Pose2{0.25, 0.35, 0.0}, std::nullopt, -1, far_away, elsewhere);
+  EXPECT_GT(on_knife.points, 500);
+  EXPECT_GE(on_knife.above, 50);
+  const CloudTarget empty =
+      TargetInCloud(memory.cloud_T, *g, view.camera, at({0.3, -0.2}, 0.0), plate,
+                    Pose2{0.3, -0.2, 0.0}, std::nullopt, -1, far_away, elsewhere);
+  EXPECT_GT(empty.points, 500);
+  EXPECT_LT(empty.above, 12);
+  EXPECT_NEAR(empty.end_z_m, 0.0, 0.004);
+  const CloudTarget on_book = TargetInCloud(
+      memory.cloud_T, *g, view.camera, at({-0.3, 0.0}, 0.04), Footprint::Disc(0.08),
+      Pose2{-0.3, 0.0, 0.0}, Nearest(*g, "book", {-0.3, 0.0})->id, -1, far_away, elsewhere);
+  EXPECT_NEAR(on_book.base_z_m, 0.04, 0.004);
+  EXPECT_NEAR(on_book.end_z_m, 0.04, 0.004);
+  EXPECT_LT(on_book.above, 12);
+}
+
+// A plate hidden whole under a larger plate from the first view was never seen: the raised plate
+// above it tells that something is there, and the planning scene keeps its place occupied.
+TEST(PerceptionTest, WhatARaisedObjectStandsOnIsOccupiedUnseen) {
+  const Vector3 lower(0.24, 0.24, 0.027), upper(0.28, 0.28, 0.022);
+  sim::TabletopWorld world =
+      World({Object("b", "plate", ShapeType::kCylinder, lower, {-0.1, 0.24}),
+             Object("a", "plate", ShapeType::kCylinder, upper, {-0.1, 0.24}, "b")},
+            3);
+  PerceptionMemory memory;
+  const Result<SceneGraph> g = Perceive(world.Observe(), Perception::kLabels, &memory);
+  ASSERT_TRUE(g.ok()) << g.status();
+  ASSERT_EQ(CountCategory(*g, "plate"), 1);  // the lower plate shows no pixel
+  const Result<TabletopScene> scene = PlanningScene(*g, world.camera());
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  const TableObject* zone = nullptr;
+  for (const TableObject& o : scene->objects) {
+    if (o.category == kHiddenZoneCategory) zone = &o;
+  }
+  ASSERT_NE(zone, nullptr);
+  EXPECT_FALSE(zone->on.has_value());
+  EXPECT_NEAR(zone->height_m(), 0.027, 0.01);
+  // It covers the lower plate's place: a plate put there would collide with the zone.
+  EXPECT_TRUE(FootprintContainsPoint(zone->footprint(), zone->pose, Vector2(-0.1, 0.24)));
+  const Vector2 half = FootprintHalfExtents(zone->footprint(), zone->pose);
+  EXPECT_GE(half.x(), 0.12);
+  EXPECT_GE(half.y(), 0.12);
+}
+
 TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   // Seen whole: two books on the table. Now a long pen lies across the first, overhanging on
   // both sides, so stacking completion grows that book to cover the pen.
   const SceneObject book = Named("book", Square(0, {0.0, 0.0}, 0.14, 0.0, 0.03));
   const SceneObject other = Named("book", Square(1, {0.3, 0.0}, 0.16, 0.0, 0.03));
-  PerceptionMemory previous{{book, other}, {true, true}, {}, {}};
+  PerceptionMemory previous = Memory({book, other}, {true, true});
   SceneGraph g = Table();
   const SceneObject now = Named("book", Square(5, {0.004, 0.0}, 0.14, 0.0, 0.031));
   SceneObject pen = Named("pen", Square(6, {0.0, 0.0}, 0.015, 0.03, 0.042));
@@ -283,11 +358,11 @@ TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   h.objects[0] = now;
   CompleteStacking(h);
   const Vector2 grown = h.objects[0].footprint_size_m;
-  EXPECT_FALSE(RecallCoveredFootprints(h, {{book, other}, {false, true}, {}, {}})[0]);
+  EXPECT_FALSE(RecallCoveredFootprints(h, Memory({book, other}, {false, true}))[0]);
   EXPECT_EQ(h.objects[0].footprint_size_m, grown);
   SceneObject tall = book;
   tall.height_m = 0.05;
-  EXPECT_FALSE(RecallCoveredFootprints(h, {{tall, other}, {true, true}, {}, {}})[0]);
+  EXPECT_FALSE(RecallCoveredFootprints(h, Memory({tall, other}, {true, true}))[0]);
   EXPECT_EQ(h.objects[0].footprint_size_m, grown);
 
   // A smaller notebook seen whole on a larger one is, in the next view, the cover again, not the
@@ -300,7 +375,7 @@ TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   k.objects = {under, cover};
   CompleteStacking(k);
   const Vector2 under_size = k.objects[0].footprint_size_m;
-  const std::vector<bool> kept = RecallCoveredFootprints(k, {{cover_seen}, {true}, {}, {}});
+  const std::vector<bool> kept = RecallCoveredFootprints(k, Memory({cover_seen}, {true}));
   EXPECT_FALSE(kept[0]);
   EXPECT_EQ(k.objects[0].footprint_size_m, under_size);
 }
@@ -309,7 +384,7 @@ TEST(PerceptionTest, FootprintsOfObjectsThatStayAreAveragedOverViews) {
   SceneObject seen = Named("box", Square(0, {0.1, 0.0}, 0.10, 0.0, 0.05));
   seen.footprint_size_m = Vector2(0.104, 0.098);
   seen.disc_radius_m = 0.05;
-  PerceptionMemory previous{{seen}, {true}, {3}, {}};
+  PerceptionMemory previous = Memory({seen}, {true}, {3});
   SceneGraph g = Table();
   SceneObject now = Named("box", Square(4, {0.103, 0.001}, 0.10, 0.0, 0.051));
   now.footprint_size_m = Vector2(0.100, 0.102);

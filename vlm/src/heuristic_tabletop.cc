@@ -699,7 +699,6 @@ class Layout {
           if (FootprintExcursion(item.fp, pose, w_->hull) > -edge) continue;
           if (region && !InsideRegion(item, pose, *region, 0.003)) continue;
           if (accept && !accept(pose)) continue;
-          if (seen && !SeesTable(p, blockers)) continue;
           bool clear = true;
           for (const auto& o : obstacles) {
             if (FootprintsOverlap(item.fp, pose, o.fp, o.pose, clearance)) {
@@ -707,7 +706,8 @@ class Layout {
               break;
             }
           }
-          if (clear) return pose;
+          // The sight test samples every blocker along the ray: last, on clear spots only.
+          if (clear && (!seen || SeesTable(p, blockers))) return pose;
         }
       }
     return std::nullopt;

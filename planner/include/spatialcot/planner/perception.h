@@ -4,10 +4,12 @@
 
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "spatialcot/core/camera.h"
+#include "spatialcot/core/footprint.h"
 #include "spatialcot/core/image.h"
 #include "spatialcot/core/scene_graph.h"
 #include "spatialcot/core/status.h"
@@ -83,7 +85,38 @@ struct PerceptionMemory {
   std::vector<int> views;
   /// Whether the robot placed the object since it was last seen (NoteMove); empty = none.
   std::vector<bool> placed;
+  /// The last observation's cloud in the table frame (organized), for checks against the data.
+  PointCloud cloud_T;
 };
+
+/// What the view's cloud shows where a move is to end (TargetInCloud).
+struct CloudTarget {
+  /// Height of the surface the object is put on: 0 for the table, else the median height of the
+  /// support's pixels.
+  double base_z_m = 0.0;
+  /// Height and place (table frame) seen at the end pixel (5 x 5 means): where the world's end
+  /// ray meets what it shows; NaN when it shows none.
+  double end_z_m = 0.0;
+  Vector2 end_xy_m = Vector2::Zero();
+  /// Points inside the target footprint, and those of them standing more than the threshold
+  /// above the surface the object is put on (none of the moved object's own).
+  int points = 0;
+  int above = 0;
+};
+
+/// Reads the cloud (`memory.cloud_T`, with `graph` the scene graph of the same view) at a move's
+/// target, with heights averaged over 5 x 5 pixels (depth noise is drawn per pixel): the surface
+/// it is put on (the table, or the graph object `support_id`: the median height of its pixels),
+/// the height at the end pixel `end_norm` (normalized image coordinates of `camera`), and the
+/// points inside `footprint` at `pose` (table frame) and those more than `above_m` above that
+/// surface, leaving out the pixels of the moved object `moved_id` and points within 1 cm of its
+/// current footprint `moved_footprint` at `moved_pose`.
+CloudTarget TargetInCloud(const PointCloud& cloud_T, const SceneGraph& graph,
+                          const PinholeCamera& camera, const Vector2& end_norm,
+                          const Footprint& footprint, const Pose2& pose,
+                          std::optional<int> support_id, int moved_id,
+                          const Footprint& moved_footprint, const Pose2& moved_pose,
+                          double above_m = 0.006);
 
 /// Object permanence: the table changes only by the robot's own moves, so an object seen before
 /// that is not seen again is still there unless the view contradicts it. Each object of
@@ -160,7 +193,10 @@ inline constexpr const char* kHiddenZoneCategory = "hidden";
 /// smallest of its category (sim::FindCategory; by 5 mm) is partly hidden: its extent there
 /// becomes the category's largest, about the seen centre. An object seen with another outline
 /// than its category's (a part of a plate is no disc; a segment of a fork may be turned any way)
-/// becomes the disc that covers the category's largest at any yaw. Errors as PerceivedScene.
+/// becomes the disc that covers the category's largest at any yaw. An object on the table whose
+/// bottom is clearly raised (15 mm or more) with nothing seen under it stands on something
+/// unseen: a zone "under_<id>" covers its footprint and its shadow from its bottom on the table,
+/// as high as its bottom. Errors as PerceivedScene.
 Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera& camera);
 
 }  // namespace spatialcot::planner

@@ -37,6 +37,18 @@ struct LoopOptions {
   double replan_area_change = 0.08;
   /// Reasoner calls per episode at most = step_limit + this (answers that fail to parse count).
   int extra_reasoner_calls = 4;
+  /// Before a move is executed, check its target against the view's raw cloud as well as the
+  /// perceived scene: the end point's pixel must show a surface at the planned landing height,
+  /// and the target footprint must hold no points standing above what it is put on. Segments
+  /// from geometry can miss or cut objects (a thin knife, a plate merged with its neighbour), so
+  /// this is on for Perception::kGeometric (VerifyTargets() decides); instance labels give exact
+  /// segments. See docs/planner.md.
+  enum class TargetCheck { kAuto, kOn, kOff };
+  TargetCheck verify_targets_in_cloud = TargetCheck::kAuto;
+  bool VerifyTargets() const {
+    return verify_targets_in_cloud == TargetCheck::kOn ||
+           (verify_targets_in_cloud == TargetCheck::kAuto && perception == Perception::kGeometric);
+  }
   /// Keep the per-step images (observation with overlays) in the record.
   bool keep_images = false;
   void Validate() const;
