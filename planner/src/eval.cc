@@ -209,7 +209,8 @@ Status WriteReport(const EvalResult& result, const EvalOptions& options,
   md << ", seed " << options.seed << ", perception "
      << (options.perception == Perception::kLabels
              ? "labels (instance segmentation from the sensor's labels)"
-             : "geometric")
+             : "geometric (segmentation from geometry; the sensor's labels only name each "
+               "segment's category; targets checked against the raw cloud)")
      << ", clearance " << options.clearance_m << " m. The same tasks run in every mode.\n\n";
   md << "Collision rate (CR) and success rate (SR) in %, as in the paper's Table 1 (manipulation) "
         "and Table 2 (levels).\n\n";

@@ -326,6 +326,10 @@ constexpr double kLandingTolerance_m = 0.006;
 // that a target overlaps by 2 cm shows some 30 points 6 mm up).
 constexpr int kMinPointsAbove = 12;
 
+// How much larger than its category's largest a segment may be seen (footprint noise, a part of
+// what stands on it) before it counts as several objects.
+constexpr double kSeveralObjectsMargin_m = 0.03;
+
 std::string Millimetres(double z_m) {
   return std::to_string(static_cast<int>(std::lround(1000.0 * z_m))) + " mm";
 }
@@ -351,6 +355,21 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
     if (FootprintSignedDistance(o->footprint(), o->pose, other.footprint(), other.pose) < -0.01) {
       return FailedPreconditionError("the " + other.category + " may stand on the " +
                                      planned.category + " to move");
+    }
+  }
+  if (verify_cloud != nullptr) {
+    // A segment from geometry larger than any object of its category holds several objects (a
+    // stack of notebooks and the notebook beside it): the world would pick one of them, and the
+    // plan is for all.
+    if (const sim::CategoryInfo* info = sim::FindCategory(o->category)) {
+      const Vector2 seen = o->size_m.head<2>(), largest = info->max_size_m.head<2>();
+      if (seen.maxCoeff() > largest.maxCoeff() + kSeveralObjectsMargin_m ||
+          seen.minCoeff() > largest.minCoeff() + kSeveralObjectsMargin_m) {
+        return FailedPreconditionError("the " + planned.category + " seen (" +
+                                       Millimetres(seen.maxCoeff()) + " x " +
+                                       Millimetres(seen.minCoeff()) + ") is larger than any " +
+                                       planned.category + ": it may be several objects");
+      }
     }
   }
   solvers::PlannedMove m;
@@ -426,7 +445,22 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
         if (m.to_on && PerceivedId(so.id) == *m.to_on) support_graph_id = so.id;
       // Where the world will put it: the place the end pixel shows, the footprint grown by the
       // clearance kept now (the world's own footprint is not the perceived one).
+      // A segment from geometry may be a part of what the world picks: the target is checked at
+      // least as large as the largest of its category.
       Footprint target = o->footprint();
+      if (const sim::CategoryInfo* info = sim::FindCategory(o->category)) {
+        const Vector2 largest = info->max_size_m.head<2>();
+        if (target.shape == ShapeType::kCylinder || info->shape == ShapeType::kCylinder) {
+          const double d =
+              info->shape == ShapeType::kCylinder ? largest.maxCoeff() : largest.norm();
+          target = Footprint::Disc(std::max(target.size_m.maxCoeff(), d));
+        } else {
+          const bool x_major = target.size_m.x() >= target.size_m.y();
+          const Vector2 sorted = x_major ? Vector2(largest.maxCoeff(), largest.minCoeff())
+                                         : Vector2(largest.minCoeff(), largest.maxCoeff());
+          target.size_m = target.size_m.cwiseMax(sorted);
+        }
+      }
       target.size_m += Vector2::Constant(clearance_m);
       const CloudTarget at_plan =
           TargetInCloud(*verify_cloud, graph, camera, projected->end_norm, target, landed.to,
