@@ -20,7 +20,7 @@ namespace {
 struct ParseArgs {
   std::string format = "normalized";
   std::string image_size;
-  std::string kind = "tabletop";
+  std::string kind = "auto";
 };
 
 Result<vlm::TaskKind> ParseKind(const std::string& name) {
@@ -28,7 +28,7 @@ Result<vlm::TaskKind> ParseKind(const std::string& name) {
   if (name == "navigation") return vlm::TaskKind::kNavigation;
   if (name == "alignment") return vlm::TaskKind::kAlignment;
   return InvalidArgumentError("unknown --kind '" + name +
-                              "' (known: tabletop, navigation, alignment)");
+                              "' (known: auto, tabletop, navigation, alignment)");
 }
 
 Status ParseImageSize(const std::string& text, int* width, int* height) {
@@ -60,9 +60,12 @@ void RunParse(const ParseArgs& args) {
   auto format = vlm::ParseCoordFormat(args.format);
   if (!format.ok()) FailJson(format.status());
   options.format = *format;
-  auto kind = ParseKind(args.kind);
-  if (!kind.ok()) FailJson(kind.status());
-  options.kind = *kind;
+  const bool any_kind = args.kind == "auto";
+  if (!any_kind) {
+    auto kind = ParseKind(args.kind);
+    if (!kind.ok()) FailJson(kind.status());
+    options.kind = *kind;
+  }
   if (!args.image_size.empty()) {
     const Status s =
         ParseImageSize(args.image_size, &options.image_width_px, &options.image_height_px);
@@ -70,10 +73,18 @@ void RunParse(const ParseArgs& args) {
   }
   const std::string text((std::istreambuf_iterator<char>(std::cin)),
                          std::istreambuf_iterator<char>());
-  auto parsed = vlm::ParseAnswer(text, options);
-  if (!parsed.ok()) FailJson(parsed.status());
   Json j = {{"ok", true}};
-  j.update(vlm::OutputToJson(*parsed));
+  if (any_kind) {
+    auto parsed = vlm::ParseAnswerOfAnyKind(text, options);
+    if (!parsed.ok()) FailJson(parsed.status());
+    j["kind"] = vlm::TaskKindName(parsed->kind);
+    j.update(vlm::OutputToJson(parsed->output));
+  } else {
+    auto parsed = vlm::ParseAnswer(text, options);
+    if (!parsed.ok()) FailJson(parsed.status());
+    j["kind"] = vlm::TaskKindName(options.kind);
+    j.update(vlm::OutputToJson(*parsed));
+  }
   std::cout << j.dump() << "\n";
 }
 
@@ -155,7 +166,10 @@ void RegisterVlmCommands(CLI::App& app) {
       ->capture_default_str();
   parse->add_option("--image-size", parse_args->image_size,
                     "WxH of the image the model saw (pixels format, auto detection)");
-  parse->add_option("--kind", parse_args->kind, "tabletop|navigation|alignment")
+  parse
+      ->add_option("--kind", parse_args->kind,
+                   "auto (the kind the answer fits: a move or done, a go-to, an alignment "
+                   "answer)|tabletop|navigation|alignment")
       ->capture_default_str();
   parse->callback([parse_args] { RunParse(*parse_args); });
 

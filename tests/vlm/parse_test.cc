@@ -94,6 +94,32 @@ TEST(ParseAnswer, FormatNamesRoundTrip) {
   EXPECT_NE(bad.status().message().find("qwen1000"), std::string::npos);
 }
 
+TEST(ParseAnswerOfAnyKind, RecognizesTheKindOfTheAnswer) {
+  const auto move = ParseAnswerOfAnyKind("Thought: x\nAction: move (0.31, 0.62) to (0.55, 0.40)");
+  ASSERT_TRUE(move.ok()) << move.status();
+  EXPECT_EQ(move->kind, TaskKind::kTabletop);
+  EXPECT_EQ(move->output.action, ActionKind::kMove);
+  const auto done = ParseAnswerOfAnyKind("Action: done");
+  ASSERT_TRUE(done.ok()) << done.status();
+  EXPECT_EQ(done->kind, TaskKind::kTabletop);
+  EXPECT_EQ(done->output.action, ActionKind::kDone);
+  const auto go = ParseAnswerOfAnyKind(
+      "Thought: kitchen\nAction: I should go to (0.30, 0.82) to find the sink.");
+  ASSERT_TRUE(go.ok()) << go.status();
+  EXPECT_EQ(go->kind, TaskKind::kNavigation);
+  EXPECT_EQ(go->output.action, ActionKind::kGoTo);
+  const auto yes = ParseAnswerOfAnyKind("Yes");
+  ASSERT_TRUE(yes.ok()) << yes.status();
+  EXPECT_EQ(yes->kind, TaskKind::kAlignment);
+  // An answer that fits none says why for each kind.
+  const auto none = ParseAnswerOfAnyKind("");
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.status().message().find("as tabletop"), std::string::npos);
+  EXPECT_NE(none.status().message().find("as navigation"), std::string::npos);
+  EXPECT_NE(none.status().message().find("as alignment"), std::string::npos);
+  EXPECT_EQ(TaskKindName(TaskKind::kNavigation), "navigation");
+}
+
 TEST(ParseAnswer, ErrorsSayWhatWasExpected) {
   const auto one = ParseAnswer("Thought: t\nAction: move (0.31, 0.62)");
   ASSERT_FALSE(one.ok());

@@ -972,6 +972,33 @@ Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& 
   return out;
 }
 
+std::string TaskKindName(TaskKind kind) {
+  switch (kind) {
+    case TaskKind::kTabletop:
+      return "tabletop";
+    case TaskKind::kNavigation:
+      return "navigation";
+    case TaskKind::kAlignment:
+      return "alignment";
+  }
+  return "tabletop";
+}
+
+Result<KindedOutput> ParseAnswerOfAnyKind(const std::string& text, ParseOptions options) {
+  std::string why;
+  bool all_out_of_range = true;
+  for (const TaskKind kind : {TaskKind::kTabletop, TaskKind::kNavigation, TaskKind::kAlignment}) {
+    options.kind = kind;
+    Result<ReasonerOutput> parsed = ParseAnswer(text, options);
+    if (parsed.ok()) return KindedOutput{kind, *std::move(parsed)};
+    all_out_of_range = all_out_of_range && parsed.status().code() == StatusCode::kOutOfRange;
+    why += (why.empty() ? "" : "; ") + std::string("as ") + TaskKindName(kind) + ": " +
+           parsed.status().message();
+  }
+  const std::string message = "the answer fits no kind (" + why + ")";
+  return all_out_of_range ? OutOfRangeError(message) : InvalidArgumentError(message);
+}
+
 std::string ActionKindName(ActionKind kind) {
   switch (kind) {
     case ActionKind::kMove:

@@ -54,6 +54,20 @@ struct ParseOptions {
 /// `raw_text` of the result is `text` unchanged.
 Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& options = {});
 
+/// An answer parsed in the grammar it fits, when the task kind is not known: a move or done
+/// (tabletop), else a go-to (navigation), else an alignment answer (yes/no, a category, points),
+/// tried in that order with `options` otherwise as given.
+struct KindedOutput {
+  TaskKind kind = TaskKind::kTabletop;
+  ReasonerOutput output;
+};
+/// ParseAnswer under each kind in turn; the first that parses wins. When none does, the error
+/// (kInvalidArgument, or kOutOfRange when every kind failed on values) gives each kind's reason.
+Result<KindedOutput> ParseAnswerOfAnyKind(const std::string& text, ParseOptions options = {});
+
+/// "tabletop", "navigation", "alignment".
+std::string TaskKindName(TaskKind kind);
+
 /// "move", "done", "goto", "points", "answer".
 std::string ActionKindName(ActionKind kind);
 
