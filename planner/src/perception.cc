@@ -405,6 +405,17 @@ CloudTarget TargetInCloud(const PointCloud& cloud_T, const SceneGraph& graph,
     const Vector3 e = mean(u, v);
     out.end_z_m = e.z();
     out.end_xy_m = e.head<2>();
+    // The world casts the ray through the end point itself: a gap of a pixel or two (between two
+    // notebooks side by side) vanishes in the mean but not in the lowest point around it.
+    out.end_min_z_m = std::numeric_limits<double>::infinity();
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = u + dx, y = v + dy;
+        if (x < 0 || y < 0 || x >= w || y >= h) continue;
+        const size_t i = static_cast<size_t>(y) * w + x;
+        if (valid(i)) out.end_min_z_m = std::min<double>(out.end_min_z_m, cloud_T.points[i].z);
+      }
+    }
   }
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {

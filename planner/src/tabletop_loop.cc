@@ -321,6 +321,9 @@ struct CheckedMove {
 // the object is to be put on (the table, or the median of its support's pixels): a phone lying
 // on a plate is 8-10 mm higher, and the world puts nothing on a phone.
 constexpr double kLandingTolerance_m = 0.006;
+// A pixel about the end point this far below the surface is a gap the end ray may fall through
+// (2.5 sigma of one pixel's height noise at the table's far end, 4 mm).
+constexpr double kLandingGap_m = 0.01;
 // A target holds something when at least this many of its points stand above what it is put on
 // (heights averaged over 5 x 5 pixels: the table's noise then stays within 2-3 mm, while a knife
 // that a target overlaps by 2 cm shows some 30 points 6 mm up).
@@ -387,6 +390,16 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
     if (s == nullptr || s->id == o->id)
       return FailedPreconditionError("the planned support is no longer there");
     m.to_on = s->id;
+    if (verify_cloud != nullptr) {
+      if (const sim::CategoryInfo* info = sim::FindCategory(s->category)) {
+        const Vector2 seen = s->size_m.head<2>(), largest = info->max_size_m.head<2>();
+        if (seen.maxCoeff() > largest.maxCoeff() + kSeveralObjectsMargin_m ||
+            seen.minCoeff() > largest.minCoeff() + kSeveralObjectsMargin_m) {
+          return FailedPreconditionError("the " + s->category + " to put the " + planned.category +
+                                         " on is larger than any: it may be several objects");
+        }
+      }
+    }
     const Vector2 first = StackedSpot(perceived, *o, *s);
     spots = {first};
     const std::vector<Vector2> others = SpotsOnTop(*s, first);
@@ -472,7 +485,8 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
                               support_graph_id, graph_id, o->footprint(), o->pose)
               : at_plan;
       const double base_z = seen.base_z_m;
-      if (!std::isfinite(seen.end_z_m) || std::abs(seen.end_z_m - base_z) > kLandingTolerance_m) {
+      if (!std::isfinite(seen.end_z_m) || std::abs(seen.end_z_m - base_z) > kLandingTolerance_m ||
+          seen.end_min_z_m < base_z - kLandingGap_m) {
         if (why.ok()) {
           why = FailedPreconditionError(
               "the cloud shows the end point for the " + planned.category + " at " +

@@ -98,6 +98,9 @@ struct CloudTarget {
   /// ray meets what it shows; NaN when it shows none.
   double end_z_m = 0.0;
   Vector2 end_xy_m = Vector2::Zero();
+  /// The lowest height of the 3 x 3 pixels about the end pixel (no averaging): a gap the ray
+  /// may fall through.
+  double end_min_z_m = 0.0;
   /// Points inside the target footprint, and those of them standing more than the threshold
   /// above the surface the object is put on (none of the moved object's own).
   int points = 0;
