@@ -332,6 +332,8 @@ constexpr int kMinPointsAbove = 12;
 // How much larger than its category's largest a segment may be seen (footprint noise, a part of
 // what stands on it) before it counts as several objects.
 constexpr double kSeveralObjectsMargin_m = 0.03;
+// The same for heights: a measured top (the 99th percentile) stands 5-10 mm high.
+constexpr double kSeveralObjectsHeightMargin_m = 0.015;
 
 std::string Millimetres(double z_m) {
   return std::to_string(static_cast<int>(std::lround(1000.0 * z_m))) + " mm";
@@ -372,6 +374,18 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
                                        Millimetres(seen.maxCoeff()) + " x " +
                                        Millimetres(seen.minCoeff()) + ") is larger than any " +
                                        planned.category + ": it may be several objects");
+      }
+      // Taller than any of its category: a stack in one segment (a saucer on a plate), of which
+      // the world picks the top.
+      double base_top = 0.0, top = 0.0;
+      for (const SceneObject& so : graph.objects) {
+        if (PerceivedId(so.id) == o->id) top = so.height_m;
+        if (o->on && PerceivedId(so.id) == *o->on) base_top = so.height_m;
+      }
+      if (top - base_top > info->max_size_m.z() + kSeveralObjectsHeightMargin_m) {
+        return FailedPreconditionError("the " + planned.category + " seen (" +
+                                       Millimetres(top - base_top) + " high) is taller than any " +
+                                       planned.category + ": it may be a stack in one segment");
       }
     }
   }
