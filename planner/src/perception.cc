@@ -203,8 +203,8 @@ ViewCheck CheckAgainstView(const SceneObject& remembered, const PointCloud& clou
     const Vector3 top(x.x(), x.y(), remembered.height_m);
     const Result<Vector2> uv = camera.ProjectToPixel(top);
     if (!uv.ok()) continue;
-    const int u = static_cast<int>(std::floor(uv->x())), v = static_cast<int>(std::floor(uv->y()));
-    if (u < 0 || v < 0 || u >= w || v >= h) continue;
+    if (!(uv->x() >= 0.0 && uv->y() >= 0.0 && uv->x() < w && uv->y() < h)) continue;
+    const int u = static_cast<int>(uv->x()), v = static_cast<int>(uv->y());
     const CloudPoint& q = cloud_T.points[static_cast<size_t>(v) * w + u];
     if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) continue;
     ++check.samples_in_view;
@@ -399,9 +399,9 @@ CloudTarget TargetInCloud(const PointCloud& cloud_T, const SceneGraph& graph,
   };
   const auto mean_z = [&](int x, int y) { return mean(x, y).z(); };
   const Vector2 uv = camera.NormalizedToPixel(end_norm);
-  const int u = static_cast<int>(std::floor(uv.x())), v = static_cast<int>(std::floor(uv.y()));
   out.end_xy_m = Vector2::Constant(std::numeric_limits<double>::quiet_NaN());
-  if (u >= 0 && v >= 0 && u < w && v < h) {
+  if (uv.x() >= 0.0 && uv.y() >= 0.0 && uv.x() < w && uv.y() < h) {
+    const int u = static_cast<int>(uv.x()), v = static_cast<int>(uv.y());
     const Vector3 e = mean(u, v);
     out.end_z_m = e.z();
     out.end_xy_m = e.head<2>();
