@@ -54,7 +54,7 @@ double TabletopScene::BaseHeight(const std::string& id) const {
 
 std::vector<std::string> PlacementConflicts(const TabletopScene& scene, const std::string& id,
                                             const Pose2& pose, const std::optional<std::string>& on,
-                                            double clearance_m) {
+                                            double clearance_m, double vertical_clearance_m) {
   const TableObject& obj = scene.Get(id);
   const Footprint fp = obj.footprint();
   const double z0 = on ? scene.BaseHeight(*on) + scene.Get(*on).height_m() : 0.0;
@@ -65,7 +65,14 @@ std::vector<std::string> PlacementConflicts(const TabletopScene& scene, const st
     if (other.on != on) {
       // Another level: only where the height ranges overlap (standing on, or above, is fine).
       const double b = scene.BaseHeight(other.id);
-      if (std::min(z1, b + other.height_m()) - std::max(z0, b) <= 1e-6) continue;
+      if (std::min(z1, b + other.height_m()) - std::max(z0, b) <= 1e-6 - vertical_clearance_m)
+        continue;
+      // The support chain under the placement lies below it.
+      bool below = false;
+      for (std::optional<std::string> s = on; s && !below; s = scene.Get(*s).on) {
+        below = *s == other.id;
+      }
+      if (below) continue;
       // What stands on the moved object moves with it (CheckMove refuses such moves anyway).
       bool above_moved = false;
       for (const TableObject* o = &other; o->on && !above_moved; o = &scene.Get(*o->on)) {

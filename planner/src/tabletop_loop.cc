@@ -171,6 +171,11 @@ std::pair<Vector2, std::optional<std::string>> ResolveEnd(const TabletopScene& s
 // Where an object stacked on `support` goes: the support's centre, moved towards the table's
 // centre while its footprint would stick out of the table there (the world counts that as leaving
 // the table), as long as its centre stays 1 cm inside the support.
+// How far inside the table edge a stacked object keeps its footprint: its perceived footprint is a
+// few millimetres off per side, and its support's top does not tell where the world will put it
+// to the millimetre (a book stacked 3 mm inside left the table by 1 mm: seed 2062, sigma 0.05).
+constexpr double kStackedEdgeMargin_m = 0.01;
+
 Vector2 StackedSpot(const TabletopScene& scene, const TableObject& o, const TableObject& support) {
   Vector2 p = support.pose.p();
   const Vector2 centre = PolygonCentroid(scene.table.polygon_T);
@@ -178,8 +183,8 @@ Vector2 StackedSpot(const TabletopScene& scene, const TableObject& o, const Tabl
     const double e = FootprintExcursion(o.footprint(), Pose2{p.x(), p.y(), o.pose.yaw_rad},
                                         scene.table.polygon_T);
     const Vector2 d = centre - p;
-    if (e <= -0.003 || d.norm() < 1e-6) break;
-    const Vector2 q = p + d.normalized() * std::min(d.norm(), e + 0.005);
+    if (e <= -kStackedEdgeMargin_m || d.norm() < 1e-6) break;
+    const Vector2 q = p + d.normalized() * std::min(d.norm(), e + kStackedEdgeMargin_m + 0.002);
     if (FootprintPointSignedDistance(support.footprint(), support.pose, q) > -0.01) break;
     p = q;
   }
@@ -218,8 +223,8 @@ Vector2 ClearStackedSpot(const TabletopScene& scene, const TableObject& o,
   const Vector2 first = StackedSpot(scene, o, support);
   auto clear = [&](const Vector2& p) {
     const Pose2 pose{p.x(), p.y(), o.pose.yaw_rad};
-    return PlacementConflicts(scene, o.id, pose, support.id, clearance_m).empty() &&
-           FootprintExcursion(o.footprint(), pose, scene.table.polygon_T) <= 0.0;
+    return PlacementConflicts(scene, o.id, pose, support.id, clearance_m, clearance_m).empty() &&
+           FootprintExcursion(o.footprint(), pose, scene.table.polygon_T) <= -kStackedEdgeMargin_m;
   };
   if (clear(first)) return first;
   for (const Vector2& p : SpotsOnTop(support, first))
@@ -463,6 +468,14 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
     checked = solvers::CheckMove(perceived, landed, clearance_m);
     if (!checked.ok()) {
       if (why.ok()) why = checked.WithContext("where the end point lands");
+      continue;
+    }
+    if (m.to_on && FootprintExcursion(o->footprint(), landed.to, perceived.table.polygon_T) >
+                       -0.5 * kStackedEdgeMargin_m) {
+      if (why.ok()) {
+        why = FailedPreconditionError("the " + planned.category +
+                                      " would stand too near the table edge on its support");
+      }
       continue;
     }
     if (verify_cloud != nullptr) {

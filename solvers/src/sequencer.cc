@@ -71,7 +71,10 @@ Status CheckMove(const TabletopScene& state, const PlannedMove& move, double cle
     }
   }
   // On its level, and at other levels where the height ranges overlap.
-  const auto blockers = PlacementConflicts(state, move.object_id, pose, move.to_on, clearance_m);
+  // The clearance is kept across levels too: a stacked object overhanging a neighbour whose top
+  // is within it of the stacked object's bottom (perceived heights carry their error).
+  const auto blockers =
+      PlacementConflicts(state, move.object_id, pose, move.to_on, clearance_m, clearance_m);
   if (!blockers.empty()) {
     return InfeasibleError("move " + move.object_id + " to " + SupportName(move.to_on) +
                            ": within the clearance of " + blockers.front());
@@ -160,7 +163,7 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     // Across levels: a stacked object that overhangs its support runs into neighbours at its
     // height (and they into it).
     if (a_moves) {
-      for (const std::string& b : PlacementConflicts(goal, a.id, a.pose, a.on, c - 1e-9)) {
+      for (const std::string& b : PlacementConflicts(goal, a.id, a.pose, a.on, c - 1e-9, c)) {
         if (goal.Get(b).on == a.on) continue;  // same level: checked above
         return InfeasibleError("target layout: " + a.id + " runs into " + b +
                                " (closer than the clearance at a height both reach)");

@@ -57,6 +57,14 @@ TEST(TabletopTest, PlacementConflictsSeeOverhangsIntoTallerNeighbours) {
             std::vector<std::string>{});
   EXPECT_EQ(PlacementConflicts(s, "book_2", {0.0, 0.0, 0.0}, "book_1", 0.02),
             std::vector<std::string>{"stapler_1"});
+  // A neighbour 1 mm lower than the stacked book's bottom: no overlap in height, unless the
+  // heights are known only to within a vertical clearance (perceived heights); the support under
+  // the book never counts.
+  TabletopScene t = s;
+  t.objects[3].size_m.z() = 0.039;  // the phone, now nearly as tall as book_1
+  EXPECT_TRUE(PlacementConflicts(t, "book_2", {-0.02, 0.0, 0.0}, "book_1").empty());
+  EXPECT_EQ(PlacementConflicts(t, "book_2", {-0.02, 0.0, 0.0}, "book_1", 0.0, 0.01),
+            std::vector<std::string>{"phone_1"});
 }
 
 TEST(TabletopTest, ValidateFindsBrokenScenes) {

@@ -104,12 +104,15 @@ struct Predicate {
 /// The objects that placing `id` at `pose` on `on` (nullopt: the table) would run into: those on
 /// the same support whose footprints come within `clearance_m`, and those at other levels whose
 /// height range overlaps the placed object's and whose footprints come within `clearance_m` (a
-/// book stacked with an overhang into a taller neighbour). `id` itself is left out; heights are
-/// those of `scene` (where `id` still is at its old place). Throws std::out_of_range for an
-/// unknown id or support.
+/// book stacked with an overhang into a taller neighbour). With `vertical_clearance_m` > 0,
+/// height ranges that come within it count as overlapping too (perceived heights carry their
+/// error; the support chain under `on` is left out). `id` itself is left out; heights are those
+/// of `scene` (where `id` still is at its old place). Throws std::out_of_range for an unknown id
+/// or support.
 std::vector<std::string> PlacementConflicts(const TabletopScene& scene, const std::string& id,
                                             const Pose2& pose, const std::optional<std::string>& on,
-                                            double clearance_m = 0.0);
+                                            double clearance_m = 0.0,
+                                            double vertical_clearance_m = 0.0);
 
 /// The goal holds when all predicates of at least one alternative hold.
 struct Goal {
