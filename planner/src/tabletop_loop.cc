@@ -340,6 +340,16 @@ constexpr double kSeveralObjectsMargin_m = 0.03;
 // The same for heights: a measured top (the 99th percentile) stands 5-10 mm high.
 constexpr double kSeveralObjectsHeightMargin_m = 0.015;
 
+// Whether a perceived object's footprint is larger than any of its category's by more than
+// kSeveralObjectsMargin_m along its major or minor extent (false for an unknown category).
+bool LargerThanItsCategory(const TableObject& o) {
+  const sim::CategoryInfo* info = sim::FindCategory(o.category);
+  if (info == nullptr) return false;
+  const Vector2 seen = o.size_m.head<2>(), largest = info->max_size_m.head<2>();
+  return seen.maxCoeff() > largest.maxCoeff() + kSeveralObjectsMargin_m ||
+         seen.minCoeff() > largest.minCoeff() + kSeveralObjectsMargin_m;
+}
+
 std::string Millimetres(double z_m) {
   return std::to_string(static_cast<int>(std::lround(1000.0 * z_m))) + " mm";
 }
@@ -367,14 +377,23 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
                                      planned.category + " to move");
     }
   }
+  int graph_id = -1;
+  for (const SceneObject& so : graph.objects) {
+    if (PerceivedId(so.id) == o->id) graph_id = so.id;
+  }
+  // Heights as the graph measured them (tops, which the next view measures again).
+  const auto top_of = [&](const std::optional<std::string>& perceived_id) {
+    for (const SceneObject& so : graph.objects)
+      if (perceived_id && PerceivedId(so.id) == *perceived_id) return so.height_m;
+    return 0.0;
+  };
   if (verify_cloud != nullptr) {
     // A segment from geometry larger than any object of its category holds several objects (a
     // stack of notebooks and the notebook beside it): the world would pick one of them, and the
     // plan is for all.
     if (const sim::CategoryInfo* info = sim::FindCategory(o->category)) {
-      const Vector2 seen = o->size_m.head<2>(), largest = info->max_size_m.head<2>();
-      if (seen.maxCoeff() > largest.maxCoeff() + kSeveralObjectsMargin_m ||
-          seen.minCoeff() > largest.minCoeff() + kSeveralObjectsMargin_m) {
+      const Vector2 seen = o->size_m.head<2>();
+      if (LargerThanItsCategory(*o)) {
         return FailedPreconditionError("the " + planned.category + " seen (" +
                                        Millimetres(seen.maxCoeff()) + " x " +
                                        Millimetres(seen.minCoeff()) + ") is larger than any " +
@@ -382,14 +401,10 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
       }
       // Taller than any of its category: a stack in one segment (a saucer on a plate), of which
       // the world picks the top.
-      double base_top = 0.0, top = 0.0;
-      for (const SceneObject& so : graph.objects) {
-        if (PerceivedId(so.id) == o->id) top = so.height_m;
-        if (o->on && PerceivedId(so.id) == *o->on) base_top = so.height_m;
-      }
-      if (top - base_top > info->max_size_m.z() + kSeveralObjectsHeightMargin_m) {
+      const double own_height = top_of(o->id) - top_of(o->on);
+      if (own_height > info->max_size_m.z() + kSeveralObjectsHeightMargin_m) {
         return FailedPreconditionError("the " + planned.category + " seen (" +
-                                       Millimetres(top - base_top) + " high) is taller than any " +
+                                       Millimetres(own_height) + " high) is taller than any " +
                                        planned.category + ": it may be a stack in one segment");
       }
     }
@@ -409,31 +424,15 @@ Result<CheckedMove> RevalidateMove(const SceneGraph& graph, const PinholeCamera&
     if (s == nullptr || s->id == o->id)
       return FailedPreconditionError("the planned support is no longer there");
     m.to_on = s->id;
-    if (verify_cloud != nullptr) {
-      if (const sim::CategoryInfo* info = sim::FindCategory(s->category)) {
-        const Vector2 seen = s->size_m.head<2>(), largest = info->max_size_m.head<2>();
-        if (seen.maxCoeff() > largest.maxCoeff() + kSeveralObjectsMargin_m ||
-            seen.minCoeff() > largest.minCoeff() + kSeveralObjectsMargin_m) {
-          return FailedPreconditionError("the " + s->category + " to put the " + planned.category +
-                                         " on is larger than any: it may be several objects");
-        }
-      }
+    if (verify_cloud != nullptr && LargerThanItsCategory(*s)) {
+      return FailedPreconditionError("the " + s->category + " to put the " + planned.category +
+                                     " on is larger than any: it may be several objects");
     }
     const Vector2 first = StackedSpot(perceived, *o, *s);
     spots = {first};
     const std::vector<Vector2> others = SpotsOnTop(*s, first);
     spots.insert(spots.end(), others.begin(), others.end());
   }
-  int graph_id = -1;
-  for (const SceneObject& so : graph.objects) {
-    if (PerceivedId(so.id) == o->id) graph_id = so.id;
-  }
-  // Heights as the graph measured them (tops, which the next view measures again).
-  const auto top_of = [&](const std::optional<std::string>& perceived_id) {
-    for (const SceneObject& so : graph.objects)
-      if (perceived_id && PerceivedId(so.id) == *perceived_id) return so.height_m;
-    return 0.0;
-  };
   Status why = Status::Ok();
   std::optional<vlm::ImageMove> image;
   Pose2 landed_T;

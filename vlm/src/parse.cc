@@ -981,7 +981,7 @@ std::string TaskKindName(TaskKind kind) {
     case TaskKind::kAlignment:
       return "alignment";
   }
-  return "tabletop";
+  return "unknown";
 }
 
 Result<KindedOutput> ParseAnswerOfAnyKind(const std::string& text, ParseOptions options) {

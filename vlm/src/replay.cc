@@ -9,23 +9,12 @@
 #include <stdexcept>
 
 #include "spatialcot/core/io.h"
+#include "spatialcot/vlm/parse.h"
 
 namespace spatialcot::vlm {
 namespace {
 
 using Json = nlohmann::json;
-
-std::string KindName(TaskKind kind) {
-  switch (kind) {
-    case TaskKind::kTabletop:
-      return "tabletop";
-    case TaskKind::kNavigation:
-      return "navigation";
-    case TaskKind::kAlignment:
-      return "alignment";
-  }
-  return "unknown";
-}
 
 std::string CodeName(StatusCode code) {
   switch (code) {
@@ -281,7 +270,7 @@ Result<ReasonerOutput> RecordingReasoner::Propose(const ReasonerInput& input) {
   Json j = {{"episode_id", input.episode_id},
             {"step", input.step},
             {"prompt_id", input.prompt_id},
-            {"kind", KindName(input.kind)},
+            {"kind", TaskKindName(input.kind)},
             {"backend", inner_->name()}};
   if (result.ok()) {
     j["answer"] = result->raw_text;
