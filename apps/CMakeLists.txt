@@ -10,6 +10,7 @@ add_executable(spatialcot
   spatialcot/cmd_vlm_priors.cc
   spatialcot/cmd_scenegraph.cc
   spatialcot/cmd_planner.cc
+  spatialcot/cmd_objectnav.cc
   spatialcot/cmd_solvers.cc
 )
 # apps sees every module.

@@ -1,6 +1,16 @@
 spatialcot_add_module(planner SOURCES
   src/charts.cc
   src/eval.cc
+  src/objectnav/acting.cc
+  src/objectnav/execute.cc
+  src/objectnav/metrics.cc
+  src/objectnav/pictures.cc
+  src/objectnav/records.cc
+  src/objectnav/subgoals.cc
+  src/objectnav/view.cc
+  src/objectnav_eval.cc
+  src/objectnav_loop.cc
+  src/objectnav_report.cc
   src/perception.cc
   src/reasoner_call.cc
   src/tabletop/grounding.cc
@@ -9,7 +19,8 @@ spatialcot_add_module(planner SOURCES
   src/tabletop/target_layout.cc
   src/tabletop_loop.cc
 )
-# Public headers include vlm/reasoner.h (and through it core); the rest is private.
+# Public headers include vlm/reasoner.h (and through it core) and, for the object-goal loop, the
+# house world (sim); the rest is private.
 target_link_libraries(spatialcot_planner
-  PUBLIC spatialcot::core spatialcot::vlm
-  PRIVATE spatialcot::sim spatialcot::scenegraph spatialcot::solvers PkgConfig::CAIRO)
+  PUBLIC spatialcot::core spatialcot::vlm spatialcot::sim
+  PRIVATE spatialcot::scenegraph spatialcot::solvers PkgConfig::CAIRO)

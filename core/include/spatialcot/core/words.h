@@ -11,4 +11,8 @@ namespace spatialcot {
 /// "  Cutting_Board " -> "cutting board".
 std::string NormalizeWords(std::string_view text);
 
+/// A type name as words: CamelCase split, then NormalizeWords: "AlarmClock" -> "alarm clock",
+/// "LivingRoom" -> "living room", "TV_Stand" -> "tv stand".
+std::string TypeWords(std::string_view type);
+
 }  // namespace spatialcot

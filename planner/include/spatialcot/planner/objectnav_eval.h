@@ -1,0 +1,116 @@
+// Closed-loop evaluation of object-goal navigation the way the paper measures it (Table 1
+// navigation columns, Table 3 levels): Distance Gain and success rate, overall and by level,
+// with SPL, for our method and the baselines on the same episodes (docs/planner.md,
+// "Object-goal navigation").
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "spatialcot/core/io.h"
+#include "spatialcot/core/status.h"
+#include "spatialcot/planner/eval.h"
+#include "spatialcot/planner/objectnav_loop.h"
+
+namespace spatialcot::planner {
+
+/// One row of the table: who chooses the subgoals and how they are executed.
+struct ObjectNavMethod {
+  /// "ours", "direct", "no-layer", "random", "frontier", "oracle", or a caller's name.
+  std::string name;
+  NavPolicy policy = NavPolicy::kReasoner;
+  bool rationale = true;
+  bool geometric_layer = true;
+  /// Gaussian noise on the reasoner's go-to points (normalized units).
+  double noise_sigma = 0.0;
+  std::string Label() const;
+};
+
+/// The named methods: "ours" (the reasoner with rationale and the geometric layer), "direct"
+/// (no rationale), "no-layer" (rationale, the raw point walked to in a straight line: the
+/// paper's setting), "random" (a random floor point in view), "frontier" (the nearest frontier,
+/// no semantics), "oracle" (the exact shortest path). kInvalidArgument for an unknown name.
+Result<ObjectNavMethod> ObjectNavMethodNamed(const std::string& name);
+/// "ours" and every baseline.
+std::vector<std::string> DefaultObjectNavMethods();
+
+struct NavRates {
+  int episodes = 0;
+  int successes = 0;
+  double spl_sum = 0.0;
+  /// Sum of episode mean Distance Gains over the episodes that have one.
+  double dg_sum = 0.0;
+  int dg_episodes = 0;
+  int collisions = 0;
+  int snapped_subgoals = 0;
+  int steps = 0;
+  int reasoner_errors = 0;
+  double success_rate() const { return episodes ? double(successes) / episodes : 0.0; }
+  double spl() const { return episodes ? spl_sum / episodes : 0.0; }
+  /// Mean over episodes of their mean Distance Gain (metres); NaN when none has one.
+  double distance_gain_m() const;
+  void Add(const NavEpisodeRecord& e);
+};
+
+struct ObjectNavMethodResult {
+  ObjectNavMethod method;
+  NavRates overall;
+  std::map<int, NavRates> by_level;
+  std::vector<NavEpisodeRecord> episodes;
+  NavTimings time;
+  double seconds = 0.0;
+};
+
+struct ObjectNavEvalOptions {
+  /// ProcTHOR houses (.jsonl / .jsonl.gz) and the asset database ("" = the default one).
+  std::filesystem::path houses;
+  std::filesystem::path assets;
+  /// Episodes from this file (`spatialcot house episodes`); empty = generated here from
+  /// `episodes`, `seed` and `levels`.
+  std::filesystem::path episodes_file;
+  int episodes = 8;
+  /// Run only the episode of this index (0-based) of the set; -1 = all.
+  int only_episode = -1;
+  uint64_t seed = 0;
+  std::vector<int> levels = {1, 2, 3, 4};
+  std::vector<ObjectNavMethod> methods;
+  NavLoopOptions loop;
+  bool progress = true;
+  /// Keep pictures of the first `illustrated_episodes` episodes of the first method.
+  int illustrated_episodes = 0;
+  void Validate() const;
+};
+
+struct ObjectNavEvalResult {
+  std::vector<sim::ObjectNavEpisode> episodes;
+  std::vector<ObjectNavMethodResult> methods;
+  double seconds = 0.0;
+};
+
+/// Runs every method on the same episodes. `factory` makes the reasoner of the methods with
+/// NavPolicy::kReasoner (given the method as an EvalMode: name, rationale, noise). Errors:
+/// unreadable houses or episodes, no episode, a reasoner that cannot be made.
+Result<ObjectNavEvalResult> RunObjectNavEval(const ObjectNavEvalOptions& options,
+                                             const ReasonerFactory& factory);
+
+/// The `--json` document: `summary` of the first method (success_rate, spl, distance_gain,
+/// collisions, snapped_subgoals, by_level, episodes_per_second, time_ms_per_step), `methods`
+/// (one summary per method) and `episodes` (every method's records, with the logs of the first).
+Json ToJson(const ObjectNavEvalResult& result, const ObjectNavEvalOptions& options);
+
+/// Writes the pictures of episode `index` of the first method (kept with illustrated_episodes):
+/// `map.png` (the house from above with the trajectory, the subgoals, the robot's final
+/// frontiers and the target instances) and `step_NN.png` (the view of each reasoning step with
+/// its proposed point) into `folder`.
+Status WriteObjectNavEpisodePictures(const ObjectNavEvalResult& result,
+                                     const ObjectNavEvalOptions& options, size_t index,
+                                     const std::filesystem::path& folder);
+
+/// Writes the markdown report (the paper-style table, bar charts, the first episodes' maps and
+/// frames) and its PNG figures into the report's folder. `command` is quoted in it.
+Status WriteObjectNavReport(const ObjectNavEvalResult& result, const ObjectNavEvalOptions& options,
+                            const std::filesystem::path& report_md, const std::string& command);
+
+}  // namespace spatialcot::planner

@@ -1,0 +1,182 @@
+// The SpatialCoT loop of object-goal navigation in the house world: observe (egocentric RGB-D)
+// -> perception -> map (free / occupied / unknown, frontiers, seen objects, rooms) -> the
+// reasoner's subgoal point in the current image (or a view adjustment) -> the geometric layer
+// (back-projection to the floor, snapping to reachable floor, OMPL path on the robot's own map,
+// checked forward moves) -> the agent's discrete actions, until the agent stops or the step
+// budget is spent. When the target is recognized in view, the planner goes to it and stops.
+//
+// The loop reads only the rendered observation and the agent's odometry. The house's ground
+// truth (sim::HouseMap's goal cells and distance fields) is read by the metrics alone: success,
+// SPL and Distance Gain (docs/planner.md, "Object-goal navigation").
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spatialcot/core/geometry.h"
+#include "spatialcot/core/image.h"
+#include "spatialcot/core/io.h"
+#include "spatialcot/planner/perception.h"
+#include "spatialcot/sim/house.h"
+#include "spatialcot/sim/house_episodes.h"
+#include "spatialcot/sim/house_map.h"
+#include "spatialcot/sim/house_render.h"
+#include "spatialcot/vlm/reasoner.h"
+
+namespace spatialcot::planner {
+
+/// Who picks the subgoals. kReasoner asks a vlm::Reasoner (the heuristic, a served model, a
+/// replay); the others are the baselines of the evaluation.
+enum class NavPolicy {
+  kReasoner,
+  /// A random navigable floor point of the current view (seeded).
+  kRandomPoint,
+  /// The nearest frontier of the robot's map (by path length), without semantics.
+  kNearestFrontier,
+  /// The geodesic oracle: the exact shortest path to the nearest target, read from the house's
+  /// ground truth (an upper bound, never a method).
+  kOracle,
+};
+std::string NavPolicyName(NavPolicy policy);
+
+/// One house of an evaluation, built once: the house, its ground-truth map (for the agent's
+/// collision rule and the metrics) and its ray-tracing scene.
+struct NavWorld {
+  sim::House house;
+  sim::HouseMap map;
+  sim::HouseScene scene;
+  static NavWorld Build(const sim::House& house, const sim::HouseMapOptions& map_options = {});
+};
+
+struct NavLoopOptions {
+  NavPolicy policy = NavPolicy::kReasoner;
+  /// Ask for "Thought: ... Action: ..." (on) or the action alone (off; the paper's "direct").
+  bool rationale = true;
+  /// The geometric layer (ours): snapping, paths on the map, checked moves. Off = the paper's
+  /// setting: the agent turns to the raw point's floor position and walks to it in a straight
+  /// line, and the world counts what it runs into.
+  bool geometric_layer = true;
+  Perception perception = Perception::kLabels;
+  /// The reasoner sees the set-of-marks image (room and object names drawn) instead of the plain
+  /// RGB.
+  bool annotated_image = true;
+  /// Camera tilt during navigation (the first action looks down by one 30 degree step): the
+  /// floor from 0.47 m ahead is in view (at a level tilt it starts 1.42 m ahead, and the robot
+  /// could not check its next moves against what it saw). Before stopping it tilts towards the target when its view does not show it.
+  int look_down_steps = 1;
+  /// Unknown map cells are blocked for path planning (false: free, an optimistic planner).
+  bool unknown_blocks = true;
+  /// The robot's disc and the margin kept beyond it on the robot's own map (cells are 5 cm: a
+  /// cell seen free can hide an obstacle's edge up to a cell away; the house world counts a
+  /// collision when the robot's centre enters a cell whose centre is within its radius of an
+  /// obstacle, i.e. up to half a cell diagonal earlier).
+  double robot_radius_m = 0.18;
+  double safety_margin_m = 0.05;
+  /// Actions spent on one subgoal at most before the reasoner is asked again.
+  int max_actions_per_subgoal = 40;
+  /// Replans of one subgoal when a checked move is refused.
+  int max_replans = 3;
+  /// The target counts as recognized when one of its instances shows this many pixels.
+  int recognize_min_pixels = 60;
+  /// The robot stops this close to the recognized target's seen footprint: inside the 1.0 m
+  /// success radius with room for what the view did not show of it.
+  double approach_distance_m = 0.75;
+  /// The reasoner is told a room type is explored when the robot has stood in it and its
+  /// frontiers on the map add up to less than this.
+  double explored_room_max_frontier_m = 1.0;
+  /// NavPolicy::kOracle: its subgoal is the point this far along the exact shortest path.
+  double oracle_lookahead_m = 3.0;
+  /// The wall-clock budget of one OMPL path.
+  double path_time_limit_s = 0.5;
+  /// Odometry noise: Gaussian per forward move on position (m) and per turn on heading (rad)
+  /// of the pose the map is built with; 0 = exact odometry.
+  double odometry_sigma_m = 0.0;
+  double odometry_sigma_rad = 0.0;
+  uint64_t seed = 0;
+  /// Distance Gain's candidate grid: cols x rows image points.
+  int dg_cols = 10;
+  int dg_rows = 10;
+  /// Keep the reasoning frames (with the proposed point drawn) and the robot's map picture.
+  bool keep_images = false;
+  sim::HouseRenderOptions render;
+  /// Throws std::invalid_argument naming the bad option.
+  void Validate() const;
+};
+
+/// One reasoning step: the view, the answer, what the geometric layer made of it, the actions.
+struct NavStepRecord {
+  int step = 0;
+  /// The agent's action count when the step began.
+  int action_index = 0;
+  std::string prompt_id;
+  std::string prompt;
+  std::string raw_answer;
+  /// "go to (0.42, 0.71)", "turn left", "look around", "target", "error: ...".
+  std::string parsed_action;
+  std::optional<Vector2> proposed_norm;
+  /// The floor subgoal executed (F, metres), after snapping.
+  std::optional<Vector2> subgoal_F;
+  bool snapped = false;
+  /// "ompl 3.42 m", "grid ...", "straight line", "unreachable: ...".
+  std::string planning;
+  std::vector<Vector2> path_F;
+  int actions = 0;
+  /// "reached", "blocked", "budget", "stopped at the target", "episode over".
+  std::string outcome;
+  /// Distance Gain of this step (metres) and its candidate count; nullopt when not measured.
+  std::optional<double> distance_gain_m;
+  int dg_candidates = 0;
+  ImageRgb8 frame;
+};
+
+struct NavTimings {
+  double render_ms = 0.0, perception_ms = 0.0, reasoning_ms = 0.0, planning_ms = 0.0;
+};
+
+struct NavEpisodeRecord {
+  std::string episode_id;
+  std::string house;
+  std::string target;
+  int level = 0;
+  std::string method;
+  bool success = false;
+  /// The agent called stop (success also needs the place and the view).
+  bool stopped = false;
+  int steps = 0;
+  double path_length_m = 0.0;
+  double shortest_m = 0.0;
+  double spl = 0.0;
+  /// Geodesic distance to the nearest target at the end.
+  double final_distance_m = 0.0;
+  /// Mean Distance Gain over the episode's measured steps (NaN when none).
+  double distance_gain_m = 0.0;
+  int dg_steps = 0;
+  /// The world's collision count (blocked forward moves).
+  int collisions = 0;
+  int snapped_subgoals = 0;
+  int refused_moves = 0;
+  int reasoner_calls = 0;
+  int reasoner_errors = 0;
+  std::string message;
+  NavTimings time;
+  std::vector<Vector2> trajectory_F;
+  /// The free points of the robot's map's frontiers at the end.
+  std::vector<Vector2> final_frontiers_F;
+  std::vector<NavStepRecord> log;
+  /// keep_images: the robot's own map at the end (scenegraph::DrawNavigationMap), and the house
+  /// from above with the episode drawn on it (set by the evaluation, which holds the house).
+  ImageRgb8 robot_map_picture;
+  ImageRgb8 map_picture;
+};
+
+Json ToJson(const NavStepRecord& step);
+Json ToJson(const NavEpisodeRecord& episode, bool with_log = true);
+
+/// Runs one episode. `reasoner` is used by NavPolicy::kReasoner (may be null otherwise).
+/// Reasoner errors are logged and counted, never thrown. Throws std::invalid_argument on
+/// invalid options or an episode of another house.
+NavEpisodeRecord RunObjectNavEpisode(const sim::ObjectNavEpisode& episode, const NavWorld& world,
+                                     vlm::Reasoner* reasoner, const NavLoopOptions& options);
+
+}  // namespace spatialcot::planner

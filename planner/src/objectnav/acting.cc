@@ -1,0 +1,146 @@
+#include "objectnav/acting.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace spatialcot::planner::objectnav {
+namespace {
+
+double Wrap(double a) {
+  while (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
+  while (a < -std::numbers::pi) a += 2.0 * std::numbers::pi;
+  return a;
+}
+
+Vector2 Heading(const sim::HouseAgentPose& pose) {
+  return Vector2(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad));
+}
+
+// Distance from a point to a closed axis-aligned square cell.
+double DistanceToCell(const solvers::OccupancyGrid& map, const solvers::GridCell& c,
+                      const Vector2& p) {
+  const double res = map.resolution_m;
+  const Vector2 lo = map.origin_m + Vector2(c.col * res, c.row * res);
+  const Vector2 hi = lo + Vector2(res, res);
+  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+  return std::hypot(dx, dy);
+}
+
+}  // namespace
+
+void MotionOptions::Validate() const {
+  if (!(heading_tolerance_rad > 0.0) || heading_tolerance_rad > std::numbers::pi)
+    throw std::invalid_argument("MotionOptions: heading_tolerance_rad must be in (0, pi]");
+  if (!(waypoint_reach_m > 0.0)) throw std::invalid_argument("MotionOptions: waypoint_reach_m must be > 0");
+  if (!(subgoal_reach_m > 0.0)) throw std::invalid_argument("MotionOptions: subgoal_reach_m must be > 0");
+  if (!(robot_radius_m >= 0.0) || !(safety_margin_m >= 0.0))
+    throw std::invalid_argument("MotionOptions: robot_radius_m and safety_margin_m must be >= 0");
+  if (!(forward_step_m > 0.0)) throw std::invalid_argument("MotionOptions: forward_step_m must be > 0");
+}
+
+double PolylineLength(const std::vector<Vector2>& points) {
+  double length = 0.0;
+  for (size_t i = 1; i < points.size(); ++i) length += (points[i] - points[i - 1]).norm();
+  return length;
+}
+
+std::optional<sim::HouseAction> TurnTowards(const sim::HouseAgentPose& pose, const Vector2& p_F,
+                                            double tolerance_rad) {
+  const Vector2 d = p_F - pose.p_F;
+  if (d.norm() < 1e-9) return std::nullopt;
+  const double error = Wrap(std::atan2(d.y(), d.x()) - pose.yaw_rad);
+  if (std::abs(error) <= tolerance_rad) return std::nullopt;
+  return error > 0.0 ? sim::HouseAction::kTurnLeft : sim::HouseAction::kTurnRight;
+}
+
+bool ForwardMoveIsSafe(const sim::HouseAgentPose& pose, const solvers::OccupancyGrid& map,
+                       const MotionOptions& options) {
+  const Vector2 a = pose.p_F;
+  const Vector2 b = a + options.forward_step_m * Heading(pose);
+  const double clearance = options.clearance_m();
+  const double res = map.resolution_m;
+  const solvers::GridCell ca = map.CellAt(a.cwiseMin(b) - Vector2::Constant(clearance + res));
+  const solvers::GridCell cb = map.CellAt(a.cwiseMax(b) + Vector2::Constant(clearance + res));
+  const int samples = std::max(2, static_cast<int>(std::ceil(options.forward_step_m / 0.01)) + 1);
+  for (int row = ca.row; row <= cb.row; ++row) {
+    for (int col = ca.col; col <= cb.col; ++col) {
+      const solvers::GridCell c{col, row};
+      if (!map.IsBlocked(c)) continue;
+      const double at_start = DistanceToCell(map, c, a);
+      // A cell already within the clearance (the robot stands close to a wall it saw late)
+      // may not come nearer; every other cell must keep the clearance all along.
+      const double required = std::min(clearance, at_start - 1e-9);
+      for (int s = 1; s < samples; ++s) {
+        const Vector2 p = a + (b - a) * (static_cast<double>(s) / (samples - 1));
+        if (DistanceToCell(map, c, p) < required) return false;
+      }
+      // The robot itself must never be within its radius of a blocked cell at the end.
+      if (DistanceToCell(map, c, b) < options.robot_radius_m) return false;
+    }
+  }
+  return true;
+}
+
+std::optional<sim::HouseAction> NextActionAlong(const sim::HouseAgentPose& pose,
+                                                const std::vector<Vector2>& waypoints,
+                                                size_t& next_waypoint,
+                                                const solvers::OccupancyGrid& map,
+                                                const MotionOptions& options, bool& blocked) {
+  blocked = false;
+  while (next_waypoint < waypoints.size() &&
+         (waypoints[next_waypoint] - pose.p_F).norm() <=
+             (next_waypoint + 1 == waypoints.size() ? options.subgoal_reach_m
+                                                    : options.waypoint_reach_m)) {
+    ++next_waypoint;
+  }
+  if (next_waypoint >= waypoints.size()) return std::nullopt;
+  const Vector2& target = waypoints[next_waypoint];
+  if (auto turn = TurnTowards(pose, target, options.heading_tolerance_rad)) return turn;
+  if (!ForwardMoveIsSafe(pose, map, options)) {
+    blocked = true;
+    return std::nullopt;
+  }
+  return sim::HouseAction::kMoveForward;
+}
+
+solvers::OccupancyGrid ClearanceGrid(const solvers::OccupancyGrid& map, const Vector2& robot_F,
+                                     const MotionOptions& options) {
+  solvers::OccupancyGrid grid = map.Inflated(options.clearance_m());
+  const double r = options.robot_radius_m;
+  const solvers::GridCell lo = grid.CellAt(robot_F - Vector2::Constant(r));
+  const solvers::GridCell hi = grid.CellAt(robot_F + Vector2::Constant(r));
+  for (int row = lo.row; row <= hi.row; ++row) {
+    for (int col = lo.col; col <= hi.col; ++col) {
+      const solvers::GridCell c{col, row};
+      if (grid.InBounds(c) && (grid.CellCenter(c) - robot_F).norm() <= r) grid.SetBlocked(c, false);
+    }
+  }
+  return grid;
+}
+
+std::optional<Vector2> NearestReachable(const solvers::OccupancyGrid& map, const Vector2& start_F,
+                                        const Vector2& p_F, const std::vector<Vector2>& candidates_F,
+                                        const MotionOptions& options) {
+  const solvers::OccupancyGrid grid = ClearanceGrid(map, start_F, options);
+  const solvers::GridCell start = grid.CellAt(start_F);
+  if (!grid.InBounds(start)) return std::nullopt;
+  const solvers::GridDistanceField field(grid, {start});
+  std::optional<Vector2> best;
+  double best_gap = std::numeric_limits<double>::infinity();
+  for (const Vector2& q : candidates_F) {
+    const solvers::GridCell c = grid.CellAt(q);
+    if (!grid.InBounds(c) || !field.Reachable(c)) continue;
+    const double gap = (q - p_F).norm();
+    if (gap < best_gap) {
+      best_gap = gap;
+      best = grid.CellCenter(c);
+    }
+  }
+  return best;
+}
+
+}  // namespace spatialcot::planner::objectnav

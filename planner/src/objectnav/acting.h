@@ -1,0 +1,74 @@
+// Acting for object-goal navigation: from a subgoal on the floor to the agent's discrete
+// actions. Paths are planned on the robot's own map (never the house's ground truth) and
+// followed by turning towards the next waypoint and moving forward; every forward move is
+// checked against the map before it is taken. Private to the planner.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "spatialcot/core/geometry.h"
+#include "spatialcot/sim/house_agent.h"
+#include "spatialcot/solvers/navigation.h"
+
+namespace spatialcot::planner::objectnav {
+
+struct MotionOptions {
+  /// The agent turns until the next waypoint lies within this of its heading. Half the 30 degree
+  /// turn step (plus a hair), so a turn can always bring the error inside it.
+  double heading_tolerance_rad = 15.5 * 3.14159265358979323846 / 180.0;
+  /// A waypoint is passed when the agent is this close to it (half a forward step: closer
+  /// cannot be guaranteed with 0.25 m steps).
+  double waypoint_reach_m = 0.13;
+  /// A subgoal is reached when the agent is this close to it.
+  double subgoal_reach_m = 0.2;
+  /// The robot's radius and the margin the map keeps beyond it: the map's cells are 5 cm and a
+  /// cell seen free may hide the edge of an obstacle up to a cell away.
+  double robot_radius_m = 0.18;
+  double safety_margin_m = 0.05;
+  double forward_step_m = 0.25;
+  void Validate() const;
+  double clearance_m() const { return robot_radius_m + safety_margin_m; }
+};
+
+/// Why following stopped.
+enum class FollowOutcome { kReached, kBlocked, kBudget, kEpisodeOver };
+
+/// The next action that follows `waypoints` (F, metres, the first is where the path started)
+/// from `pose`, advancing `next_waypoint` past the waypoints already reached. nullopt when the
+/// last waypoint is reached. A forward move whose segment is not free on `map` for the robot's
+/// clearance is never returned: kTurnLeft/kTurnRight keep turning towards the waypoint, and
+/// when the heading is right but the move is unsafe `blocked` is set and nullopt returned.
+std::optional<sim::HouseAction> NextActionAlong(const sim::HouseAgentPose& pose,
+                                                const std::vector<Vector2>& waypoints,
+                                                size_t& next_waypoint,
+                                                const solvers::OccupancyGrid& map,
+                                                const MotionOptions& options, bool& blocked);
+
+/// True when moving forward one step from `pose` keeps the robot's clearance from every blocked
+/// cell of `map` (exact segment test).
+bool ForwardMoveIsSafe(const sim::HouseAgentPose& pose, const solvers::OccupancyGrid& map,
+                       const MotionOptions& options);
+
+/// The turn (left or right) that brings the heading towards `p_F` fastest; nullopt when the
+/// heading is already within the tolerance.
+std::optional<sim::HouseAction> TurnTowards(const sim::HouseAgentPose& pose, const Vector2& p_F,
+                                            double tolerance_rad);
+
+/// Length of a polyline, metres.
+double PolylineLength(const std::vector<Vector2>& points);
+
+/// The free cell of `map` nearest `p_F` among `candidates_F` (points seen as floor in the
+/// current view) that the robot can reach from `start_F` (grid distance field on `map`
+/// inflated by the clearance); nullopt when none is reachable.
+std::optional<Vector2> NearestReachable(const solvers::OccupancyGrid& map, const Vector2& start_F,
+                                        const Vector2& p_F, const std::vector<Vector2>& candidates_F,
+                                        const MotionOptions& options);
+
+/// `map` with the robot's clearance applied (cells whose centre the robot's centre may not
+/// occupy), with the cells under the robot's own disc freed: the robot stands there, so they
+/// are free whatever the map says (a wall seen a cell too close must not freeze it).
+solvers::OccupancyGrid ClearanceGrid(const solvers::OccupancyGrid& map, const Vector2& robot_F,
+                                     const MotionOptions& options);
+
+}  // namespace spatialcot::planner::objectnav

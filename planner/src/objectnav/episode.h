@@ -1,0 +1,104 @@
+// The state of one object-goal episode and its steps (observe, act, go to a subgoal, go to the
+// target), shared by the loop's files. Private to the planner.
+#pragma once
+
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "objectnav/acting.h"
+#include "objectnav/metrics.h"
+#include "spatialcot/planner/objectnav_loop.h"
+#include "spatialcot/scenegraph/egocentric.h"
+#include "spatialcot/scenegraph/navigation_map.h"
+#include "spatialcot/sim/house_agent.h"
+#include "spatialcot/solvers/navigation.h"
+
+namespace spatialcot::planner::objectnav {
+
+/// A subgoal the policy chose: a floor point, or a view adjustment.
+struct Subgoal {
+  enum class Kind { kPoint, kTurnLeft, kTurnRight, kLookAround, kNone };
+  Kind kind = Kind::kNone;
+  /// kPoint: the image point proposed (when the policy answers in the image) and its floor
+  /// point (back-projected, not yet snapped).
+  std::optional<Vector2> image_norm;
+  std::optional<Vector2> floor_F;
+};
+
+class NavEpisode {
+ public:
+  NavEpisode(const sim::ObjectNavEpisode& episode, const NavWorld& world, vlm::Reasoner* reasoner,
+             const NavLoopOptions& options);
+  NavEpisodeRecord Run();
+
+  // --- steps (objectnav_loop.cc) ---
+  /// Renders the true pose, perceives from the odometry pose and integrates into the map.
+  void Observe();
+  /// One action in the world (then Observe). False when the budget is spent or the agent
+  /// stopped (nothing done).
+  bool Act(sim::HouseAction action);
+  bool BudgetLeft() const;
+  /// The recognized target (a map object of the target's category), nullopt when none.
+  std::optional<scenegraph::MapObject> RecognizedTarget() const;
+  /// Plans to a place within approach distance of the target, goes there, faces it, stops.
+  /// False when no such place is reachable on the map (exploration continues).
+  bool GoToTargetAndStop(const scenegraph::MapObject& target, NavStepRecord& step);
+
+  // --- subgoals (subgoals.cc) ---
+  Subgoal ChooseSubgoal(NavStepRecord& step);
+  Subgoal AskReasoner(NavStepRecord& step);
+  Subgoal RandomPoint();
+  Subgoal NearestFrontier();
+  Subgoal OracleSubgoal();
+  /// The floor point shown at an image point of the current view: the perceived pixel's floor
+  /// point when it shows floor, else the ray's meeting with the floor plane (nullopt above the
+  /// horizon).
+  std::optional<Vector2> BackProject(const Vector2& xy_norm) const;
+
+  // --- executing (execute.cc) ---
+  /// The geometric layer: snap, plan on the map, follow with checked moves, replan.
+  void ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step);
+  /// The paper's setting: turn to the raw floor point and walk straight at it.
+  void WalkStraight(const Vector2& p_F, NavStepRecord& step);
+  /// Plans on the map from the odometry pose to p_F; empty when no path.
+  std::vector<Vector2> PlanOnMap(const Vector2& p_F, std::string& how);
+  /// Follows `path` with checked moves; the outcome.
+  FollowOutcome Follow(const std::vector<Vector2>& path, int budget, int& actions);
+  void Turn(sim::HouseAction turn, int times, NavStepRecord& step);
+
+  // --- the reasoner's view (view.cc) ---
+  vlm::NavigationView BuildNavigationView() const;
+
+  // --- helpers ---
+  /// The map as a planning grid (occupied blocked; unknown as the options say).
+  solvers::OccupancyGrid MapGrid() const;
+  const sim::HouseAgentPose& estimate() const { return estimate_; }
+  std::string TargetWords() const;
+  void RecordDistanceGain(const Vector2& executed_F, NavStepRecord& step);
+
+  const sim::ObjectNavEpisode& episode_;
+  const NavWorld& world_;
+  vlm::Reasoner* reasoner_;
+  NavLoopOptions options_;
+  MotionOptions motion_;
+  CandidateGridOptions dg_grid_;
+  scenegraph::EgocentricOptions perception_;
+  sim::HouseAgent agent_;
+  /// The pose the robot believes (odometry); equal to the agent's without odometry noise.
+  sim::HouseAgentPose estimate_;
+  scenegraph::NavigationMap map_;
+  std::optional<sim::HouseObservation> observation_;
+  std::optional<scenegraph::EgocentricView> view_;
+  PinholeCamera camera_estimate_;
+  solvers::GridDistanceField truth_field_;
+  std::mt19937_64 rng_;
+  std::vector<std::string> history_;
+  std::vector<Vector2> visited_subgoals_F_;
+  /// Room types the robot has stood in (by its map), in order.
+  std::vector<std::string> rooms_stood_in_;
+  NavEpisodeRecord record_;
+};
+
+}  // namespace spatialcot::planner::objectnav

@@ -1,0 +1,254 @@
+// The object-goal loop: the episode's state, observing and acting, going to a recognized
+// target, and the episode's end (metrics from the house's ground truth).
+#include "spatialcot/planner/objectnav_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "objectnav/episode.h"
+#include "objectnav/pictures.h"
+#include "spatialcot/core/words.h"
+
+namespace spatialcot::planner {
+namespace {
+
+// Reasoning-step frames kept per episode (keep_images): enough for a report's strip.
+constexpr size_t kMaxKeptFrames = 16;
+
+double Ms(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+sim::HouseAgent CreateAgent(const sim::ObjectNavEpisode& episode, const NavWorld& world) {
+  Result<sim::HouseAgent> agent = sim::HouseAgent::Create(world.map, episode.start);
+  if (!agent.ok()) {
+    throw std::invalid_argument("episode " + episode.episode_id + ": " + agent.status().message());
+  }
+  return std::move(agent).value();
+}
+
+}  // namespace
+
+std::string NavPolicyName(NavPolicy policy) {
+  switch (policy) {
+    case NavPolicy::kReasoner: return "reasoner";
+    case NavPolicy::kRandomPoint: return "random point";
+    case NavPolicy::kNearestFrontier: return "nearest frontier";
+    case NavPolicy::kOracle: return "geodesic oracle";
+  }
+  return "?";
+}
+
+NavWorld NavWorld::Build(const sim::House& house, const sim::HouseMapOptions& map_options) {
+  return NavWorld{house, sim::HouseMap::Build(house, map_options), sim::HouseScene::Build(house)};
+}
+
+void NavLoopOptions::Validate() const {
+  auto check = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("NavLoopOptions: ") + what);
+  };
+  check(look_down_steps >= 0 && look_down_steps <= 2, "look_down_steps must be in [0, 2]");
+  check(robot_radius_m > 0.0 && safety_margin_m >= 0.0,
+        "robot_radius_m must be > 0 and safety_margin_m >= 0");
+  check(max_actions_per_subgoal >= 1, "max_actions_per_subgoal must be >= 1");
+  check(max_replans >= 0, "max_replans must be >= 0");
+  check(recognize_min_pixels >= 1, "recognize_min_pixels must be >= 1");
+  check(approach_distance_m > 0.0 && approach_distance_m < 1.0,
+        "approach_distance_m must be in (0, 1) (the success radius is 1 m)");
+  check(path_time_limit_s > 0.0, "path_time_limit_s must be > 0");
+  check(odometry_sigma_m >= 0.0 && odometry_sigma_rad >= 0.0, "odometry sigmas must be >= 0");
+  check(dg_cols >= 1 && dg_rows >= 1, "dg_cols and dg_rows must be >= 1");
+  render.Validate();
+}
+
+namespace objectnav {
+
+NavEpisode::NavEpisode(const sim::ObjectNavEpisode& episode, const NavWorld& world,
+                       vlm::Reasoner* reasoner, const NavLoopOptions& options)
+    : episode_(episode),
+      world_(world),
+      reasoner_(reasoner),
+      options_(options),
+      agent_(CreateAgent(episode, world)),
+      estimate_(episode.start),
+      camera_estimate_(sim::HouseAgentCamera(episode.start, options.render.camera)),
+      truth_field_(world.map.ObjectTypeField(episode.target_type)),
+      rng_(options.seed ^ std::hash<std::string>{}(episode.episode_id)) {
+  options_.Validate();
+  if (options_.policy == NavPolicy::kReasoner && reasoner_ == nullptr)
+    throw std::invalid_argument("RunObjectNavEpisode: NavPolicy::kReasoner needs a reasoner");
+  motion_.robot_radius_m = options_.robot_radius_m;
+  motion_.safety_margin_m = options_.safety_margin_m;
+  dg_grid_.cols = options_.dg_cols;
+  dg_grid_.rows = options_.dg_rows;
+  const sim::HouseSensorLabels labels = sim::HouseSensorLabelsOf(world_.scene);
+  perception_.label_categories = labels.label_categories;
+  perception_.label_regions = labels.label_regions;
+  perception_.segment_by_labels = options_.perception == Perception::kLabels;
+  perception_.max_range_m = options_.render.max_range_m;
+  record_.episode_id = episode.episode_id;
+  record_.house = episode.house_file + "#" + std::to_string(episode.house_index);
+  record_.target = episode.target_type;
+  record_.level = episode.level;
+  record_.shortest_m = truth_field_.Distance(world_.map.CellAt(episode.start.p_F));
+  record_.trajectory_F.push_back(episode.start.p_F);
+}
+
+std::string NavEpisode::TargetWords() const { return TypeWords(episode_.target_type); }
+
+bool NavEpisode::BudgetLeft() const {
+  return !agent_.stopped() && agent_.steps() < episode_.max_steps;
+}
+
+void NavEpisode::Observe() {
+  auto t0 = std::chrono::steady_clock::now();
+  sim::HouseRenderOptions render = options_.render;
+  render.seed = options_.render.seed ^ (static_cast<uint64_t>(agent_.steps()) * 0x9E3779B97F4A7C15ULL);
+  observation_ = sim::RenderHouse(world_.scene, agent_.pose(), render);
+  record_.time.render_ms += Ms(t0);
+  t0 = std::chrono::steady_clock::now();
+  camera_estimate_ = sim::HouseAgentCamera(estimate_, options_.render.camera);
+  Result<scenegraph::EgocentricView> view =
+      scenegraph::PerceiveEgocentric(observation_->cloud, camera_estimate_, perception_);
+  if (!view.ok()) {
+    // A broken invariant: the renderer's cloud always matches its camera.
+    throw std::logic_error("egocentric perception: " + view.status().message());
+  }
+  view_ = std::move(view).value();
+  map_.Integrate(*view_, camera_estimate_);
+  const std::string room = map_.RegionAt(estimate_.p_F);
+  if (!room.empty() &&
+      std::find(rooms_stood_in_.begin(), rooms_stood_in_.end(), room) == rooms_stood_in_.end()) {
+    rooms_stood_in_.push_back(room);
+  }
+  record_.time.perception_ms += Ms(t0);
+}
+
+bool NavEpisode::Act(sim::HouseAction action) {
+  if (!BudgetLeft()) return false;
+  const sim::HouseAgentPose before = agent_.pose();
+  const sim::HouseStepResult r = agent_.Step(action);
+  const sim::HouseAgentPose& after = agent_.pose();
+  // Odometry: the true motion in the robot's own frame, with noise, applied to the estimate.
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double dyaw = after.yaw_rad - before.yaw_rad;
+  const Vector2 d_F = after.p_F - before.p_F;
+  const double c = std::cos(estimate_.yaw_rad - before.yaw_rad);
+  const double s = std::sin(estimate_.yaw_rad - before.yaw_rad);
+  Vector2 d_est(c * d_F.x() - s * d_F.y(), s * d_F.x() + c * d_F.y());
+  if (r.moved_m > 0.0 && options_.odometry_sigma_m > 0.0) {
+    d_est += options_.odometry_sigma_m * Vector2(n01(rng_), n01(rng_));
+  }
+  estimate_.p_F += d_est;
+  estimate_.yaw_rad += dyaw;
+  if ((action == sim::HouseAction::kTurnLeft || action == sim::HouseAction::kTurnRight) &&
+      options_.odometry_sigma_rad > 0.0) {
+    estimate_.yaw_rad += options_.odometry_sigma_rad * n01(rng_);
+  }
+  estimate_.tilt_rad = after.tilt_rad;
+  record_.path_length_m += r.moved_m;
+  if (r.moved_m > 0.0) record_.trajectory_F.push_back(after.p_F);
+  if (action != sim::HouseAction::kStop) Observe();
+  return true;
+}
+
+std::optional<scenegraph::MapObject> NavEpisode::RecognizedTarget() const {
+  const std::string want = NormalizeWords(episode_.target_type);
+  std::optional<scenegraph::MapObject> best;
+  for (const scenegraph::MapObject& o : map_.objects()) {
+    if (NormalizeWords(o.category) != want || o.max_pixels < options_.recognize_min_pixels) continue;
+    const double d = (o.p_W.head<2>() - estimate_.p_F).norm();
+    if (!best || d < (best->p_W.head<2>() - estimate_.p_F).norm()) best = o;
+  }
+  return best;
+}
+
+NavEpisodeRecord NavEpisode::Run() {
+  const auto t_start = std::chrono::steady_clock::now();
+  Observe();
+  for (int i = 0; i < options_.look_down_steps; ++i) Act(sim::HouseAction::kLookDown);
+  int step_index = 0;
+  while (BudgetLeft()) {
+    NavStepRecord step;
+    step.step = step_index++;
+    step.action_index = agent_.steps();
+    if (const auto target = RecognizedTarget()) {
+      step.parsed_action = "target";
+      if (GoToTargetAndStop(*target, step)) {
+        record_.log.push_back(std::move(step));
+        break;
+      }
+    }
+    const Subgoal subgoal = ChooseSubgoal(step);
+    if (options_.keep_images && record_.log.size() < kMaxKeptFrames) {
+      step.frame = DrawStepFrame(observation_->rgb, camera_estimate_, subgoal.image_norm,
+                                 subgoal.floor_F,
+                                 "step " + std::to_string(step.step) + ": " + step.parsed_action);
+    }
+    ExecuteSubgoal(subgoal, step);
+    step.actions = agent_.steps() - step.action_index;
+    record_.log.push_back(std::move(step));
+  }
+  // The end: the world's judgement (ground truth) of where the agent stopped and what it saw.
+  record_.steps = agent_.steps();
+  record_.stopped = agent_.stopped();
+  record_.collisions = agent_.collisions();
+  const solvers::GridCell at = world_.map.CellAt(agent_.pose().p_F);
+  record_.final_distance_m = truth_field_.Distance(at);
+  bool target_visible = false;
+  if (observation_) {
+    for (const auto& [object, pixels] : sim::VisibleObjectPixels(world_.scene, *observation_)) {
+      if (pixels >= 1 && NormalizeWords(world_.house.objects[object].object_type) ==
+                             NormalizeWords(episode_.target_type)) {
+        target_visible = true;
+      }
+    }
+  }
+  record_.success = record_.stopped && record_.final_distance_m == 0.0 && target_visible;
+  record_.spl =
+      SuccessWeightedPathLength(record_.success, record_.shortest_m, record_.path_length_m);
+  double dg_sum = 0.0;
+  for (const NavStepRecord& s : record_.log) {
+    if (s.distance_gain_m) {
+      dg_sum += *s.distance_gain_m;
+      ++record_.dg_steps;
+    }
+  }
+  record_.distance_gain_m = record_.dg_steps > 0 ? dg_sum / record_.dg_steps
+                                                 : std::numeric_limits<double>::quiet_NaN();
+  if (!record_.success) {
+    record_.message = !record_.stopped ? "the step budget ran out"
+                      : record_.final_distance_m > 0.0
+                          ? "stopped " + std::to_string(record_.final_distance_m) +
+                                " m (geodesic) from the nearest " + episode_.target_type
+                          : "stopped near the target without it in view";
+  }
+  for (const SceneFrontier& f : map_.Frontiers()) record_.final_frontiers_F.push_back(f.free_point_F.head<2>());
+  if (options_.keep_images) {
+    scenegraph::NavigationMapImageOptions image;
+    image.regions = true;
+    record_.robot_map_picture = scenegraph::DrawNavigationMap(map_, image);
+  }
+  (void)t_start;
+  return std::move(record_);
+}
+
+}  // namespace objectnav
+
+NavEpisodeRecord RunObjectNavEpisode(const sim::ObjectNavEpisode& episode, const NavWorld& world,
+                                     vlm::Reasoner* reasoner, const NavLoopOptions& options) {
+  if (sim::HouseFileName(world.house) != episode.house_file ||
+      world.house.index != episode.house_index) {
+    throw std::invalid_argument("RunObjectNavEpisode: episode " + episode.episode_id +
+                                " is of house " + episode.house_file + "#" +
+                                std::to_string(episode.house_index) + ", not " + world.house.name);
+  }
+  objectnav::NavEpisode run(episode, world, reasoner, options);
+  return run.Run();
+}
+
+}  // namespace spatialcot::planner
