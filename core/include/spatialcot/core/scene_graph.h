@@ -66,10 +66,43 @@ struct SceneRelation {
   double distance_m = 0.0;
 };
 
+/// A region of the floor (a room as far as it has been seen), in the graph's frame F with the
+/// floor in F's xy plane (navigation maps: F = the world frame W, z up).
+struct SceneRegion {
+  int id = 0;
+  /// What the region is, e.g. a room type ("Kitchen"); empty when unknown.
+  std::string label;
+  /// Mean of the region's floor points (cell centres), metres.
+  Vector3 centroid_F = Vector3::Zero();
+  double area_m2 = 0.0;
+  /// Outline in F's xy plane (CCW): the convex hull of the region's cells.
+  Polygon2 outline_F;
+};
+
+/// A frontier: a cluster of seen free floor next to unseen space, where exploring may continue.
+struct SceneFrontier {
+  int id = 0;
+  /// Mean of the frontier's cells (it may lie off the free floor for a curved frontier).
+  Vector3 centroid_F = Vector3::Zero();
+  /// A free point of the frontier, the one nearest its centroid: a place to go to.
+  Vector3 free_point_F = Vector3::Zero();
+  /// Number of frontier cells, and their count times the cell size (its length, roughly).
+  int size_cells = 0;
+  double size_m = 0.0;
+  /// Label (room type) of the region the frontier's cells lie in, by majority; empty if unknown.
+  std::string region_label;
+};
+
 /// Lookups follow Has/Find (nullptr)/Get (throws std::out_of_range).
 struct SceneGraph {
   std::string frame = "camera";
   SupportSurface support;
+  /// The floor, when the scene has one apart from the support (navigation: the floor is also
+  /// the support; tabletop graphs leave it empty).
+  std::optional<SupportSurface> floor;
+  /// Floor regions (rooms) and frontiers; empty for tabletop graphs.
+  std::vector<SceneRegion> regions;
+  std::vector<SceneFrontier> frontiers;
   std::vector<SceneObject> objects;
   std::vector<SceneRelation> relations;
   /// For organized clouds: per input point, the object id, -1 for the support, -2 for nothing.

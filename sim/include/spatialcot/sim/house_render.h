@@ -161,6 +161,18 @@ HouseObservation RenderHouse(const HouseScene& scene, const PinholeCamera& camer
 /// colour for objects (a fixed table for common types, a hashed hue for the others).
 std::array<uint8_t, 3> HouseSurfaceColour(const HouseScene& scene, uint32_t label);
 
+/// What a robot's semantic sensor tells of a scene's instance labels (Habitat's semantic sensor
+/// gives instance categories and region categories), for egocentric perception
+/// (scenegraph/egocentric.h: EgocentricOptions::label_categories, label_regions).
+struct HouseSensorLabels {
+  /// Instance label -> category name (HouseScene::categories(): "floor", "wall", "ceiling",
+  /// "door frame", object types).
+  std::map<uint32_t, std::string> label_categories;
+  /// Floor and ceiling instance labels -> the room type of their room.
+  std::map<uint32_t, std::string> label_regions;
+};
+HouseSensorLabels HouseSensorLabelsOf(const HouseScene& scene);
+
 /// Visible pixels of each object in a frame: House::objects index -> pixel count (objects not
 /// seen are absent). For "is the target in view" checks.
 std::map<int, int> VisibleObjectPixels(const HouseScene& scene,
