@@ -202,7 +202,7 @@ NavEpisodeRecord NavEpisode::Run() {
   bool target_visible = false;
   if (observation_) {
     for (const auto& [object, pixels] : sim::VisibleObjectPixels(world_.scene, *observation_)) {
-      if (pixels >= 1 && NormalizeWords(world_.house.objects[object].object_type) ==
+      if (pixels >= 1 && NormalizeWords(world_.house.objects[object].type) ==
                              NormalizeWords(episode_.target_type)) {
         target_visible = true;
       }
