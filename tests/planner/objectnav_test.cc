@@ -1,0 +1,285 @@
+// The object-goal loop: acting (turns, checked forward moves), the metrics (SPL, Distance Gain),
+// whole episodes in tiny-val houses (the oracle succeeds, no method of ours collides, the same
+// episode twice is the same record), and `eval objectnav` / `run objectnav` through the CLI.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "../data_files.h"
+#include "objectnav/acting.h"
+#include "objectnav/metrics.h"
+#include "spatialcot/planner/objectnav_eval.h"
+#include "spatialcot/planner/objectnav_loop.h"
+#include "spatialcot/sim/house.h"
+#include "spatialcot/sim/house_episodes.h"
+#include "spatialcot/vlm/heuristic.h"
+
+namespace spatialcot::planner {
+namespace {
+
+namespace fs = std::filesystem;
+using objectnav::MotionOptions;
+
+const std::string kBin = SPATIALCOT_BIN_DIR "/spatialcot";
+
+int RunCli(const std::string& args) {
+  const std::string cmd = kBin + " " + args + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string Bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+solvers::OccupancyGrid WallAhead() {
+  // 4 m x 4 m at 5 cm, a wall along x = 2.0 m.
+  solvers::OccupancyGrid g = solvers::OccupancyGrid::Empty(80, 80, 0.05);
+  for (int row = 0; row < 80; ++row) g.SetBlocked({40, row});
+  return g;
+}
+
+TEST(ObjectNavActingTest, TurnsTowardsAPointTheShortWay) {
+  sim::HouseAgentPose pose;
+  pose.p_F = {1.0, 1.0};
+  pose.yaw_rad = 0.0;
+  EXPECT_EQ(objectnav::TurnTowards(pose, {1.0, 2.0}, 0.27), sim::HouseAction::kTurnLeft);
+  EXPECT_EQ(objectnav::TurnTowards(pose, {1.0, 0.0}, 0.27), sim::HouseAction::kTurnRight);
+  EXPECT_EQ(objectnav::TurnTowards(pose, {2.0, 1.1}, 0.27), std::nullopt);
+}
+
+TEST(ObjectNavActingTest, AForwardMoveIntoAWallIsRefusedAndOneAwayFromItIsNot) {
+  const solvers::OccupancyGrid g = WallAhead();
+  MotionOptions m;
+  sim::HouseAgentPose pose;
+  pose.p_F = {1.6, 2.0};
+  pose.yaw_rad = 0.0;  // facing the wall 0.4 m ahead: a step leaves 0.15 m, under the clearance
+  EXPECT_FALSE(objectnav::ForwardMoveIsSafe(pose, g, m));
+  pose.yaw_rad = std::numbers::pi;  // facing away
+  EXPECT_TRUE(objectnav::ForwardMoveIsSafe(pose, g, m));
+  pose.p_F = {1.0, 2.0};
+  pose.yaw_rad = 0.0;  // 1 m from the wall: the step keeps 0.75 m
+  EXPECT_TRUE(objectnav::ForwardMoveIsSafe(pose, g, m));
+  // Close to the wall already (seen late): moving along it, not nearer, is allowed.
+  pose.p_F = {1.82, 2.0};
+  pose.yaw_rad = std::numbers::pi / 2;
+  EXPECT_TRUE(objectnav::ForwardMoveIsSafe(pose, g, m));
+}
+
+TEST(ObjectNavActingTest, FollowingAPathTurnsThenMovesThenArrives) {
+  const solvers::OccupancyGrid g = solvers::OccupancyGrid::Empty(80, 80, 0.05);
+  MotionOptions m;
+  sim::HouseAgentPose pose;
+  pose.p_F = {1.0, 1.0};
+  pose.yaw_rad = std::numbers::pi / 2;
+  const std::vector<Vector2> path = {{1.0, 1.0}, {2.0, 1.0}};
+  size_t next = 1;
+  bool blocked = false;
+  EXPECT_EQ(objectnav::NextActionAlong(pose, path, next, g, m, blocked), sim::HouseAction::kTurnRight);
+  pose.yaw_rad = 0.0;
+  EXPECT_EQ(objectnav::NextActionAlong(pose, path, next, g, m, blocked),
+            sim::HouseAction::kMoveForward);
+  pose.p_F = {1.9, 1.0};
+  EXPECT_EQ(objectnav::NextActionAlong(pose, path, next, g, m, blocked), std::nullopt);
+  EXPECT_FALSE(blocked);
+}
+
+TEST(ObjectNavMetricsTest, SplIsTheShortestOverTheLongerOfTheTwoOnSuccessOnly) {
+  EXPECT_DOUBLE_EQ(objectnav::SuccessWeightedPathLength(true, 5.0, 10.0), 0.5);
+  EXPECT_DOUBLE_EQ(objectnav::SuccessWeightedPathLength(true, 5.0, 4.0), 1.0);
+  EXPECT_DOUBLE_EQ(objectnav::SuccessWeightedPathLength(false, 5.0, 5.0), 0.0);
+}
+
+// tiny-val, loaded once; nullptr when absent.
+const sim::HouseFile* TinyVal() {
+  static const sim::HouseFile* file = []() -> const sim::HouseFile* {
+    const Result<fs::path> houses = FindDataFile("houses/procthor/tiny-val.jsonl.gz");
+    const Result<fs::path> db = FindDataFile("houses/procthor/asset-database.json");
+    if (!houses.ok() || !db.ok()) return nullptr;
+    const Result<sim::AssetDatabase> assets = sim::AssetDatabase::Read(*db);
+    if (!assets.ok()) return nullptr;
+    Result<sim::HouseFile> f = sim::ReadHouseFile(*houses, *assets);
+    return f.ok() ? new sim::HouseFile(std::move(f).value()) : nullptr;
+  }();
+  return file;
+}
+
+#define TINY_VAL_OR_SKIP()                                                     \
+  SPATIALCOT_DATA_OR_SKIP(tiny_val_path, "houses/procthor/tiny-val.jsonl.gz"); \
+  SPATIALCOT_DATA_OR_SKIP(assets_path, "houses/procthor/asset-database.json"); \
+  ASSERT_NE(TinyVal(), nullptr) << "tiny-val is present but does not load";    \
+  const std::vector<sim::House>& houses = TinyVal()->houses
+
+std::vector<sim::ObjectNavEpisode> Episodes(const std::vector<sim::House>& houses, int n,
+                                            uint64_t seed) {
+  sim::ObjectNavEpisodeOptions o;
+  o.n = n;
+  o.seed = seed;
+  return sim::GenerateObjectNavEpisodes(houses, o).episodes;
+}
+
+const sim::House& HouseOf(const std::vector<sim::House>& houses, const sim::ObjectNavEpisode& e) {
+  for (const sim::House& h : houses) {
+    if (h.index == e.house_index) return h;
+  }
+  throw std::logic_error("no house");
+}
+
+TEST(ObjectNavMetricsTest, DistanceGainOfTheBestCandidateIsPositiveAndOfTheWorstNegative) {
+  TINY_VAL_OR_SKIP();
+  const auto episodes = Episodes(houses, 4, 3);
+  ASSERT_FALSE(episodes.empty());
+  const sim::ObjectNavEpisode& e = episodes.front();
+  const NavWorld world = NavWorld::Build(HouseOf(houses, e));
+  const solvers::GridDistanceField field = world.map.ObjectTypeField(e.target_type);
+  sim::HouseAgentPose pose = e.start;
+  pose.tilt_rad = -std::numbers::pi / 6;
+  const sim::HouseObservation obs = sim::RenderHouse(world.scene, pose);
+  objectnav::CandidateGridOptions grid;
+  double best = std::numeric_limits<double>::infinity(), worst = -1.0;
+  Vector2 best_p, worst_p;
+  for (const Vector2& xy : objectnav::CandidateImagePoints(grid)) {
+    const auto p = objectnav::ExactFloorPointAt(obs, xy);
+    if (!p) continue;
+    const auto d = objectnav::GeodesicAt(world.map, field, *p, grid.snap_m);
+    if (!d) continue;
+    if (*d < best) best = *d, best_p = *p;
+    if (*d > worst) worst = *d, worst_p = *p;
+  }
+  ASSERT_LT(best, worst) << "the start view shows too little floor";
+  const auto dg_best = objectnav::MeasureDistanceGain(world.map, field, obs, best_p, grid);
+  const auto dg_worst = objectnav::MeasureDistanceGain(world.map, field, obs, worst_p, grid);
+  ASSERT_TRUE(dg_best && dg_worst);
+  EXPECT_GT(dg_best->gain_m(), 0.0);
+  EXPECT_LT(dg_worst->gain_m(), 0.0);
+  EXPECT_GE(dg_best->candidates, 2);
+}
+
+NavEpisodeRecord RunOne(const std::vector<sim::House>& houses, const sim::ObjectNavEpisode& e,
+                        NavPolicy policy, bool layer = true) {
+  const NavWorld world = NavWorld::Build(HouseOf(houses, e));
+  NavLoopOptions o;
+  o.policy = policy;
+  o.geometric_layer = layer;
+  auto reasoner = vlm::MakeHeuristicReasoner();
+  return RunObjectNavEpisode(e, world, reasoner.get(), o);
+}
+
+TEST(ObjectNavLoopTest, TheOracleFindsTheTargetWithoutCollision) {
+  TINY_VAL_OR_SKIP();
+  const auto episodes = Episodes(houses, 4, 11);
+  ASSERT_EQ(episodes.size(), 4u);
+  for (const auto& e : episodes) {
+    const NavEpisodeRecord r = RunOne(houses, e, NavPolicy::kOracle);
+    EXPECT_TRUE(r.success) << e.episode_id << ": " << r.message;
+    EXPECT_EQ(r.collisions, 0) << e.episode_id;
+    EXPECT_GT(r.spl, 0.3) << e.episode_id;
+  }
+}
+
+TEST(ObjectNavLoopTest, OursNeverCollidesAndTheSameEpisodeTwiceIsTheSameRecord) {
+  TINY_VAL_OR_SKIP();
+  const auto episodes = Episodes(houses, 4, 5);
+  ASSERT_FALSE(episodes.empty());
+  int successes = 0;
+  for (const auto& e : episodes) {
+    const NavEpisodeRecord r = RunOne(houses, e, NavPolicy::kReasoner);
+    EXPECT_EQ(r.collisions, 0) << e.episode_id;
+    EXPECT_LE(r.steps, e.max_steps);
+    EXPECT_GT(r.reasoner_calls, 0);
+    successes += r.success ? 1 : 0;
+  }
+  EXPECT_GE(successes, 1);
+  const NavEpisodeRecord a = RunOne(houses, episodes.front(), NavPolicy::kReasoner);
+  const NavEpisodeRecord b = RunOne(houses, episodes.front(), NavPolicy::kReasoner);
+  Json ja = ToJson(a), jb = ToJson(b);
+  ja.erase("time_ms");
+  jb.erase("time_ms");
+  EXPECT_EQ(ja, jb);
+}
+
+TEST(ObjectNavLoopTest, ABadEpisodeOrAMissingReasonerIsACallerError) {
+  TINY_VAL_OR_SKIP();
+  const auto episodes = Episodes(houses, 1, 2);
+  ASSERT_FALSE(episodes.empty());
+  const NavWorld world = NavWorld::Build(HouseOf(houses, episodes.front()));
+  NavLoopOptions o;
+  EXPECT_THROW(RunObjectNavEpisode(episodes.front(), world, nullptr, o), std::invalid_argument);
+  sim::ObjectNavEpisode other = episodes.front();
+  other.house_index += 1;
+  auto reasoner = vlm::MakeHeuristicReasoner();
+  EXPECT_THROW(RunObjectNavEpisode(other, world, reasoner.get(), o), std::invalid_argument);
+  o.approach_distance_m = 1.5;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
+class ObjectNavCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("objectnav_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(ObjectNavCliTest, EvalWritesTheSummaryKeysTheReportAndIsDeterministic) {
+  SPATIALCOT_DATA_OR_SKIP(houses, "houses/procthor/tiny-val.jsonl.gz");
+  const std::string args = "eval objectnav --houses " + houses.string() +
+                           " --episodes 2 --seed 4 --baselines frontier --no-progress";
+  ASSERT_EQ(RunCli(args + " --json " + (dir_ / "a.json").string() + " --report " +
+                   (dir_ / "report" / "nav.md").string() + " --illustrate 1"),
+            0);
+  ASSERT_EQ(RunCli(args + " --json " + (dir_ / "b.json").string()), 0);
+  const Json a = Json::parse(Bytes(dir_ / "a.json"));
+  for (const char* key : {"success_rate", "spl", "distance_gain", "collisions", "snapped_subgoals",
+                          "by_level", "episodes_per_second", "time_ms_per_step"}) {
+    EXPECT_TRUE(a["summary"].contains(key)) << key;
+  }
+  ASSERT_EQ(a["methods"].size(), 2u);
+  EXPECT_EQ(a["episodes"].size(), 4u);
+  EXPECT_EQ(a["summary"]["collisions"], 0);
+  const Json b = Json::parse(Bytes(dir_ / "b.json"));
+  for (size_t i = 0; i < a["episodes"].size(); ++i) {
+    Json ea = a["episodes"][i], eb = b["episodes"][i];
+    for (Json* e : {&ea, &eb}) e->erase("time_ms");
+    EXPECT_EQ(ea, eb) << i;
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "report" / "nav.md"));
+  EXPECT_TRUE(fs::exists(dir_ / "report" / "nav_success.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "report" / "nav_episode_0_map.png"));
+}
+
+TEST_F(ObjectNavCliTest, ABadHousesFileIsRefusedAndKeepsEarlierOutput) {
+  const fs::path out = dir_ / "keep.json";
+  { std::ofstream(out) << "{\"earlier\": true}"; }
+  EXPECT_EQ(RunCli("eval objectnav --houses " + (dir_ / "missing.jsonl").string() +
+                   " --episodes 1 --no-progress --json " + out.string()),
+            2);
+  EXPECT_EQ(Bytes(out), "{\"earlier\": true}");
+}
+
+TEST_F(ObjectNavCliTest, RunWritesTheStepLogAndPictures) {
+  SPATIALCOT_DATA_OR_SKIP(houses, "houses/procthor/tiny-val.jsonl.gz");
+  const int rc = RunCli("run objectnav --houses " + houses.string() + " --seed 7 --level 1 --json " +
+                        (dir_ / "run.json").string() + " --frames " + (dir_ / "frames").string());
+  EXPECT_TRUE(rc == 0 || rc == 1) << rc;  // success or failure of the episode, not an error
+  const Json j = Json::parse(Bytes(dir_ / "run.json"));
+  EXPECT_TRUE(j.contains("log"));
+  EXPECT_GT(j["log"].size(), 0u);
+  EXPECT_TRUE(fs::exists(dir_ / "frames" / "map.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "frames" / "step_00.png"));
+}
+
+}  // namespace
+}  // namespace spatialcot::planner
