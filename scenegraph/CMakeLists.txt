@@ -3,7 +3,11 @@ spatialcot_add_module(scenegraph
   SOURCES
     src/builder.cc
     src/cloud_io.cc
+    src/egocentric.cc
+    src/egocentric_geometric.cc
     src/geometry2d.cc
+    src/navigation_map.cc
+    src/navigation_map_views.cc
     src/neighbours.cc
     src/queries.cc
     src/render.cc

@@ -108,13 +108,46 @@ Json ToJson(const SceneGraph& g) {
     if (r.relation == "near") j["distance_m"] = r.distance_m;
     relations.push_back(j);
   }
-  return Json{{"frame", g.frame},
-              {"support",
-               {{"normal", Vec(g.support.normal)},
-                {"offset", g.support.offset},
-                {"n_inliers", g.support.n_inliers}}},
-              {"objects", objects},
-              {"relations", relations}};
+  Json out{{"frame", g.frame},
+           {"support",
+            {{"normal", Vec(g.support.normal)},
+             {"offset", g.support.offset},
+             {"n_inliers", g.support.n_inliers}}},
+           {"objects", objects},
+           {"relations", relations}};
+  // Navigation graphs only: tabletop graphs keep their JSON unchanged.
+  if (g.floor) {
+    out["floor"] = {{"normal", Vec(g.floor->normal)},
+                    {"offset", g.floor->offset},
+                    {"n_inliers", g.floor->n_inliers}};
+  }
+  if (!g.regions.empty()) {
+    Json regions = Json::array();
+    for (const SceneRegion& r : g.regions) {
+      Json outline = Json::array();
+      for (const Vector2& p : r.outline_F) outline.push_back({p.x(), p.y()});
+      regions.push_back({{"id", r.id},
+                         {"label", r.label.empty() ? Json(nullptr) : Json(r.label)},
+                         {"centroid", Vec(r.centroid_F)},
+                         {"area_m2", r.area_m2},
+                         {"outline", outline}});
+    }
+    out["regions"] = regions;
+  }
+  if (!g.frontiers.empty()) {
+    Json frontiers = Json::array();
+    for (const SceneFrontier& f : g.frontiers) {
+      frontiers.push_back(
+          {{"id", f.id},
+           {"centroid", Vec(f.centroid_F)},
+           {"free_point", Vec(f.free_point_F)},
+           {"size_cells", f.size_cells},
+           {"size_m", f.size_m},
+           {"region", f.region_label.empty() ? Json(nullptr) : Json(f.region_label)}});
+    }
+    out["frontiers"] = frontiers;
+  }
+  return out;
 }
 
 std::optional<Vector2> VisiblePointOf(const SceneGraph& graph, int object_id,

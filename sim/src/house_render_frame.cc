@@ -205,6 +205,22 @@ HouseObservation RenderHouse(const HouseScene& scene, const PinholeCamera& camer
   return obs;
 }
 
+HouseSensorLabels HouseSensorLabelsOf(const HouseScene& scene) {
+  HouseSensorLabels out;
+  const std::vector<HouseInstance>& instances = scene.instances();
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const HouseInstance& inst = instances[i];
+    const uint32_t label = static_cast<uint32_t>(i + 1);
+    out.label_categories[label] = scene.categories()[inst.category];
+    const bool room_surface =
+        inst.surface == HouseSurface::kFloor || inst.surface == HouseSurface::kCeiling;
+    if (room_surface && inst.index >= 0 && inst.index < int(scene.house().rooms.size())) {
+      out.label_regions[label] = scene.house().rooms[inst.index].type;
+    }
+  }
+  return out;
+}
+
 std::map<int, int> VisibleObjectPixels(const HouseScene& scene, const HouseObservation& obs) {
   std::map<int, int> pixels;
   for (const uint32_t l : obs.label_image) {

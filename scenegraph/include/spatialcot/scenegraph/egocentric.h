@@ -98,14 +98,24 @@ struct EgocentricOptions {
   /// cluster_distance_per_m times their range (the spacing of samples grows with range).
   double cluster_distance_m = 0.05;
   double cluster_distance_per_m = 0.02;
-  /// Geometric walls: samples whose normal is within wall_max_normal_z of horizontal (|n_z|),
-  /// connected when their normals differ by less than wall_normal_angle_deg, form a wall when
-  /// the patch reaches wall_min_top_m above the floor (furniture stays lower) and spans at least
-  /// wall_min_pixels.
+  /// Geometric walls: samples whose normal is nearly horizontal (|n_z| < wall_max_normal_z),
+  /// 4-connected when their normals differ by less than wall_normal_angle_deg and they are
+  /// coplanar within the cluster distance, form a wall patch; a patch of at least
+  /// wall_min_pixels is a wall when it reaches wall_min_top_m above the floor (furniture stays
+  /// lower), or, cut by the image's top edge near the camera, when it is at least
+  /// wall_min_width_m wide and reaches wall_min_top_wide_m (wider and taller than a counter or a
+  /// sofa's back).
   double wall_max_normal_z = 0.2;
   double wall_normal_angle_deg = 12.0;
   double wall_min_top_m = 2.05;
+  double wall_min_width_m = 1.5;
+  double wall_min_top_wide_m = 1.3;
   int wall_min_pixels = 800;
+  /// Normals: the samples are box-filtered over (2 r + 1)^2 samples (r =
+  /// normal_smoothing_samples) against the depth noise (2 mm x depth^2), then differenced
+  /// normal_step_samples apart.
+  int normal_smoothing_samples = 2;
+  int normal_step_samples = 3;
 
   void Validate() const;
 };
@@ -177,6 +187,9 @@ struct EgocentricView {
   std::vector<uint8_t> pixel_class;
   /// Number of samples used (valid, within range).
   int n_samples = 0;
+  /// The objects came from instance labels (EgocentricOptions::segment_by_labels), so their
+  /// labels identify them across views.
+  bool segmented_by_labels = false;
 
   PixelClass ClassAt(int u, int v) const {
     return static_cast<PixelClass>(pixel_class[size_t(v) * width + u]);

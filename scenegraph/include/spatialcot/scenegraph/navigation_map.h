@@ -56,8 +56,9 @@ struct NavigationMapOptions {
   double occupied_weight = 2.0;
   /// Frontier clusters with fewer cells are dropped.
   int min_frontier_cells = 6;
-  /// Geometric objects (label 0) of one category are the same object when their centroids are
-  /// closer than this (floor plane); labelled objects are matched by their instance label.
+  /// Objects of views segmented by labels are matched by instance label; otherwise (geometric
+  /// mode) an object is a map object of the same category whose centroid is closer than this
+  /// (floor plane), else a new one.
   double object_merge_distance_m = 0.6;
 
   void Validate() const;
@@ -77,6 +78,8 @@ struct MapObject {
   int last_step = 0;
   int views = 0;
   int max_pixels = 0;
+  /// Sum of its pixels over the views (the weight of p_W).
+  int64_t total_pixels = 0;
 };
 
 /// A room as far as seen: the free cells whose floor carried its region label.
@@ -126,6 +129,8 @@ class NavigationMap {
   /// Free cells 4-adjacent to an unknown one, in 8-connected clusters of at least
   /// min_frontier_cells; ordered by size (largest first), then position. In W (z = floor).
   std::vector<SceneFrontier> Frontiers() const;
+  /// Per cell (row-major) the id of the frontier it belongs to (as in Frontiers()), -1 none.
+  std::vector<int> FrontierCellIds() const;
   const std::vector<MapObject>& objects() const { return objects_; }
   /// Rooms as far as seen, ordered by label.
   std::vector<MapRegion> regions() const;
@@ -148,7 +153,10 @@ class NavigationMap {
  private:
   void GrowToHold(const Vector2& min_W, const Vector2& max_W);
   void FuseObjects(const EgocentricView& view);
+  void CarveRays(const Vector2& cam_W, const std::vector<size_t>& floor_cells,
+                 std::vector<uint8_t>& free) const;
   MapCell StateOf(size_t i) const;
+  std::vector<SceneFrontier> FrontiersWithCells(std::vector<std::vector<int>>* cells) const;
 
   NavigationMapOptions options_;
   int width_ = 0;
