@@ -24,6 +24,19 @@ void CheckOutputInRange(const vlm::ReasonerOutput& out) {
           "relation point outside [0, 1]");
   }
   Check(out.action != vlm::ActionKind::kMove || out.move.has_value(), "kMove without a move");
+  Check((out.action == vlm::ActionKind::kAdjustView) == out.adjustment.has_value(),
+        "a view adjustment without kAdjustView, or kAdjustView without one");
+}
+
+// FormatViewAdjustmentAnswer "round-trips through ParseAnswer with kNavigation" (vlm/parse.h).
+void CheckAdjustmentRoundTrip(const vlm::ReasonerOutput& out) {
+  if (!out.adjustment) return;
+  const std::string text = vlm::FormatViewAdjustmentAnswer("", *out.adjustment, "target");
+  vlm::ParseOptions options;
+  options.kind = vlm::TaskKind::kNavigation;
+  const Result<vlm::ReasonerOutput> again = vlm::ParseAnswer(text, options);
+  Check(again.ok() && again->adjustment == out.adjustment,
+        "formatted view adjustment does not parse back: " + text);
 }
 
 // FormatManipulationAnswer "round-trips through ParseAnswer (to two decimals)" (vlm/parse.h).
@@ -72,6 +85,7 @@ int FuzzVlmAnswer(const uint8_t* data, size_t size) {
       Check(any->output.raw_text == text, "raw_text differs from the answer");
       CheckOutputInRange(any->output);
       if (any->kind == vlm::TaskKind::kTabletop) CheckManipulationRoundTrip(any->output);
+      CheckAdjustmentRoundTrip(any->output);
       (void)vlm::OutputToJson(any->output);
     }
     return 0;
@@ -82,6 +96,7 @@ int FuzzVlmAnswer(const uint8_t* data, size_t size) {
     Check(out->raw_text == text, "raw_text differs from the answer");
     CheckOutputInRange(*out);
     if (options.kind == vlm::TaskKind::kTabletop) CheckManipulationRoundTrip(*out);
+    CheckAdjustmentRoundTrip(*out);
     (void)vlm::OutputToJson(*out);
   }
   return 0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "spatialcot/vlm/parse.h"
@@ -204,6 +205,28 @@ TEST(Noise, ValidateAndErrorsPassThrough) {
   const auto out = MakeNoisyReasoner(std::make_unique<Failing>(), options)->Propose(Step(0));
   ASSERT_FALSE(out.ok());
   EXPECT_EQ(out.status().code(), StatusCode::kUnavailable);
+}
+
+TEST(Noise, LeavesViewAdjustmentsAlone) {
+  ReasonerOutput turn;
+  turn.action = ActionKind::kAdjustView;
+  turn.adjustment = ViewAdjustment::kTurnLeft;
+  turn.thought = "The hall is on my left.";
+  turn.raw_text = FormatViewAdjustmentAnswer(turn.thought, *turn.adjustment, "bed");
+  NoiseOptions o;
+  o.sigma = 0.2;
+  o.hallucinate_prob = 1.0;
+  o.omit_prob = 1.0;
+  o.swap_prob = 1.0;
+  auto noisy = MakeNoisyReasoner(std::make_unique<FixedReasoner>(turn), o);
+  for (int step = 0; step < 20; ++step) {
+    auto out = noisy->Propose(Step(step));
+    ASSERT_TRUE(out.ok()) << out.status();
+    EXPECT_EQ(out->action, ActionKind::kAdjustView);
+    EXPECT_EQ(out->adjustment, ViewAdjustment::kTurnLeft);
+    EXPECT_TRUE(out->points.empty());
+    EXPECT_EQ(out->raw_text, turn.raw_text);
+  }
 }
 
 }  // namespace

@@ -107,6 +107,12 @@ void CheckEntry(const Json& e) {
   if (x.contains("answer")) {
     EXPECT_EQ(out.answer, x["answer"].get<std::string>());
   }
+  if (x.contains("adjustment")) {
+    ASSERT_TRUE(out.adjustment.has_value());
+    EXPECT_EQ(ViewAdjustmentName(*out.adjustment), x["adjustment"].get<std::string>());
+  } else {
+    EXPECT_FALSE(out.adjustment.has_value());
+  }
   if (x.contains("thought_contains")) {
     EXPECT_NE(out.thought.find(x["thought_contains"].get<std::string>()), std::string::npos)
         << "thought: " << out.thought;

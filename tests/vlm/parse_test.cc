@@ -195,5 +195,95 @@ TEST(ParseAnswer, JsonOfAnOutput) {
   EXPECT_FALSE(j.contains("answer"));
 }
 
+// ---- navigation view adjustments (the project's grammar, docs/vlm.md) -------------------------
+
+Result<ReasonerOutput> ParseNavigation(const std::string& text) {
+  ParseOptions po;
+  po.kind = TaskKind::kNavigation;
+  return ParseAnswer(text, po);
+}
+
+TEST(ParseViewAdjustment, RecognizesTurnsAndLookAround) {
+  const std::pair<const char*, ViewAdjustment> cases[] = {
+      {"Thought: The hall is behind me.\nAction: I should turn left to find the bed.",
+       ViewAdjustment::kTurnLeft},
+      {"Action: I should turn right to find the bed.", ViewAdjustment::kTurnRight},
+      {"I should look around to find the alarm clock.", ViewAdjustment::kLookAround},
+      {"turn left", ViewAdjustment::kTurnLeft},
+      {"Turn to the right.", ViewAdjustment::kTurnRight},
+      {"Action: [I should turn a bit to the left to find the sofa.]", ViewAdjustment::kTurnLeft},
+      {"**Action:** look around", ViewAdjustment::kLookAround},
+      // The target's name is not read as a turn.
+      {"I should turn right to find the left shoe.", ViewAdjustment::kTurnRight},
+  };
+  for (const auto& [text, adjustment] : cases) {
+    auto out = ParseNavigation(text);
+    ASSERT_TRUE(out.ok()) << text << ": " << out.status();
+    EXPECT_EQ(out->action, ActionKind::kAdjustView) << text;
+    ASSERT_TRUE(out->adjustment.has_value()) << text;
+    EXPECT_EQ(*out->adjustment, adjustment) << text;
+    EXPECT_TRUE(out->points.empty()) << text;
+  }
+  auto thought = ParseNavigation("Thought: The hall is behind me.\nAction: turn left");
+  ASSERT_TRUE(thought.ok());
+  EXPECT_EQ(thought->thought, "The hall is behind me.");
+  // A go-to is still a go-to, even when its thought talks about turning.
+  auto go = ParseNavigation(
+      "Thought: I could turn left.\nAction: I should go to (0.30, 0.82) to "
+      "find the dishwasher.");
+  ASSERT_TRUE(go.ok()) << go.status();
+  EXPECT_EQ(go->action, ActionKind::kGoTo);
+  EXPECT_FALSE(go->adjustment.has_value());
+}
+
+TEST(ParseViewAdjustment, RefusesMalformedAdjustmentsWithAClearMessage) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"I should turn to find the bed.", "turns without a direction"},
+      {"I should turn around to find the bed.", "turns around"},
+      {"Action: turn left, then turn right", "two different view adjustments"},
+      {"Action: I should turn left and go to (0.30, 0.82) to find the bed.",
+       "turn left and gives coordinates"},
+      {"Action: turn left\nAction: turn right", "two conflicting actions"},
+      {"Action: I should go to (0.30, 0.82) to find the bed.\nAction: turn left",
+       "two conflicting actions"},
+  };
+  for (const auto& [text, message] : cases) {
+    auto out = ParseNavigation(text);
+    ASSERT_FALSE(out.ok()) << text;
+    EXPECT_EQ(out.status().code(), StatusCode::kInvalidArgument) << text;
+    EXPECT_NE(out.status().message().find(message), std::string::npos)
+        << text << ": " << out.status();
+  }
+  // With no point and no adjustment, the error names both forms.
+  auto none = ParseNavigation("I should go to the kitchen to find the dishwasher.");
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.status().message().find("turn left"), std::string::npos) << none.status();
+}
+
+TEST(ParseViewAdjustment, FormatRoundTripsAndAnyKindRecognizesIt) {
+  for (ViewAdjustment a :
+       {ViewAdjustment::kTurnLeft, ViewAdjustment::kTurnRight, ViewAdjustment::kLookAround}) {
+    const std::string text = FormatViewAdjustmentAnswer("The door is behind me.", a, "bed");
+    auto out = ParseNavigation(text);
+    ASSERT_TRUE(out.ok()) << text << ": " << out.status();
+    EXPECT_EQ(out->adjustment, a) << text;
+    EXPECT_EQ(out->thought, "The door is behind me.");
+    auto any = ParseAnswerOfAnyKind(text);
+    ASSERT_TRUE(any.ok()) << text << ": " << any.status();
+    EXPECT_EQ(any->kind, TaskKind::kNavigation) << text;
+    EXPECT_EQ(any->output.adjustment, a);
+    const Json j = OutputToJson(any->output);
+    EXPECT_EQ(j["action"], "adjust_view");
+    EXPECT_EQ(j["adjustment"], ViewAdjustmentName(a));
+  }
+  EXPECT_EQ(FormatViewAdjustmentAnswer("", ViewAdjustment::kTurnLeft, "alarm clock"),
+            "Action: I should turn left to find the alarm clock.");
+  EXPECT_EQ(ViewAdjustmentWords(ViewAdjustment::kLookAround), "look around");
+  EXPECT_EQ(ActionKindName(ActionKind::kAdjustView), "adjust_view");
+  auto bare = ParseAnswerOfAnyKind("turn right");
+  ASSERT_TRUE(bare.ok()) << bare.status();
+  EXPECT_EQ(bare->output.adjustment, ViewAdjustment::kTurnRight);
+}
+
 }  // namespace
 }  // namespace spatialcot::vlm

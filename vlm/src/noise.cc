@@ -77,7 +77,8 @@ class NoisyReasoner : public Reasoner {
         break;
       }
       case ActionKind::kAnswer:
-        break;  // no coordinates
+      case ActionKind::kAdjustView:
+        break;  // no coordinates: a view adjustment passes through unchanged
     }
     return out;
   }

@@ -576,6 +576,73 @@ Sections SplitSections(const std::string& cleaned) {
   return out;
 }
 
+/// The words of a text, lower case (letters, digits, apostrophes).
+std::vector<std::string> LowerWords(std::string_view text) {
+  std::vector<std::string> words;
+  std::string current;
+  for (char c : Lower(text)) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '\'') {
+      current.push_back(c);
+    } else if (!current.empty()) {
+      words.push_back(current);
+      current.clear();
+    }
+  }
+  if (!current.empty()) words.push_back(current);
+  return words;
+}
+
+/// The view adjustment a navigation action names ("turn left", "turn to the right", "look
+/// around"), read before its "to find ..." part; nullopt when it names none. Errors: two
+/// different adjustments, "turn around", a turn without a direction when `has_points` is false.
+Result<std::optional<ViewAdjustment>> FindViewAdjustment(const std::string& action,
+                                                         bool has_points) {
+  std::string head = Lower(StripDecoration(action));
+  if (const size_t find = head.find("to find"); find != std::string::npos) head.resize(find);
+  const std::vector<std::string> w = LowerWords(head);
+  static const std::set<std::string> kTurn = {"turn", "turning", "rotate", "look", "looking"};
+  static const std::set<std::string> kFiller = {"to",     "towards", "toward",   "the",    "a",
+                                                "bit",    "little",  "slightly", "my",     "head",
+                                                "camera", "view",    "more",     "further"};
+  std::optional<ViewAdjustment> found;
+  bool directionless_turn = false;
+  for (size_t i = 0; i < w.size(); ++i) {
+    if (!kTurn.count(w[i])) continue;
+    size_t j = i + 1;
+    while (j < w.size() && j < i + 5 && kFiller.count(w[j])) ++j;
+    const std::string next = j < w.size() ? w[j] : "";
+    std::optional<ViewAdjustment> here;
+    if (next == "left") here = ViewAdjustment::kTurnLeft;
+    if (next == "right") here = ViewAdjustment::kTurnRight;
+    if (next == "around" || next == "round") {
+      if (w[i] == "look" || w[i] == "looking") {
+        here = ViewAdjustment::kLookAround;
+      } else {
+        return InvalidArgumentError(
+            "the action " + Abbreviate(action) +
+            " turns around, which is no view adjustment of the grammar; expected 'turn left', "
+            "'turn right' or 'look around'");
+      }
+    }
+    if (!here) {
+      directionless_turn = directionless_turn || w[i] == "turn" || w[i] == "rotate";
+      continue;
+    }
+    if (found && *found != *here) {
+      return InvalidArgumentError("the action " + Abbreviate(action) +
+                                  " names two different view adjustments; expected one of "
+                                  "'turn left', 'turn right', 'look around'");
+    }
+    found = here;
+  }
+  if (!found && directionless_turn && !has_points) {
+    return InvalidArgumentError("the action " + Abbreviate(action) +
+                                " turns without a direction; expected 'turn left', 'turn right' "
+                                "or 'look around'");
+  }
+  return found;
+}
+
 /// Interprets one action text.
 Result<ReasonerOutput> ParseAction(const std::string& action, const std::vector<Vector2>& points,
                                    const ParseOptions& options) {
@@ -626,6 +693,19 @@ Result<ReasonerOutput> ParseAction(const std::string& action, const std::vector<
         out.action = ActionKind::kDone;
         return out;
       }
+      SPATIALCOT_ASSIGN_OR_RETURN(const std::optional<ViewAdjustment> adjustment,
+                                  FindViewAdjustment(stripped, !points.empty()));
+      if (adjustment && !points.empty()) {
+        return InvalidArgumentError("conflicting action " + Abbreviate(stripped) + ": it says " +
+                                    ViewAdjustmentWords(*adjustment) +
+                                    " and gives coordinates; expected a point or a view "
+                                    "adjustment, not both");
+      }
+      if (adjustment) {
+        out.action = ActionKind::kAdjustView;
+        out.adjustment = adjustment;
+        return out;
+      }
       std::vector<Vector2> unique;
       for (const auto& p : points) {
         if (std::none_of(unique.begin(), unique.end(), [&](const Vector2& u) { return u == p; }))
@@ -634,7 +714,8 @@ Result<ReasonerOutput> ParseAction(const std::string& action, const std::vector<
       if (unique.empty()) {
         return InvalidArgumentError("the action " + Abbreviate(stripped) +
                                     " has no coordinates; expected 'I should go to (x, y) to "
-                                    "find ...'");
+                                    "find ...' or 'I should turn left / turn right / look "
+                                    "around to find ...'");
       }
       if (unique.size() > 1) {
         return InvalidArgumentError("the action " + Abbreviate(stripped) + " names " +
@@ -684,7 +765,9 @@ Result<ReasonerOutput> ParseAction(const std::string& action, const std::vector<
 }
 
 bool SameOutput(const ReasonerOutput& a, const ReasonerOutput& b) {
-  if (a.action != b.action || a.answer != b.answer || a.points != b.points) return false;
+  if (a.action != b.action || a.answer != b.answer || a.points != b.points ||
+      a.adjustment != b.adjustment)
+    return false;
   if (a.move.has_value() != b.move.has_value()) return false;
   if (a.move && (a.move->start_norm != b.move->start_norm || a.move->end_norm != b.move->end_norm))
     return false;
@@ -1011,8 +1094,28 @@ std::string ActionKindName(ActionKind kind) {
       return "points";
     case ActionKind::kAnswer:
       return "answer";
+    case ActionKind::kAdjustView:
+      return "adjust_view";
   }
   return "unknown";
+}
+
+std::string ViewAdjustmentName(ViewAdjustment adjustment) {
+  switch (adjustment) {
+    case ViewAdjustment::kTurnLeft:
+      return "turn_left";
+    case ViewAdjustment::kTurnRight:
+      return "turn_right";
+    case ViewAdjustment::kLookAround:
+      return "look_around";
+  }
+  return "unknown";
+}
+
+std::string ViewAdjustmentWords(ViewAdjustment adjustment) {
+  std::string words = ViewAdjustmentName(adjustment);
+  std::replace(words.begin(), words.end(), '_', ' ');
+  return words;
 }
 
 Json OutputToJson(const ReasonerOutput& output) {
@@ -1053,6 +1156,7 @@ Json OutputToJson(const ReasonerOutput& output) {
     j["relations"] = relations;
   }
   if (!output.answer.empty()) j["answer"] = output.answer;
+  if (output.adjustment) j["adjustment"] = ViewAdjustmentName(*output.adjustment);
   return j;
 }
 
@@ -1107,6 +1211,14 @@ std::string FormatNavigationAnswer(const std::string& thought, const Vector2& po
   std::string text;
   if (!Trim(thought).empty()) text += "Thought: " + Trim(thought) + "\n";
   text += "Action: I should go to " + FormatPoint(point_norm) + " to find the " + target + ".";
+  return text;
+}
+
+std::string FormatViewAdjustmentAnswer(const std::string& thought, ViewAdjustment adjustment,
+                                       const std::string& target) {
+  std::string text;
+  if (!Trim(thought).empty()) text += "Thought: " + Trim(thought) + "\n";
+  text += "Action: I should " + ViewAdjustmentWords(adjustment) + " to find the " + target + ".";
   return text;
 }
 

@@ -276,6 +276,32 @@ add("nav_garbage", "The image shows a living room with a couch.", err("invalid_a
 add("nav_pixels_auto_large", "I should go to (1500, 1000) to find the bed.", {"ok": True, "action": "goto", "points": [[0.78125, 1000 / 1080]]},
     fmt="auto", kind="navigation", size=[1920, 1080])
 
+# ---------------------------------------------------------------- navigation view adjustments
+# The project's grammar (docs/vlm.md): instead of a point, "I should turn left / turn right / look
+# around to find the X."
+def adjust(a, **kw):
+    d = {"ok": True, "action": "adjust_view", "adjustment": a, "points": []}
+    d.update(kw)
+    return d
+
+
+for i, (words, a, target) in enumerate([("turn left", "turn_left", "bed"), ("turn right", "turn_right", "sofa"),
+                                        ("look around", "look_around", "alarm clock")]):
+    add(f"nav_adjust_cot_{a}_0", f"Thought: The hallway is not in view; the {target} is probably in a room behind me.\n"
+        f"Action: I should {words} to find the {target}.", adjust(a, thought_contains="hallway"), kind="navigation")
+    add(f"nav_adjust_bare_{a}", words, adjust(a, thought_empty=True), kind="navigation")
+add("nav_adjust_to_the_left", "Action: [I should turn to the left to find the toilet.]", adjust("turn_left"), kind="navigation")
+add("nav_adjust_json", json.dumps({"thought": "Nothing useful ahead.", "action": "I should look around to find the fridge."}),
+    adjust("look_around", thought_contains="Nothing useful"), kind="navigation")
+add("nav_adjust_target_named_left", "I should turn right to find the left shoe.", adjust("turn_right"), kind="navigation")
+add("nav_adjust_no_direction", "Action: I should turn to find the bed.", err("invalid_argument", "without a direction"), kind="navigation")
+add("nav_adjust_turn_around", "Action: I should turn around to find the bed.", err("invalid_argument", "turns around"), kind="navigation")
+add("nav_adjust_two", "Action: turn left, then turn right", err("invalid_argument", "two different view adjustments"), kind="navigation")
+add("nav_adjust_with_point", "Action: I should turn left and go to (0.30, 0.82) to find the bed.",
+    err("invalid_argument", "gives coordinates"), kind="navigation")
+add("nav_adjust_conflicting", "Action: turn left\nAction: I should go to (0.30, 0.82) to find the bed.",
+    err("invalid_argument", "two conflicting actions"), kind="navigation")
+
 # ---------------------------------------------------------------- alignment
 def answer(text, **kw):
     d = {"ok": True, "action": "answer", "answer": text}

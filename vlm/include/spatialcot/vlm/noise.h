@@ -29,7 +29,9 @@ struct NoiseOptions {
 
 /// Perturbs the inner backend's outputs. The random stream is seeded by (seed, episode_id, step),
 /// so a run is reproducible and independent of call order. raw_text is rewritten in the fixed
-/// grammar (parse.h) to match the perturbed output. Errors of the inner backend pass through.
+/// grammar (parse.h) to match the perturbed output. Go-to answers are perturbed; view
+/// adjustments (kAdjustView) and alignment words pass through unchanged. Errors of the inner
+/// backend pass through.
 /// name() is "noisy(<inner>)". Calls options.Validate().
 std::unique_ptr<Reasoner> MakeNoisyReasoner(std::unique_ptr<Reasoner> inner,
                                             const NoiseOptions& options);

@@ -9,8 +9,10 @@
 // (0.55, 0.40) left_of the plate (0.60, 0.45)"): ImageMove::label, IntendedRelation labels.
 // Without rationale only the Action line (the "Action:" label itself may be omitted).
 // Navigation: "Thought: ... Action: I should go to (x, y) to find the dishwasher." or the bare
-// sentence. Alignment: "yes"/"no", a category, a relation sentence, "Detected couch(s): [...]",
-// or a point.
+// sentence; or, instead of a point, a view adjustment (the project's grammar, docs/vlm.md):
+// "Action: I should turn left to find the dishwasher." ("turn right", "look around"; also bare
+// "turn left", "turn to the left"). Alignment: "yes"/"no", a category, a relation sentence,
+// "Detected couch(s): [...]", or a point.
 //
 // Coordinates are returned normalized ([0, 1], origin top-left, x right, y down) whatever the
 // model's format. See docs/vlm.md for the auto-detection rules and every accepted variant.
@@ -68,12 +70,18 @@ Result<KindedOutput> ParseAnswerOfAnyKind(const std::string& text, ParseOptions 
 /// "tabletop", "navigation", "alignment".
 std::string TaskKindName(TaskKind kind);
 
-/// "move", "done", "goto", "points", "answer".
+/// "move", "done", "goto", "points", "answer", "adjust_view".
 std::string ActionKindName(ActionKind kind);
+
+/// "turn_left", "turn_right", "look_around" (the CLI's JSON "adjustment").
+std::string ViewAdjustmentName(ViewAdjustment adjustment);
+/// "turn left", "turn right", "look around" (the answer grammar's words).
+std::string ViewAdjustmentWords(ViewAdjustment adjustment);
 
 /// The CLI's JSON of a parsed answer: {"thought", "action", "points": [[x, y], ...]} plus
 /// "move": [[x, y], [x, y]], "plan": [[[x, y], [x, y]], ...], "relations": [{"relation",
-/// "subject", "reference"}, ...] and "answer" when present. Points normalized.
+/// "subject", "reference"}, ...], "answer" and "adjustment" ("turn_left", "turn_right",
+/// "look_around") when present. Points normalized.
 Json OutputToJson(const ReasonerOutput& output);
 
 /// "move (0.31, 0.62) to (0.55, 0.40)". Throws std::invalid_argument for coordinates outside
@@ -91,5 +99,11 @@ std::string FormatManipulationAnswer(const ReasonerOutput& output, bool with_rat
 /// only when `thought` is not empty). Throws std::invalid_argument for a point outside [0, 1].
 std::string FormatNavigationAnswer(const std::string& thought, const Vector2& point_norm,
                                    const std::string& target);
+
+/// "Thought: <thought>\nAction: I should turn left to find the <target>." ("turn right", "look
+/// around"; the Thought line only when `thought` is not empty). Round-trips through ParseAnswer
+/// with kNavigation.
+std::string FormatViewAdjustmentAnswer(const std::string& thought, ViewAdjustment adjustment,
+                                       const std::string& target);
 
 }  // namespace spatialcot::vlm

@@ -26,8 +26,12 @@ enum class TaskKind {
 };
 
 /// What a navigation observation shows, for backends that reason from structure rather than
-/// pixels (the heuristic). Filled by the navigation planner from its perception; never the
-/// target's true position.
+/// pixels (the heuristic). Filled by the navigation planner from the robot's own perception and
+/// map (odometry, what it has seen so far); never the house's ground truth or the target's true
+/// position. Distances are metres on the floor from the robot; bearings are radians relative to
+/// the robot's heading, positive to the left (counter-clockwise seen from above), in [-pi, pi].
+/// A negative distance means "not known". Room types use the training names ("Kitchen",
+/// "LivingRoom"); "" means unknown.
 struct NavigationView {
   /// A region of the image: the room type it belongs to (e.g. "Kitchen", "" when unknown), a
   /// representative image point and whether that point is navigable floor.
@@ -35,12 +39,61 @@ struct NavigationView {
     std::string room_type;
     Vector2 point_norm = Vector2::Zero();
     bool navigable = true;
+    /// Floor distance from the robot to the region's point; negative when unknown.
+    double distance_m = -1.0;
+    /// The robot's map says this place was already visited or explored (no unknown cells left
+    /// near it).
+    bool explored = false;
+  };
+  /// A frontier in view (free map cells next to unknown ones, clustered).
+  struct Frontier {
+    /// An image point on navigable floor next to the frontier.
+    Vector2 point_norm = Vector2::Zero();
+    /// The room type of the region it is in or leads to; "" unknown.
+    std::string room_type;
+    /// Length of the frontier (metres).
+    double size_m = 0.0;
+    double distance_m = -1.0;
+    double bearing_rad = 0.0;
+  };
+  /// A door or opening in view.
+  struct Door {
+    /// An image point on the navigable floor of the doorway (or just before it).
+    Vector2 point_norm = Vector2::Zero();
+    /// The room type on the robot's side; "" unknown.
+    std::string room_type_here;
+    /// The room type beyond the door when the robot has seen it; "" unknown.
+    std::string room_type_beyond;
+    double distance_m = -1.0;
+    double bearing_rad = 0.0;
+  };
+  /// An object of the map (seen earlier) that is out of view.
+  struct RememberedObject {
+    std::string type;
+    double distance_m = -1.0;
+    double bearing_rad = 0.0;
+  };
+  /// A frontier of the map that is out of view.
+  struct RememberedFrontier {
+    double bearing_rad = 0.0;
+    double distance_m = -1.0;
+    std::string room_type;
+    /// Length of the frontier (metres); 0 when unknown.
+    double size_m = 0.0;
   };
   std::vector<Region> regions;
   /// Objects recognized in the image: type and image point.
   std::vector<std::pair<std::string, Vector2>> visible_objects;
   /// The object to find ("dishwasher").
   std::string target_object;
+  std::vector<Frontier> frontiers;
+  std::vector<Door> doors;
+  std::vector<RememberedObject> remembered_objects;
+  std::vector<RememberedFrontier> remembered_frontiers;
+  /// Room types the robot has already explored (each once).
+  std::vector<std::string> rooms_visited;
+  /// The room type the robot stands in; "" unknown.
+  std::string current_room_type;
 };
 
 /// Everything a backend may see. Pointers are non-owning and may be null where a backend does not
@@ -91,11 +144,19 @@ struct IntendedRelation {
 };
 
 enum class ActionKind {
-  kMove,    // tabletop: move(start, end)
-  kDone,    // tabletop: the layout is reached
-  kGoTo,    // navigation: go to a point
-  kPoints,  // alignment generation: one or more points
-  kAnswer,  // alignment understanding: a word or sentence (yes/no, a category, a relation)
+  kMove,        // tabletop: move(start, end)
+  kDone,        // tabletop: the layout is reached
+  kGoTo,        // navigation: go to a point
+  kPoints,      // alignment generation: one or more points
+  kAnswer,      // alignment understanding: a word or sentence (yes/no, a category, a relation)
+  kAdjustView,  // navigation: turn or look around instead of going to a point
+};
+
+/// How a navigation answer adjusts the view instead of giving a subgoal point.
+enum class ViewAdjustment {
+  kTurnLeft,    // turn in place to the left (counter-clockwise)
+  kTurnRight,   // turn in place to the right (clockwise)
+  kLookAround,  // turn in place through a full circle to see everything around
 };
 
 /// A parsed model answer.
@@ -114,6 +175,8 @@ struct ReasonerOutput {
   std::vector<Vector2> points;
   /// kAnswer.
   std::string answer;
+  /// kAdjustView: how to change the view.
+  std::optional<ViewAdjustment> adjustment;
 };
 
 /// A VLM backend. Propose returns an error Status for expected failures (timeout, refused
