@@ -1,6 +1,7 @@
 # spatialcot::vlm: prompts, answer parsing, reasoner backends. One source per line.
 spatialcot_add_module(vlm SOURCES
   src/heuristic.cc
+  src/heuristic_navigation.cc
   src/heuristic_room_priors.cc
   src/heuristic_room_priors_data.cc
   src/heuristic_tabletop.cc

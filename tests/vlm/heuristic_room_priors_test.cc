@@ -219,7 +219,7 @@ TEST(HeuristicNavigation, GoesToTheMostLikelyRoomWhenTheTargetIsNotVisible) {
   ASSERT_EQ(out->points.size(), 1u);
   EXPECT_NEAR(out->points[0].x(), 0.7, 1e-9);
   EXPECT_NEAR(out->points[0].y(), 0.6, 1e-9);
-  EXPECT_NE(out->thought.find("most likely in the kitchen"), std::string::npos) << out->thought;
+  EXPECT_NE(out->thought.find("usually in a kitchen"), std::string::npos) << out->thought;
   EXPECT_NE(out->raw_text.find("Action: I should go to (0.70, 0.60) to find the fridge."),
             std::string::npos)
       << out->raw_text;
@@ -249,14 +249,19 @@ TEST(HeuristicNavigation, GoesToAVisibleTarget) {
   EXPECT_NE(out->thought.find("I can see the Dishwasher"), std::string::npos) << out->thought;
 }
 
-TEST(HeuristicNavigation, ErrorsWithoutAView) {
+TEST(HeuristicNavigation, ErrorsWithoutAViewOrTarget) {
   ReasonerInput in;
   in.kind = TaskKind::kNavigation;
   EXPECT_EQ(MakeHeuristicReasoner()->Propose(in).status().code(), StatusCode::kFailedPrecondition);
   NavigationView view;
   view.target_object = "fridge";
+  // Nothing navigable in view and nothing remembered: it looks around (heuristic_navigation_test).
   view.regions = {{"Kitchen", {0.7, 0.6}, false}};
-  EXPECT_FALSE(Navigate(view).ok());
+  auto look = Navigate(view);
+  ASSERT_TRUE(look.ok()) << look.status();
+  EXPECT_EQ(look->adjustment, ViewAdjustment::kLookAround);
+  view.target_object.clear();
+  EXPECT_EQ(Navigate(view).status().code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace

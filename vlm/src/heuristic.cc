@@ -1,5 +1,5 @@
-// The heuristic reasoner: turns the tabletop plan (heuristic_tabletop.cc) or the room priors
-// (heuristic_room_priors.cc) into a model-like answer in the fixed grammar, then parses that
+// The heuristic reasoner: turns the tabletop plan (heuristic_tabletop.cc) or the navigation
+// choice (heuristic_navigation.cc) into a model-like answer in the fixed grammar, then parses that
 // answer with ParseAnswer like any other backend's.
 #include "spatialcot/vlm/heuristic.h"
 
@@ -15,29 +15,6 @@
 
 namespace spatialcot::vlm {
 namespace {
-
-// "LivingRoom" -> "living room".
-std::string RoomWords(const std::string& type) {
-  std::string out;
-  for (size_t i = 0; i < type.size(); ++i) {
-    const char c = type[i];
-    if (c == '_') {
-      out.push_back(' ');
-      continue;
-    }
-    if (std::isupper(static_cast<unsigned char>(c)) && i > 0 && !out.empty() && out.back() != ' ') {
-      out.push_back(' ');
-    }
-    out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-  }
-  return out;
-}
-
-std::string Percent(double p) {
-  std::ostringstream os;
-  os << static_cast<int>(std::lround(100.0 * p)) << "%";
-  return os.str();
-}
 
 class HeuristicReasoner final : public Reasoner {
  public:
@@ -165,77 +142,14 @@ class HeuristicReasoner final : public Reasoner {
           "the heuristic reasoner needs ReasonerInput::navigation (regions, visible objects, "
           "target) for navigation");
     }
-    const NavigationView& view = *input.navigation;
-    const std::string target = view.target_object;
-    if (target.empty()) {
-      return InvalidArgumentError("heuristic navigation: NavigationView::target_object is empty");
-    }
-    const RoomPriors& priors =
-        options_.room_priors != nullptr ? *options_.room_priors : RoomPriors::Embedded();
-    const std::string key = CanonicalTypeName(target);
-    Vector2 goal;
-    std::string thought;
-    bool found = false;
-    for (const auto& [type, p] : view.visible_objects) {
-      if (CanonicalTypeName(type) == key) {
-        goal = ClampToImage(p);
-        thought = "I can see the " + target + " at " + FormatPoint(goal) + ", so I go to it.";
-        found = true;
-        break;
-      }
-    }
-    if (!found) {
-      const auto ranking = priors.RankRooms(target);
-      const NavigationView::Region* best = nullptr;
-      double best_p = -1.0;
-      for (const auto& r : view.regions) {
-        if (!r.navigable) continue;
-        // An unlabelled region counts as the average room.
-        double p = 0.0;
-        if (r.room_type.empty()) {
-          for (const auto& [name, q] : ranking) p += q / static_cast<double>(ranking.size());
-        } else {
-          p = priors.Probability(target, r.room_type);
-        }
-        // Ties: the farther point (higher in the image) explores more.
-        if (p > best_p + 1e-12 ||
-            (std::abs(p - best_p) <= 1e-12 && best && r.point_norm.y() < best->point_norm.y())) {
-          best_p = p;
-          best = &r;
-        }
-      }
-      if (best == nullptr) {
-        return FailedPreconditionError("heuristic navigation: no navigable region in view");
-      }
-      goal = ClampToImage(best->point_norm);
-      std::string likely;
-      if (!ranking.empty() && priors.HasObjectType(target)) {
-        likely = "The " + target + " is most likely in the " + RoomWords(ranking[0].first) +
-                 " (it occurs in " + Percent(ranking[0].second) + " of " +
-                 RoomWords(ranking[0].first) + "s in the training houses";
-        if (ranking.size() > 1) {
-          likely += ", " + Percent(ranking[1].second) + " of " + RoomWords(ranking[1].first) + "s";
-        }
-        likely += ").";
-      } else {
-        likely = "I have no prior for where a " + target + " usually is, so I explore.";
-      }
-      const std::string where = best->room_type.empty() ? std::string("an unexplored area")
-                                                        : "the " + RoomWords(best->room_type);
-      const bool is_top = !ranking.empty() && !best->room_type.empty() &&
-                          CanonicalTypeName(best->room_type) == CanonicalTypeName(ranking[0].first);
-      thought =
-          likely + " " +
-          (is_top ? "The " + RoomWords(best->room_type) + " is in view at " + FormatPoint(goal) +
-                        " and the floor there is navigable, so I go there."
-                  : (ranking.empty() ? std::string()
-                                     : "No " + RoomWords(ranking[0].first) + " is in view. ") +
-                        "Of the navigable places in view, " + where + " at " + FormatPoint(goal) +
-                        " is the most promising (" + Percent(best_p) +
-                        "), so I go there to find the " + target + ".");
-    }
+    SPATIALCOT_ASSIGN_OR_RETURN(const HeuristicNavigationChoice choice,
+                                PlanNavigation(*input.navigation, options_, input.history));
+    const std::string thought = input.with_rationale ? choice.thought : "";
+    const std::string& target = input.navigation->target_object;
     return ParseOwn({}, input, TaskKind::kNavigation, [&] {
-      return FormatNavigationAnswer(input.with_rationale ? thought : "", goal, target);
+      return choice.action == ActionKind::kAdjustView
+                 ? FormatViewAdjustmentAnswer(thought, *choice.adjustment, target)
+                 : FormatNavigationAnswer(thought, choice.goal_norm, target);
     });
   }
 

@@ -30,6 +30,7 @@ void HeuristicOptions::Validate() const {
   if (!(grid_step_m >= 0.001 && grid_step_m <= 0.1)) {
     throw std::invalid_argument("HeuristicOptions::grid_step_m must be in [0.001, 0.1] m");
   }
+  navigation.Validate();
 }
 
 // ---------------------------------------------------------------------------------------------

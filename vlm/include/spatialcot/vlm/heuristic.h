@@ -5,7 +5,9 @@
 //  - tabletop: place-setting conventions (plate in front of each seat, fork left, knife right,
 //    spoon right of the knife, glass or cup behind-right, napkin left of the fork), category and
 //    group zones, stacks with the largest at the bottom, rows by size, making room;
-//  - navigation: how often each object type occurs in each room type (heuristic_room_priors.h).
+//  - navigation: how often each object type occurs in each room type (heuristic_room_priors.h),
+//    read against the frontiers, doors and regions in view and what the robot's map remembers
+//    (PlanNavigation).
 // It answers in the fixed text grammar of parse.h and parses its own answer with ParseAnswer, so
 // it goes through the same path as a real model. docs/vlm-heuristic.md describes its rules.
 #pragma once
@@ -30,6 +32,42 @@ namespace spatialcot::vlm {
 
 class RoomPriors;
 
+/// The navigation scoring (docs/vlm-heuristic.md, "Navigation"). A place in view (frontier, door,
+/// region) scores
+///   prior(room it leads to) x explored factors x kind factor x distance factor x size factor,
+/// with prior = RoomPriors::Probability(target, room type), a room type unknown counting as the
+/// mean prior over the room types not yet explored.
+struct NavigationHeuristicOptions {
+  /// Factor on the prior when the place is in, or leads to, a room type already explored
+  /// (NavigationView::rooms_visited): the target was not found there, so it is less likely
+  /// there, but rooms of one type may be several. 1 = no penalty.
+  double explored_room_factor = 0.2;
+  /// Factor on a region the map marks as visited or explored: its surroundings are known.
+  double explored_place_factor = 0.3;
+  /// Kind factors: a frontier or a door leads to space not seen yet; a region is floor already
+  /// in view (seeing it adds little), so it counts for less.
+  double frontier_factor = 1.0;
+  double door_factor = 1.0;
+  double region_factor = 0.5;
+  /// Nearer is preferred: factor 1 / (1 + distance_m / distance_scale_m). An unknown distance
+  /// counts as distance_scale_m.
+  double distance_scale_m = 4.0;
+  /// Larger frontiers are preferred (more unknown space behind them): factor size_m / (size_m +
+  /// frontier_size_scale_m). An unknown size (<= 0) counts as frontier_size_scale_m.
+  double frontier_size_scale_m = 1.0;
+  /// A place in view is promising when its prior after the explored factors is at least this:
+  /// below it (an explored room, a room type that rarely holds the target) the heuristic turns
+  /// towards the best remembered frontier, or looks around, rather than walk there.
+  double min_promising_prior = 0.05;
+  /// A remembered target or frontier within this bearing of the heading is in front of the robot
+  /// but hidden (behind furniture, around a corner): turning would not show it, so it is not
+  /// turned to (and turning to it and back would loop). About half a 70-degree field of view.
+  double min_turn_bearing_rad = 0.6;
+  /// Throws std::invalid_argument naming the field for a factor outside [0, 1] (kind factors:
+  /// (0, 1]), a scale <= 0, a promising prior outside [0, 1] or a turn bearing outside [0, pi].
+  void Validate() const;
+};
+
 struct HeuristicOptions {
   /// Gap kept between placed footprints (metres) when there is room for it.
   double clearance_m = 0.03;
@@ -43,8 +81,10 @@ struct HeuristicOptions {
   uint64_t seed = 0;
   /// Room-type priors for navigation; nullptr = RoomPriors::Embedded().
   const RoomPriors* room_priors = nullptr;
+  /// How navigation places are scored.
+  NavigationHeuristicOptions navigation;
   /// Throws std::invalid_argument for a negative clearance or margin or a step outside
-  /// [0.001, 0.1] m.
+  /// [0.001, 0.1] m, and for invalid navigation options.
   void Validate() const;
 };
 
@@ -93,6 +133,54 @@ struct HeuristicPlan {
   /// plan reaches the instruction; otherwise a limit of the heuristic on this scene).
   std::vector<std::string> unmet_after;
 };
+
+/// What a navigation place in the heuristic's choice is.
+enum class NavigationPlaceKind {
+  kVisibleTarget,       // the target in view
+  kRememberedTarget,    // the target seen earlier, out of view
+  kFrontier,            // NavigationView::frontiers
+  kDoor,                // NavigationView::doors
+  kRegion,              // NavigationView::regions (navigable ones)
+  kRememberedFrontier,  // NavigationView::remembered_frontiers
+};
+
+/// One place the heuristic scored.
+struct NavigationCandidate {
+  NavigationPlaceKind kind = NavigationPlaceKind::kRegion;
+  /// Index into the view's vector of that kind.
+  int index = 0;
+  /// The room type it is in or leads to ("" unknown).
+  std::string leads_to;
+  /// P(target in a room of that type) (the unknown-room mean when unknown), before factors.
+  double prior = 0.0;
+  /// The prior after the explored factors (compared with min_promising_prior).
+  double effective_prior = 0.0;
+  /// The whole score (NavigationHeuristicOptions).
+  double score = 0.0;
+};
+
+/// The heuristic's navigation decision, before it is written as text.
+struct HeuristicNavigationChoice {
+  /// kGoTo (goal_norm) or kAdjustView (adjustment).
+  ActionKind action = ActionKind::kGoTo;
+  Vector2 goal_norm = Vector2::Zero();
+  std::optional<ViewAdjustment> adjustment;
+  /// What was chosen (the place, or the remembered frontier / object turned to).
+  NavigationCandidate chosen;
+  /// The rationale, from the view's facts.
+  std::string thought;
+  /// The places in view that were scored, best first.
+  std::vector<NavigationCandidate> in_view;
+};
+
+/// Chooses where to go (or how to turn) for a navigation view: the visible target; else the
+/// remembered target (turn to it); else the best promising frontier, door or navigable region
+/// in view; else turn towards the best remembered frontier; else look around (once: when the
+/// previous answer in `history` looked around, the best place in view, or a left turn when
+/// there is none). Deterministic. Errors: kInvalidArgument for an empty target.
+Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
+                                                 const HeuristicOptions& options = {},
+                                                 const std::vector<std::string>& history = {});
 
 /// Plans the rearrangement for an instruction on a scene graph whose support is the table top.
 /// Errors: kInvalidArgument (instruction not understood), kFailedPrecondition (no table outline,
