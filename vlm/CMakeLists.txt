@@ -18,4 +18,3 @@ spatialcot_add_module(vlm SOURCES
 target_link_libraries(spatialcot_vlm
   PUBLIC spatialcot::core
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
-target_link_libraries(spatialcot_vlm PRIVATE ZLIB::ZLIB)  # heuristic room priors read .jsonl.gz

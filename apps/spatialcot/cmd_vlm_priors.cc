@@ -1,5 +1,6 @@
 // `spatialcot learn-priors`: learns the heuristic reasoner's room-type priors from ProcTHOR houses
-// and writes the JSON table (and, optionally, the generated C++ source that embeds it).
+// and writes the JSON table (and, optionally, the generated C++ source that embeds it). Houses are
+// read by sim (sim/house.h) and handed to vlm as vlm::House: vlm never reads house files.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +10,7 @@
 
 #include "command.h"
 #include "spatialcot/core/io.h"
+#include "spatialcot/sim/house.h"
 #include "spatialcot/vlm/heuristic_room_priors.h"
 
 namespace spatialcot::apps {
@@ -19,8 +21,49 @@ struct LearnPriorsArgs {
   std::string assets;
   std::string out;
   std::string out_cc;
+  std::string held_out;
+  std::string held_out_json;
   double alpha = 1.0;
 };
+
+// A house as the priors see it: room types and floors, every object's type and floor position
+// (children included, as sim flattens them). Objaverse types ("ObjaBathtub") count as the plain
+// type (sim::TypeOfMissingAsset's rule, applied to every type); an object sim could type neither
+// from the database nor from its assetId ("Unknown") is left out.
+vlm::House PriorsHouse(const sim::House& house) {
+  vlm::House out;
+  for (const sim::HouseRoom& r : house.rooms) out.rooms.push_back({r.type, r.floor_F});
+  for (const sim::HouseObject& o : house.objects) {
+    const std::string type = sim::TypeOfMissingAsset(o.asset_id, o.type);
+    if (type.empty() || (o.size_estimated && o.type == "Unknown")) continue;
+    out.objects.push_back({type, o.p_F});
+  }
+  return out;
+}
+
+// The asset database: --assets, else the default one when it exists, else none (types then come
+// from the houses' objectType or the assetId).
+sim::AssetDatabase Assets(const std::string& path) {
+  if (!path.empty()) return ValueOrFail(sim::AssetDatabase::Read(path));
+  const std::filesystem::path fallback = sim::DefaultAssetDatabasePath();
+  if (std::filesystem::exists(fallback)) return ValueOrFail(sim::AssetDatabase::Read(fallback));
+  return sim::AssetDatabase();
+}
+
+// Every usable house of a file, converted; refused houses are reported and left out.
+std::vector<vlm::House> ReadPriorsHouses(const std::string& path, const sim::AssetDatabase& assets,
+                                         const char* what) {
+  const sim::HouseFile file = ValueOrFail(sim::ReadHouseFile(path, assets));
+  for (const Status& s : file.refused)
+    std::cerr << "learn-priors: refused: " << s.message() << "\n";
+  const sim::HouseLoadSummary& s = file.summary;
+  std::cerr << "learn-priors: " << what << ": " << s.houses << " houses (" << s.refused
+            << " refused), " << s.objects << " objects (" << s.missing_assets
+            << " typed without the asset database)\n";
+  std::vector<vlm::House> out;
+  for (const sim::House& h : file.houses) out.push_back(PriorsHouse(h));
+  return out;
+}
 
 // The generated source: the JSON as a raw string literal, split into chunks (string literal
 // length limits of some compilers).
@@ -41,18 +84,16 @@ std::string GeneratedSource(const std::string& json_text, const std::string& com
 }
 
 void RunLearnPriors(const LearnPriorsArgs& a) {
-  std::map<std::string, std::string> asset_types;
-  if (!a.assets.empty()) asset_types = ValueOrFail(vlm::LoadAssetTypes(a.assets));
-  vlm::HouseLoadSummary summary;
-  const auto houses = ValueOrFail(vlm::LoadHouses(a.houses, asset_types, &summary));
-  if (houses.empty()) Fail(InvalidArgumentError("no houses in '" + a.houses + "'"));
   if (!(a.alpha > 0.0)) Fail(InvalidArgumentError("--alpha must be > 0"));
+  const sim::AssetDatabase assets = Assets(a.assets);
+  const std::vector<vlm::House> houses = ReadPriorsHouses(a.houses, assets, "training houses");
+  if (houses.empty()) Fail(InvalidArgumentError("no usable houses in '" + a.houses + "'"));
   const vlm::RoomPriors priors = vlm::RoomPriors::Learn(houses, a.alpha);
   Json j = priors.ToJson();
   j["source"] = std::filesystem::path(a.houses).filename().string();
   OkOrFail(WriteJsonFile(a.out, j));
-  std::cerr << "learn-priors: " << summary.BriefReport() << "; " << priors.size()
-            << " object types, " << priors.RoomTypes().size() << " room types -> " << a.out << "\n";
+  std::cerr << "learn-priors: " << priors.size() << " object types, " << priors.RoomTypes().size()
+            << " room types -> " << a.out << "\n";
   if (!a.out_cc.empty()) {
     const std::string command =
         "spatialcot learn-priors --houses " + std::filesystem::path(a.houses).filename().string() +
@@ -61,6 +102,18 @@ void RunLearnPriors(const LearnPriorsArgs& a) {
         " --out <json> --out-cc <cc>";
     OkOrFail(WriteFileAtomic(a.out_cc, GeneratedSource(j.dump(1), command)));
     std::cerr << "learn-priors: embedded source -> " << a.out_cc << "\n";
+  }
+  if (!a.held_out.empty()) {
+    const vlm::PriorsValidation v =
+        vlm::ValidateRoomPriors(priors, ReadPriorsHouses(a.held_out, assets, "held-out houses"));
+    std::cerr << "learn-priors: held out: over " << v.queries
+              << " (house, object type) queries the top-ranked room type holds the object in "
+              << v.hit_rate << " of them; chance " << v.chance_rate << "\n";
+    if (!a.held_out_json.empty()) {
+      Json hj = v.ToJson();
+      hj["houses"] = std::filesystem::path(a.held_out).filename().string();
+      OkOrFail(WriteJsonFile(a.held_out_json, hj));
+    }
   }
 }
 
@@ -74,9 +127,15 @@ void RegisterVlmPriorsCommands(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--assets", args->assets,
-                  "ProcTHOR asset-database.json (assetId -> objectType) for objects without "
-                  "objectType")
+                  "ProcTHOR asset-database.json (assetId -> objectType); default: the data "
+                  "folder's houses/procthor/asset-database.json when it exists")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--held-out", args->held_out,
+                  "Also check the learned priors on these houses (not used for learning): how "
+                  "often the top-ranked room type holds each object type")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--held-out-json", args->held_out_json,
+                  "Write that check as JSON {queries, hit_rate, chance_rate, houses}");
   cmd->add_option("--out", args->out, "Output JSON table")->required();
   cmd->add_option("--out-cc", args->out_cc,
                   "Also write the C++ source embedding the table "

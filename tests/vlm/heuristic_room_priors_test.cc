@@ -1,10 +1,8 @@
-// Room-type priors: learning, JSON round trip, the embedded table, held-out validation on
-// ProcTHOR tiny-val, and the heuristic navigation answer.
+// Room-type priors: learning, JSON round trip, the embedded table, learn-priors (reproducing the
+// table, held-out validation on ProcTHOR tiny-val), and the heuristic navigation answer.
 #include "spatialcot/vlm/heuristic_room_priors.h"
 
 #include <gtest/gtest.h>
-
-#include "../data_files.h"
 #include <unistd.h>
 
 #include <cstdlib>
@@ -15,12 +13,12 @@
 #include <map>
 #include <set>
 
+#include "../data_files.h"
 #include "spatialcot/vlm/heuristic.h"
 #include "spatialcot/vlm/parse.h"
 
 namespace spatialcot::vlm {
 namespace {
-
 
 House TinyHouse() {
   House h;
@@ -75,34 +73,6 @@ TEST(RoomPriors, LearnCountsRoomsContainingAnObjectTypeWithLaplaceSmoothing) {
   }
 }
 
-TEST(RoomPriors, LoadHousesReadsGzipAndTypesFromAssetIds) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("heuristic_priors_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const auto path = dir / "h.jsonl";
-  std::ofstream(path)
-      << R"({"rooms": [{"roomType": "Bathroom", "floorPolygon": [{"x": 0, "y": 0, "z": 0}, )"
-      << R"({"x": 3, "y": 0, "z": 0}, {"x": 3, "y": 0, "z": 3}, {"x": 0, "y": 0, "z": 3}]}], )"
-      << R"("objects": [{"assetId": "Toilet_1", "position": {"x": 1, "y": 0, "z": 1}, )"
-      << R"("children": [{"assetId": "Soap_Bar_3", "position": {"x": 1, "y": 1, "z": 1}}]}]})"
-      << "\n\n";
-  HouseLoadSummary summary;
-  auto houses = LoadHouses(path, {{"Toilet_1", "Toilet"}}, &summary);
-  ASSERT_TRUE(houses.ok()) << houses.status();
-  ASSERT_EQ(houses->size(), 1u);
-  ASSERT_EQ((*houses)[0].objects.size(), 2u);
-  EXPECT_EQ((*houses)[0].objects[0].object_type, "Toilet");
-  EXPECT_EQ((*houses)[0].objects[1].object_type, "SoapBar");
-  EXPECT_EQ(summary.types_from_asset_id, 1);
-  EXPECT_EQ((*houses)[0].RoomOfObjects(), (std::vector<int>{0, 0}));
-  std::ofstream(path) << "{\"rooms\": 3}\n";
-  auto broken = LoadHouses(path, {});
-  ASSERT_FALSE(broken.ok());
-  EXPECT_NE(broken.status().message().find("line 1"), std::string::npos) << broken.status();
-  EXPECT_EQ(LoadHouses(dir / "missing.jsonl.gz", {}).status().code(), StatusCode::kIoError);
-  std::filesystem::remove_all(dir);
-}
-
 TEST(RoomPriors, EmbeddedTableIsTheCommittedJson) {
   const RoomPriors& e = RoomPriors::Embedded();
   EXPECT_EQ(e.houses(), 100);
@@ -120,76 +90,83 @@ TEST(RoomPriors, EmbeddedTableIsTheCommittedJson) {
   EXPECT_EQ(e.RankRooms("sofa")[0].first, "LivingRoom");
 }
 
-// Held-out validation: for every (house, object type) of tiny-val with the type in some room and
-// the house having at least two room types, is the type in a room of the top-ranked type among
-// the house's room types? Compared with picking one of the house's room types at random.
-TEST(RoomPriors, TopRankedRoomTypeFindsHeldOutObjectsFarMoreOftenThanChance) {
-  SPATIALCOT_DATA_OR_SKIP(procthor, "houses/procthor/tiny-val.jsonl.gz");
-  auto assets = LoadAssetTypes(procthor.parent_path() / "asset-database.json");
-  ASSERT_TRUE(assets.ok()) << assets.status();
-  auto houses = LoadHouses(procthor, *assets);
-  ASSERT_TRUE(houses.ok()) << houses.status();
-  ASSERT_EQ(houses->size(), 20u);
-  const RoomPriors& priors = RoomPriors::Embedded();
-  int queries = 0;
-  double hits = 0, chance = 0;
-  for (const House& h : *houses) {
-    std::set<std::string> types;
-    for (const auto& r : h.rooms) types.insert(CanonicalTypeName(r.room_type));
-    if (types.size() < 2) continue;
-    const auto room_of = h.RoomOfObjects();
-    std::map<std::string, std::set<std::string>> where;  // object type -> room types holding it
-    for (size_t i = 0; i < h.objects.size(); ++i) {
-      if (room_of[i] < 0) continue;
-      where[h.objects[i].object_type].insert(
-          CanonicalTypeName(h.rooms[static_cast<size_t>(room_of[i])].room_type));
-    }
-    for (const auto& [object, rooms] : where) {
-      if (!priors.HasObjectType(object)) continue;
-      std::string best;
-      double best_p = -1;
-      for (const auto& t : types) {
-        const double p = priors.Probability(object, t);
-        if (p > best_p) best_p = p, best = t;
-      }
-      ++queries;
-      hits += rooms.count(best) ? 1.0 : 0.0;
-      chance += static_cast<double>(rooms.size()) / static_cast<double>(types.size());
-    }
-  }
-  ASSERT_GT(queries, 200);
-  const double hit_rate = hits / queries, chance_rate = chance / queries;
-  std::cout << "tiny-val: " << queries << " (house, object type) queries, top-ranked room type "
-            << "holds the object in " << hit_rate << " of them; chance " << chance_rate << "\n";
-  // Measured on tiny-val: see docs/vlm-heuristic.md. The assertion keeps a margin below it.
-  EXPECT_GT(hit_rate, 0.75);
-  EXPECT_GT(hit_rate, chance_rate + 0.3);
+TEST(RoomPriors, ValidationCountsHitsOfTheTopRankedRoomTypeAgainstChance) {
+  const RoomPriors p = RoomPriors::Learn({TinyHouse(), TinyHouse()});
+  House held_out = TinyHouse();
+  held_out.objects.push_back({"Sofa", {1, 3}});  // a sofa in the kitchen as well
+  const PriorsValidation v = ValidateRoomPriors(p, {held_out});
+  // Queries: Fridge (kitchen: hit, chance 1/2), Sofa (both rooms: hit, chance 2/2); "Outside" is
+  // in no room.
+  EXPECT_EQ(v.queries, 2);
+  EXPECT_DOUBLE_EQ(v.hit_rate, 1.0);
+  EXPECT_DOUBLE_EQ(v.chance_rate, 0.75);
+  House moved = TinyHouse();
+  moved.objects = {{"Fridge", {6, 1}}};  // the fridge in the living room: a miss
+  const PriorsValidation miss = ValidateRoomPriors(p, {moved});
+  EXPECT_EQ(miss.queries, 1);
+  EXPECT_DOUBLE_EQ(miss.hit_rate, 0.0);
+  House one_room;
+  one_room.rooms = {TinyHouse().rooms[0]};
+  one_room.objects = {{"Fridge", {1, 1}}};
+  EXPECT_EQ(ValidateRoomPriors(p, {one_room}).queries, 0);  // a single room type: no question
+  EXPECT_EQ(v.ToJson()["queries"], 2);
 }
 
-TEST(RoomPriors, LearnPriorsCommandWritesTheTableAndItsSource) {
+std::string Bin() { return std::string(SPATIALCOT_BIN_DIR) + "/spatialcot"; }
+
+// learn-priors on the train houses (read by sim) gives back the committed table, and the table
+// predicts the held-out tiny-val houses: for every (house, object type) with the type in some
+// room and the house having at least two room types, is the type in a room of the top-ranked
+// type among the house's room types? Compared with picking one of the house's room types at
+// random.
+TEST(RoomPriors, LearnPriorsReproducesTheEmbeddedTableAndPredictsHeldOutHouses) {
+  SPATIALCOT_DATA_OR_SKIP(train, "houses/procthor/train.jsonl.gz");
+  SPATIALCOT_DATA_OR_SKIP(val, "houses/procthor/tiny-val.jsonl.gz");
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("learn_priors_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  SPATIALCOT_DATA_OR_SKIP(houses, "houses/procthor/tiny-val.jsonl.gz");
-  const std::string cmd = std::string(SPATIALCOT_BIN_DIR) + "/spatialcot learn-priors --houses " +
-                          houses.string() + " --out " + (dir / "p.json").string() + " --out-cc " +
-                          (dir / "p.cc").string() + " 2>/dev/null";
+  const std::string cmd = Bin() + " learn-priors --houses " + train.string() + " --assets " +
+                          (train.parent_path() / "asset-database.json").string() +
+                          " --held-out " + val.string() + " --held-out-json " +
+                          (dir / "h.json").string() + " --out " + (dir / "p.json").string() +
+                          " --out-cc " + (dir / "p.cc").string() + " 2>/dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   auto written = RoomPriors::Load(dir / "p.json");
   ASSERT_TRUE(written.ok()) << written.status();
-  auto loaded = LoadHouses(houses, {});
-  ASSERT_TRUE(loaded.ok());
-  const RoomPriors learned = RoomPriors::Learn(*loaded);
-  EXPECT_EQ(written->ToJson()["objects"], learned.ToJson()["objects"]);
-  EXPECT_EQ(written->houses(), 20);
+  const RoomPriors& embedded = RoomPriors::Embedded();
+  EXPECT_EQ(written->houses(), embedded.houses());
+  EXPECT_EQ(written->ToJson()["room_types"], embedded.ToJson()["room_types"]);
+  EXPECT_EQ(written->ToJson()["objects"], embedded.ToJson()["objects"]);
   std::ifstream cc(dir / "p.cc");
   const std::string source((std::istreambuf_iterator<char>(cc)), std::istreambuf_iterator<char>());
   EXPECT_NE(source.find("kEmbeddedRoomPriorsJson"), std::string::npos);
-  // A missing input is an error exit, and nothing is written.
-  const std::string bad = std::string(SPATIALCOT_BIN_DIR) + "/spatialcot learn-priors --houses " +
-                          (dir / "none.gz").string() + " --out " + (dir / "q.json").string() +
-                          " 2>/dev/null";
+
+  auto held_out = ReadJsonFile(dir / "h.json");
+  ASSERT_TRUE(held_out.ok()) << held_out.status();
+  const int queries = (*held_out)["queries"];
+  const double hit_rate = (*held_out)["hit_rate"], chance_rate = (*held_out)["chance_rate"];
+  std::cout << "tiny-val: " << queries << " (house, object type) queries, top-ranked room type "
+            << "holds the object in " << hit_rate << " of them; chance " << chance_rate << "\n";
+  // Measured on tiny-val: see docs/vlm-heuristic.md. The assertion keeps a margin below it.
+  ASSERT_GT(queries, 200);
+  EXPECT_GT(hit_rate, 0.75);
+  EXPECT_GT(hit_rate, chance_rate + 0.3);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RoomPriors, LearnPriorsCommandRefusesAMissingInputAndWritesNothing) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("learn_priors_bad_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string bad = Bin() + " learn-priors --houses " + (dir / "none.gz").string() +
+                          " --out " + (dir / "q.json").string() + " 2>/dev/null";
   EXPECT_NE(std::system(bad.c_str()), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "q.json"));
+  // A file without a usable house: an error exit, nothing written.
+  std::ofstream(dir / "h.jsonl") << "{\"rooms\": 3}\n";
+  const std::string empty = Bin() + " learn-priors --houses " + (dir / "h.jsonl").string() +
+                            " --out " + (dir / "q.json").string() + " 2>/dev/null";
+  EXPECT_NE(std::system(empty.c_str()), 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "q.json"));
   std::filesystem::remove_all(dir);
 }

@@ -1,11 +1,12 @@
 // Room-type priors learned from ProcTHOR houses (see heuristic_room_priors.h).
 #include "spatialcot/vlm/heuristic_room_priors.h"
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -24,13 +25,6 @@ std::string CanonicalTypeName(const std::string& name) {
   return out;
 }
 
-std::string HouseLoadSummary::BriefReport() const {
-  std::ostringstream os;
-  os << houses << " houses, " << objects << " objects (" << types_from_asset_id
-     << " typed from their assetId)";
-  return os.str();
-}
-
 std::vector<int> House::RoomOfObjects() const {
   std::vector<int> out;
   out.reserve(objects.size());
@@ -45,133 +39,6 @@ std::vector<int> House::RoomOfObjects() const {
     out.push_back(room);
   }
   return out;
-}
-
-namespace {
-
-// Reads a whole file, gunzipping when it is gzip (zlib reads plain files transparently).
-Result<std::string> ReadMaybeGzip(const std::filesystem::path& path) {
-  gzFile f = gzopen(path.string().c_str(), "rb");
-  if (f == nullptr) return IoError("cannot open '" + path.string() + "'");
-  std::string data;
-  char buf[1 << 16];
-  while (true) {
-    const int n = gzread(f, buf, sizeof(buf));
-    if (n < 0) {
-      int err = 0;
-      const std::string msg = gzerror(f, &err);
-      gzclose(f);
-      return IoError("cannot read '" + path.string() + "': " + msg);
-    }
-    if (n == 0) break;
-    data.append(buf, static_cast<size_t>(n));
-  }
-  gzclose(f);
-  return data;
-}
-
-// The object type: the house's own objectType, else the asset database, else the assetId stem
-// before its last "_". ProcTHOR's Objaverse types ("ObjaBathtub") are merged with the plain type.
-std::string ObjectTypeOf(const Json& o, const std::map<std::string, std::string>& asset_types,
-                         bool* from_asset_id) {
-  *from_asset_id = false;
-  std::string type;
-  if (o.contains("objectType") && o["objectType"].is_string()) {
-    type = o["objectType"].get<std::string>();
-  } else if (o.contains("assetId") && o["assetId"].is_string()) {
-    const std::string id = o["assetId"].get<std::string>();
-    if (auto it = asset_types.find(id); it != asset_types.end()) {
-      type = it->second;
-    } else if (const size_t us = id.rfind('_'); us != std::string::npos && us > 0) {
-      type = id.substr(0, us);
-      type.erase(std::remove(type.begin(), type.end(), '_'), type.end());
-      *from_asset_id = true;
-    }
-  }
-  if (type.size() > 4 && type.compare(0, 4, "Obja") == 0 &&
-      std::isupper(static_cast<unsigned char>(type[4]))) {
-    type = type.substr(4);
-  }
-  return type;
-}
-
-void Flatten(const Json& objects, const std::map<std::string, std::string>& asset_types,
-             House& house, HouseLoadSummary& summary) {
-  if (!objects.is_array()) return;
-  for (const Json& o : objects) {
-    bool from_id = false;
-    const std::string type = ObjectTypeOf(o, asset_types, &from_id);
-    if (!type.empty() && o.contains("position") && o["position"].is_object()) {
-      const Json& p = o["position"];
-      if (p.contains("x") && p.contains("z") && p["x"].is_number() && p["z"].is_number()) {
-        house.objects.push_back({type, Vector2(p["x"].get<double>(), p["z"].get<double>())});
-        ++summary.objects;
-        if (from_id) ++summary.types_from_asset_id;
-      }
-    }
-    if (o.contains("children")) Flatten(o["children"], asset_types, house, summary);
-  }
-}
-
-}  // namespace
-
-Result<std::map<std::string, std::string>> LoadAssetTypes(const std::filesystem::path& path) {
-  SPATIALCOT_ASSIGN_OR_RETURN(const std::string text, ReadMaybeGzip(path));
-  SPATIALCOT_ASSIGN_OR_RETURN(const Json db, ParseJson(text, path.string()));
-  if (!db.is_object()) {
-    return InvalidArgumentError(path.string() + ": expected an object objectType -> assets");
-  }
-  std::map<std::string, std::string> out;
-  for (const auto& [type, assets] : db.items()) {
-    if (!assets.is_array()) continue;
-    for (const Json& a : assets) {
-      if (a.is_object() && a.contains("assetId") && a["assetId"].is_string()) {
-        out[a["assetId"].get<std::string>()] = type;
-      }
-    }
-  }
-  return out;
-}
-
-Result<std::vector<House>> LoadHouses(const std::filesystem::path& path,
-                                      const std::map<std::string, std::string>& asset_types,
-                                      HouseLoadSummary* summary) {
-  SPATIALCOT_ASSIGN_OR_RETURN(const std::string text, ReadMaybeGzip(path));
-  HouseLoadSummary local;
-  std::vector<House> houses;
-  std::istringstream lines(text);
-  std::string line;
-  int line_no = 0;
-  while (std::getline(lines, line)) {
-    ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = path.string() + " line " + std::to_string(line_no);
-    SPATIALCOT_ASSIGN_OR_RETURN(const Json h, ParseJson(line, where));
-    if (!h.is_object() || !h.contains("rooms") || !h["rooms"].is_array()) {
-      return InvalidArgumentError(where + ": expected a house with a 'rooms' array");
-    }
-    House house;
-    for (const Json& r : h["rooms"]) {
-      HouseRoom room;
-      if (!r.contains("roomType") || !r["roomType"].is_string() || !r.contains("floorPolygon") ||
-          !r["floorPolygon"].is_array()) {
-        return InvalidArgumentError(where + ": a room needs 'roomType' and 'floorPolygon'");
-      }
-      room.room_type = r["roomType"].get<std::string>();
-      for (const Json& p : r["floorPolygon"]) {
-        if (!p.contains("x") || !p.contains("z") || !p["x"].is_number() || !p["z"].is_number()) {
-          return InvalidArgumentError(where + ": a floorPolygon point needs numbers 'x' and 'z'");
-        }
-        room.floor_xz.emplace_back(p["x"].get<double>(), p["z"].get<double>());
-      }
-      house.rooms.push_back(std::move(room));
-    }
-    if (h.contains("objects")) Flatten(h["objects"], asset_types, house, local);
-    houses.push_back(std::move(house));
-    ++local.houses;
-  }
-  if (summary) *summary = local;
-  return houses;
 }
 
 RoomPriors RoomPriors::Learn(const std::vector<House>& houses, double alpha) {
@@ -335,6 +202,44 @@ std::vector<std::string> RoomPriors::RoomTypes() const {
     out.push_back(names_.at("room:" + k));
   }
   return out;
+}
+
+PriorsValidation ValidateRoomPriors(const RoomPriors& priors, const std::vector<House>& houses) {
+  PriorsValidation v;
+  double hits = 0.0, chance = 0.0;
+  for (const House& h : houses) {
+    std::set<std::string> types;
+    for (const auto& r : h.rooms) types.insert(CanonicalTypeName(r.room_type));
+    if (types.size() < 2) continue;
+    const std::vector<int> room_of = h.RoomOfObjects();
+    std::map<std::string, std::set<std::string>> where;  // object type -> room types holding it
+    for (size_t i = 0; i < h.objects.size(); ++i) {
+      if (room_of[i] < 0) continue;
+      where[CanonicalTypeName(h.objects[i].object_type)].insert(
+          CanonicalTypeName(h.rooms[static_cast<size_t>(room_of[i])].room_type));
+    }
+    for (const auto& [object, rooms] : where) {
+      if (object.empty() || !priors.HasObjectType(object)) continue;
+      std::string best;
+      double best_p = -1.0;
+      for (const auto& t : types) {  // ties: the first room type by name
+        const double p = priors.Probability(object, t);
+        if (p > best_p) best_p = p, best = t;
+      }
+      ++v.queries;
+      hits += rooms.count(best) ? 1.0 : 0.0;
+      chance += static_cast<double>(rooms.size()) / static_cast<double>(types.size());
+    }
+  }
+  if (v.queries > 0) {
+    v.hit_rate = hits / v.queries;
+    v.chance_rate = chance / v.queries;
+  }
+  return v;
+}
+
+Json PriorsValidation::ToJson() const {
+  return {{"queries", queries}, {"hit_rate", hit_rate}, {"chance_rate", chance_rate}};
 }
 
 }  // namespace spatialcot::vlm

@@ -1,9 +1,11 @@
 // Room-type priors for object search: how often each object type occurs in each room type,
-// learned from ProcTHOR houses (one house JSON per line, .jsonl or .jsonl.gz). The heuristic
-// reasoner uses them to guess where an unseen object is ("the dishwasher is most likely in the
-// kitchen"). The committed table is vlm/data/room_priors.json, embedded in the library; regenerate
-// it with `spatialcot learn-priors --houses <train.jsonl.gz> --assets <asset-database.json>
-// --out vlm/data/room_priors.json --out-cc vlm/src/heuristic_room_priors_data.cc`.
+// learned from ProcTHOR houses (one house JSON per line, .jsonl or .jsonl.gz, read by `sim` and
+// converted to the House below by `spatialcot learn-priors`: vlm reads no house file). The
+// heuristic reasoner uses them to guess where an unseen object is ("an alarm clock is usually in
+// a bedroom"). The committed table is vlm/data/room_priors.json, embedded in the library;
+// regenerate it with `spatialcot learn-priors --houses <train.jsonl.gz> --assets
+// <asset-database.json> --out vlm/data/room_priors.json --out-cc
+// vlm/src/heuristic_room_priors_data.cc` (docs/vlm-heuristic.md).
 //
 // Model: for an object type o and a room type r, with n_r rooms of type r in the training houses
 // of which k_or contain at least one object of type o (children of other objects count, e.g. an
@@ -31,7 +33,9 @@ struct HouseRoom {
   Polygon2 floor_xz;
 };
 
-/// One object of a house (children flattened): its type and position on (x, z).
+/// One object of a house (children flattened): its type and position on (x, z). Types are
+/// ProcTHOR's object types ("AlarmClock"); an Objaverse type ("ObjaBathtub") should be given
+/// as the plain type.
 struct HouseObject {
   std::string object_type;
   Vector2 p_xz = Vector2::Zero();
@@ -43,25 +47,6 @@ struct House {
   /// Index into `rooms` of the room containing each object (point in polygon), -1 when none.
   std::vector<int> RoomOfObjects() const;
 };
-
-struct HouseLoadSummary {
-  int houses = 0;
-  int objects = 0;
-  /// Objects whose assetId is not in the asset database (type taken from the assetId stem).
-  int types_from_asset_id = 0;
-  std::string BriefReport() const;
-};
-
-/// Reads ProcTHOR houses from a .jsonl or .jsonl.gz file. `asset_types` maps assetId ->
-/// objectType (from asset-database.json; may be empty). Object types absent from it are the part
-/// of the assetId before its last "_" with the underscores removed ("Alarm_Clock_1" ->
-/// "AlarmClock"). Errors: kIoError (cannot read), kInvalidArgument naming the line.
-Result<std::vector<House>> LoadHouses(const std::filesystem::path& path,
-                                      const std::map<std::string, std::string>& asset_types,
-                                      HouseLoadSummary* summary = nullptr);
-
-/// assetId -> objectType from ProcTHOR's asset-database.json (objectType -> list of assets).
-Result<std::map<std::string, std::string>> LoadAssetTypes(const std::filesystem::path& path);
 
 /// Object-type occurrence counts per room type, and the smoothed probabilities.
 class RoomPriors {
@@ -103,6 +88,18 @@ class RoomPriors {
   std::map<std::string, std::map<std::string, int>> counts_;
   std::map<std::string, std::string> names_;
 };
+
+/// A held-out check of priors: over every (house, object type) of houses with at least two room
+/// types and the type known to the priors, how often the house's top-ranked room type holds an
+/// object of that type, against picking one of the house's room types at random.
+struct PriorsValidation {
+  int queries = 0;
+  double hit_rate = 0.0;
+  double chance_rate = 0.0;
+  /// {"queries", "hit_rate", "chance_rate"}.
+  Json ToJson() const;
+};
+PriorsValidation ValidateRoomPriors(const RoomPriors& priors, const std::vector<House>& houses);
 
 /// Canonical key: lower case without spaces, underscores or hyphens.
 std::string CanonicalTypeName(const std::string& name);
