@@ -100,6 +100,35 @@ TEST_F(ReplayTest, RecordThenReplayGivesTheSameOutputs) {
   EXPECT_EQ(MakeReplayReasoner(file)->name(), "replay:run.jsonl");
 }
 
+// Navigation answers that adjust the view replay like go-to answers (the parser reads both).
+TEST_F(ReplayTest, NavigationViewAdjustmentsReplay) {
+  const fs::path file = dir_ / "nav.jsonl";
+  auto nav = [&](int step) {
+    ReasonerInput in = Input(step, "Find the bed.");
+    in.kind = TaskKind::kNavigation;
+    in.prompt_id = "navigation.cot";
+    return in;
+  };
+  {
+    RecordingReasoner recorder(
+        std::make_unique<ScriptedReasoner>(std::map<int, std::string>{
+            {0, "Thought: the hall is behind me.\nAction: I should turn left to find the bed."},
+            {1, "Action: I should go to (0.30, 0.82) to find the bed."}}),
+        file);
+    for (int step = 0; step < 2; ++step) ASSERT_TRUE(recorder.Propose(nav(step)).ok());
+  }
+  auto replay = LoadReplayReasoner(file);
+  ASSERT_TRUE(replay.ok()) << replay.status();
+  const auto turn = (*replay)->Propose(nav(0));
+  ASSERT_TRUE(turn.ok()) << turn.status();
+  EXPECT_EQ(turn->action, ActionKind::kAdjustView);
+  EXPECT_EQ(turn->adjustment, ViewAdjustment::kTurnLeft);
+  EXPECT_EQ(turn->thought, "the hall is behind me.");
+  const auto go = (*replay)->Propose(nav(1));
+  ASSERT_TRUE(go.ok()) << go.status();
+  EXPECT_EQ(go->action, ActionKind::kGoTo);
+}
+
 TEST_F(ReplayTest, ScoresAnswersProducedElsewhere) {
   // Answers of another model in its own format, without prompt ids (match any prompt).
   const std::string records[] = {
