@@ -1,6 +1,7 @@
 # spatialcot::vlm: prompts, answer parsing, reasoner backends. One source per line.
 spatialcot_add_module(vlm SOURCES
   src/heuristic.cc
+  src/heuristic_navigation.cc
   src/heuristic_room_priors.cc
   src/heuristic_room_priors_data.cc
   src/heuristic_tabletop.cc
@@ -17,4 +18,3 @@ spatialcot_add_module(vlm SOURCES
 target_link_libraries(spatialcot_vlm
   PUBLIC spatialcot::core
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
-target_link_libraries(spatialcot_vlm PRIVATE ZLIB::ZLIB)  # heuristic room priors read .jsonl.gz
