@@ -2,6 +2,8 @@
 # (grid distances, OMPL). Depends on core only; the solver libraries stay PRIVATE.
 spatialcot_add_module(solvers SOURCES
   src/grid.cc
+  src/maze.cc
+  src/path_ompl.cc
   src/path_planning.cc
   src/placement.cc
   src/placement_ceres.cc

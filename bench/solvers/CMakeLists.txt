@@ -1,3 +1,7 @@
 add_executable(solvers_placement_bench placement_bench.cc)
 target_link_libraries(solvers_placement_bench PRIVATE spatialcot::solvers)
 spatialcot_set_warnings(solvers_placement_bench)
+
+add_executable(solvers_path_bench path_bench.cc)
+target_link_libraries(solvers_path_bench PRIVATE spatialcot::solvers)
+spatialcot_set_warnings(solvers_path_bench)

@@ -18,7 +18,7 @@ bool IsFreeChar(char c) { return c == '.' || c == 'G' || c == 'S'; }
 double PointBoxDistance(const Vector2& p, const Vector2& lo, const Vector2& hi) {
   const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
   const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
-  return std::hypot(dx, dy);
+  return std::sqrt(dx * dx + dy * dy);  // not std::hypot: this is the collision checks' inner loop
 }
 
 double PointSegmentDistance(const Vector2& p, const Vector2& a, const Vector2& b) {

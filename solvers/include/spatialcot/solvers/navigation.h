@@ -96,6 +96,18 @@ enum class PathStatus {
 };
 std::string PathStatusName(PathStatus status);
 
+/// Which method produced a PathResult's path.
+enum class PathMethod {
+  kNone,  ///< no path
+  /// planner "grid": the exact 8-connected grid path through cell centres.
+  kGrid,
+  /// planner "ompl": the sampling planner's path (BIT*; RRT* with Reeds-Shepp), simplified.
+  kSampling,
+  /// planner "ompl": the exact grid path as a start solution, shortened by OMPL's PathSimplifier.
+  kSeededGridPath,
+};
+std::string PathMethodName(PathMethod method);
+
 struct PathOptions {
   /// "ompl" (continuous, OMPL) or "grid" (exact grid path through cell centres).
   std::string planner = "ompl";
@@ -104,10 +116,21 @@ struct PathOptions {
   /// Car-like robot (OMPL Reeds-Shepp state space, heading free at start and goal).
   bool reeds_shepp = false;
   double turning_radius_m = 1.0;
-  /// Wall-clock budget of one OMPL solve.
+  /// Wall-clock budget of OMPL planning and simplification together ("ompl"), from the call.
   double time_limit_s = 1.0;
-  /// The OMPL planner stops once its path is at most this times the grid distance.
+  /// The sampling planner stops once its path is at most this times the grid distance.
   double cost_threshold_factor = 1.0;
+  /// "ompl" in the plane: the exact grid path (from the reachability check's distance field) is a
+  /// start solution that OMPL's PathSimplifier shortens, so that every reachable goal gets a path
+  /// even through passages a sampler rarely hits (mazes, doorways); the sampling planner then
+  /// looks for a shorter one and the shorter is returned. Not used with reeds_shepp.
+  bool seed_with_grid_path = true;
+  /// With the seed: the share of time_limit_s the sampling planner may use after the seed is
+  /// simplified (it stops earlier at the cost threshold); 0 = the seeded path alone,
+  /// deterministic for a seed. Without a seed the sampler has the budget but simplify_time_fraction.
+  double sampling_time_fraction = 0.25;
+  /// Share of time_limit_s kept for simplifying the sampled path after the sampler stops.
+  double simplify_time_fraction = 0.1;
   /// Collision-check resolution along motions for Reeds-Shepp, metres (straight segments are
   /// checked exactly).
   double check_resolution_m = 0.05;
@@ -120,13 +143,23 @@ struct PathResult {
   /// Start to goal, metres (the start and goal themselves included).
   std::vector<Vector2> waypoints;
   double length_m = 0.0;
+  PathMethod method = PathMethod::kNone;
+  /// Length of the exact grid path from start to goal (the "grid" planner's answer); infinity
+  /// when there is none.
+  double grid_length_m = std::numeric_limits<double>::infinity();
+  /// Wall-clock total, and the parts spent in the sampling planner and in simplification.
   double time_ms = 0.0;
+  double sampling_ms = 0.0;
+  double simplify_ms = 0.0;
   std::string message;
   bool solved() const { return status == PathStatus::kExactSolution; }
 };
 
 /// Plans from start to goal (points in metres). Unreachable goals (checked on the grid distance
 /// field first) return kUnreachable at once; the path is collision-free for the robot radius.
+/// "ompl" in the plane with seed_with_grid_path answers every reachable goal with a path no longer
+/// than grid_length_m; planning and simplification stop at time_limit_s (checked between bounded
+/// simplification passes).
 PathResult PlanPath(const OccupancyGrid& grid, const Vector2& start, const Vector2& goal,
                     const PathOptions& options = {});
 
@@ -134,5 +167,11 @@ PathResult PlanPath(const OccupancyGrid& grid, const Vector2& start, const Vecto
 /// blocked cells as closed squares).
 bool SegmentIsFree(const OccupancyGrid& grid, const Vector2& a, const Vector2& b,
                    double robot_radius_m = 0.0);
+
+/// A perfect maze (recursive backtracker, seeded): corridors corridor_width_cells wide between
+/// walls one cell thick, as the MovingAI maze maps; the outer border (and the columns / rows past
+/// the last whole corridor) blocked. Resolution 1, origin 0. Throws std::invalid_argument when
+/// corridor_width_cells < 1 or the grid cannot hold one corridor cell.
+OccupancyGrid GenerateMaze(int width, int height, int corridor_width_cells, uint64_t seed);
 
 }  // namespace spatialcot::solvers
