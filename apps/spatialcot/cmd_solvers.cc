@@ -21,6 +21,8 @@ struct PathArgs {
   std::string planner = "ompl";
   double time_limit_s = 10.0;
   double robot_radius = 0.0;
+  bool no_seed = false;
+  double sampling_fraction = solvers::PathOptions{}.sampling_time_fraction;
   uint64_t seed = 1;
   std::string json_out;
 };
@@ -37,6 +39,8 @@ void RunPath(const PathArgs& args) {
   options.time_limit_s = args.time_limit_s;
   options.robot_radius_m = args.robot_radius;
   options.seed = args.seed;
+  options.seed_with_grid_path = !args.no_seed;
+  options.sampling_time_fraction = args.sampling_fraction;
   try {
     options.Validate();
   } catch (const std::invalid_argument& e) {
@@ -61,6 +65,8 @@ void RunPath(const PathArgs& args) {
     jq["optimal"] = q.optimal_length;
     jq["status"] = solvers::PathStatusName(r.status);
     jq["time_ms"] = r.time_ms;
+    jq["method"] = solvers::PathMethodName(r.method);
+    if (std::isfinite(r.grid_length_m)) jq["grid_length"] = r.grid_length_m / grid.resolution_m;
     sum_ms += r.time_ms;
     if (r.solved()) {
       ++solved;
@@ -138,9 +144,15 @@ void RegisterSolverCommands(CLI::App& app) {
   path->add_option("--limit", path_args->limit, "Only the first N queries (0 = all)");
   path->add_option("--planner", path_args->planner, "ompl or grid")
       ->check(CLI::IsMember({"ompl", "grid"}));
-  path->add_option("--time-limit", path_args->time_limit_s, "OMPL time budget per query, s");
+  path->add_option("--time-limit", path_args->time_limit_s,
+                   "OMPL budget per query (planning and simplification), s");
   path->add_option("--robot-radius", path_args->robot_radius, "Robot radius, cells");
   path->add_option("--seed", path_args->seed, "OMPL seed");
+  path->add_flag("--no-seed", path_args->no_seed,
+                 "ompl: do not seed OMPL with the exact grid path (the sampling planner alone)");
+  path->add_option("--sampling-fraction", path_args->sampling_fraction,
+                   "ompl: share of the time limit for the sampling planner after the seeded path")
+      ->check(CLI::Range(0.0, 1.0));
   path->add_option("--json", path_args->json_out, "Output JSON")->required();
   path->callback([path_args] { RunPath(*path_args); });
 

@@ -132,7 +132,8 @@ void RunSet(const MapSet& set, const std::string& config, const PathOptions& opt
   const double cpu0 = ProcessCpuSeconds();
   for (const auto& [grid, queries] : set.maps) {
     for (const Query& q : queries) {
-      const PathResult r = PlanPath(grid, grid.CellCenter(q.start), grid.CellCenter(q.goal), options);
+      const PathResult r =
+          PlanPath(grid, grid.CellCenter(q.start), grid.CellCenter(q.goal), options);
       ++total;
       wall_ms.push_back(r.time_ms);
       sum_sampling += r.sampling_ms;
@@ -140,7 +141,8 @@ void RunSet(const MapSet& set, const std::string& config, const PathOptions& opt
       if (!r.solved()) continue;
       bool free = true;
       for (size_t i = 1; i < r.waypoints.size(); ++i) {
-        free = free && SegmentIsFree(grid, r.waypoints[i - 1], r.waypoints[i], options.robot_radius_m);
+        free =
+            free && SegmentIsFree(grid, r.waypoints[i - 1], r.waypoints[i], options.robot_radius_m);
       }
       if (!free && !options.reeds_shepp) {
         std::cerr << set.name << " " << config << ": a path failed the segment check\n";
@@ -188,17 +190,28 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--size") size = std::stoi(next());
-    else if (a == "--mazes") mazes = std::stoi(next());
-    else if (a == "--queries") queries = std::stoi(next());
-    else if (a == "--seed") seed = std::stoull(next());
-    else if (a == "--time-limit") time_limit_s = std::stod(next());
-    else if (a == "--sampling-fraction") sampling_fraction = std::stod(next());
-    else if (a == "--turning-radius") turning_cells = std::stod(next());
-    else if (a == "--movingai") movingai = next();
-    else if (a == "--movingai-limit") movingai_limit = std::stoi(next());
-    else if (a == "--write-maps") write_maps = next();
-    else if (a == "--configs") configs = Split(next());
+    if (a == "--size")
+      size = std::stoi(next());
+    else if (a == "--mazes")
+      mazes = std::stoi(next());
+    else if (a == "--queries")
+      queries = std::stoi(next());
+    else if (a == "--seed")
+      seed = std::stoull(next());
+    else if (a == "--time-limit")
+      time_limit_s = std::stod(next());
+    else if (a == "--sampling-fraction")
+      sampling_fraction = std::stod(next());
+    else if (a == "--turning-radius")
+      turning_cells = std::stod(next());
+    else if (a == "--movingai")
+      movingai = next();
+    else if (a == "--movingai-limit")
+      movingai_limit = std::stoi(next());
+    else if (a == "--write-maps")
+      write_maps = next();
+    else if (a == "--configs")
+      configs = Split(next());
     else if (a == "--widths") {
       widths.clear();
       for (const auto& w : Split(next())) widths.push_back(std::stoi(w));
@@ -210,14 +223,17 @@ int main(int argc, char** argv) {
   std::vector<MapSet> sets;
   for (int w : widths) {
     MapSet set;
-    set.name = "maze " + std::to_string(size) + "x" + std::to_string(size) + " w" + std::to_string(w);
+    set.name =
+        "maze " + std::to_string(size) + "x" + std::to_string(size) + " w" + std::to_string(w);
     for (int m = 0; m < mazes; ++m) {
       RandomGenerator rng = RandomGenerator(seed).Fork(static_cast<uint64_t>(w * 1000 + m));
       OccupancyGrid g = GenerateMaze(size, size, w, rng.NextU64());
       std::vector<Query> qs = SampleQueries(g, queries, rng);
       if (!write_maps.empty()) {
-        WriteMovingAi(write_maps, "maze-" + std::to_string(size) + "-w" + std::to_string(w) + "-" +
-                                      std::to_string(m), g, qs);
+        WriteMovingAi(
+            write_maps,
+            "maze-" + std::to_string(size) + "-w" + std::to_string(w) + "-" + std::to_string(m), g,
+            qs);
       }
       set.maps.emplace_back(std::move(g), std::move(qs));
     }
@@ -232,7 +248,8 @@ int main(int argc, char** argv) {
     for (const auto& m : maps) {
       std::filesystem::path scen = m;
       scen.replace_extension(".scen");
-      if (!std::filesystem::exists(scen)) scen = m.parent_path() / (m.stem().string() + "-random-1.scen");
+      if (!std::filesystem::exists(scen))
+        scen = m.parent_path() / (m.stem().string() + "-random-1.scen");
       const auto grid = ReadMovingAiMap(m);
       const auto qs = ReadMovingAiScenario(scen);
       if (!grid.ok() || !qs.ok()) {
@@ -250,9 +267,10 @@ int main(int argc, char** argv) {
       sets.push_back(std::move(set));
     }
   }
-  std::cout << "| map set | config | solved | mean length / grid | max | shorter / longer than grid "
-               "| median wall ms | p90 wall ms | max wall ms | CPU ms per query | sampling / "
-               "simplify ms per query | method |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::cout
+      << "| map set | config | solved | mean length / grid | max | shorter / longer than grid "
+         "| median wall ms | p90 wall ms | max wall ms | CPU ms per query | sampling / "
+         "simplify ms per query | method |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const MapSet& set : sets) {
     for (const std::string& config : configs) {
       RunSet(set, config, ConfigOptions(config, time_limit_s, turning_cells, sampling_fraction));

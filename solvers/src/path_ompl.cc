@@ -285,8 +285,8 @@ SamplerOutcome RunSampler(const ob::SpaceInformationPtr& si, const OccupancyGrid
   auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
   // Stop as soon as the path is no longer than the grid shortest path (times the factor): a
   // straight-line-shortcut path in the plane is never longer than that.
-  objective->setCostThreshold(ob::Cost(options.cost_threshold_factor * grid_length_m *
-                                       (options.reeds_shepp ? 1.5 : 1.0)));
+  objective->setCostThreshold(
+      ob::Cost(options.cost_threshold_factor * grid_length_m * (options.reeds_shepp ? 1.5 : 1.0)));
   pdef->setOptimizationObjective(objective);
   ob::PlannerPtr planner;
   if (options.reeds_shepp) {
@@ -336,8 +336,9 @@ SamplerOutcome RunSampler(const ob::SpaceInformationPtr& si, const OccupancyGrid
 // no time or the simplified one fails the independent check; none if the grid path itself fails
 // it, which the inflation's margin rules out).
 std::optional<Candidate> SimplifySeed(const ob::SpaceInformationPtr& si, const OccupancyGrid& grid,
-                       const std::vector<Vector2>& grid_path, const PathOptions& options,
-                       Clock::time_point t0, const PathBudget& budget, PathResult& timing) {
+                                      const std::vector<Vector2>& grid_path,
+                                      const PathOptions& options, Clock::time_point t0,
+                                      const PathBudget& budget, PathResult& timing) {
   Candidate raw{grid_path, PolylineLength(grid_path), PathMethod::kSeededGridPath};
   if (!PolylineIsFree(grid, grid_path, options.robot_radius_m)) return std::nullopt;
   const double s0 = SecondsSince(t0);
@@ -382,8 +383,8 @@ PathResult PlanOmpl(const OccupancyGrid& grid, const Vector2& start, const Vecto
   const bool seeded = options.seed_with_grid_path && !options.reeds_shepp;
   std::optional<Candidate> seed;
   if (seeded) {
-    seed = SimplifySeed(si, grid, grid_path, options, t0, SplitPathBudget(options, true, 0.0),
-                        result);
+    seed =
+        SimplifySeed(si, grid, grid_path, options, t0, SplitPathBudget(options, true, 0.0), result);
   }
   const PathBudget budget = SplitPathBudget(options, seeded, SecondsSince(t0));
   SamplerOutcome sampled;
@@ -401,8 +402,8 @@ PathResult PlanOmpl(const OccupancyGrid& grid, const Vector2& start, const Vecto
     result.status = PathStatus::kApproximate;
   } else {
     result.status = PathStatus::kTimeout;
-    result.message = "OMPL found no path within " + std::to_string(options.time_limit_s) +
-                     " s (" + sampled.summary + ")";
+    result.message = "OMPL found no path within " + std::to_string(options.time_limit_s) + " s (" +
+                     sampled.summary + ")";
     return result;
   }
   result.waypoints = std::move(best->waypoints);

@@ -129,8 +129,8 @@ PathResult PlanPath(const OccupancyGrid& grid, const Vector2& start, const Vecto
   const double grid_length = field.Distance(sc) + (start - grid.CellCenter(sc)).norm() +
                              (goal - grid.CellCenter(gc)).norm();
   const PathResult grid_path = GridPath(inflated, field, start, goal);
-  PathResult r = internal::PlanOmpl(grid, start, goal, grid_path.waypoints, grid_length, options,
-                                    t0);
+  PathResult r =
+      internal::PlanOmpl(grid, start, goal, grid_path.waypoints, grid_length, options, t0);
   r.grid_length_m = internal::PolylineLength(grid_path.waypoints);
   return finish(r);
 }

@@ -127,7 +127,8 @@ struct PathOptions {
   bool seed_with_grid_path = true;
   /// With the seed: the share of time_limit_s the sampling planner may use after the seed is
   /// simplified (it stops earlier at the cost threshold); 0 = the seeded path alone,
-  /// deterministic for a seed. Without a seed the sampler has the budget but simplify_time_fraction.
+  /// deterministic for a seed. Without a seed the sampler has the budget but
+  /// simplify_time_fraction.
   double sampling_time_fraction = 0.25;
   /// Share of time_limit_s kept for simplifying the sampled path after the sampler stops.
   double simplify_time_fraction = 0.1;
