@@ -311,7 +311,7 @@ SamplerOutcome RunSampler(const ob::SpaceInformationPtr& si, const OccupancyGrid
   if (!options.reeds_shepp) {
     Tighten(*path, simplifier, grid.resolution_m, until_deadline);
   } else {
-    simplifier.simplify(*path, until_deadline);
+    simplifier.simplify(*path, until_deadline, /*atLeastOnce=*/false);
     path->interpolate();
   }
   timing.simplify_ms += 1e3 * (SecondsSince(t0) - s1);
