@@ -10,7 +10,8 @@
 //
 // Configurations: grid = planner "grid"; sampling = "ompl" without the grid-path seed (BIT* alone,
 // the planner before the seed existed); seeded = "ompl" defaults; seeded-only = the seed with
-// sampling_time_fraction 0; rs = Reeds-Shepp (turning radius --turning-radius cells, no seed).
+// sampling_time_fraction 0; rs = Reeds-Shepp (turning radius --turning-radius cells, no seed,
+// half of RRT*'s samples in the grid path's corridor); rs-uniform = the same, OMPL's sampler alone.
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -108,9 +109,10 @@ PathOptions ConfigOptions(const std::string& config, double time_limit_s, double
     o.seed_with_grid_path = false;
   } else if (config == "seeded-only") {
     o.sampling_time_fraction = 0.0;
-  } else if (config == "rs") {
+  } else if (config == "rs" || config == "rs-uniform") {
     o.reeds_shepp = true;
     o.turning_radius_m = turning_cells;
+    if (config == "rs-uniform") o.corridor_sample_fraction = 0.0;
   } else if (config != "seeded") {
     throw std::invalid_argument("unknown configuration '" + config + "'");
   }

@@ -3,6 +3,7 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSampler.h>
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -112,7 +113,68 @@ class SeededSimplifier : public og::PathSimplifier {
   }
 };
 
+// Reeds-Shepp: draws a share of the positions uniformly in the corridor of the grid path (its
+// cells and their free neighbours), the rest, and every heading, as OMPL's default sampler does:
+// uniform samples almost never land in a passage one or two cells wide.
+class CorridorSampler : public ob::StateSampler {
+ public:
+  CorridorSampler(const ob::StateSpace* space, std::shared_ptr<const std::vector<Vector2>> lo_m,
+                  double resolution_m, double share, uint64_t seed)
+      : ob::StateSampler(space),
+        base_(space->allocDefaultStateSampler()),
+        lo_m_(std::move(lo_m)),
+        res_(resolution_m),
+        share_(share) {
+    rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed == 0 ? 1 : seed));
+  }
+  void sampleUniform(ob::State* state) override {
+    base_->sampleUniform(state);
+    if (lo_m_->empty() || rng_.uniform01() >= share_) return;
+    const Vector2& lo = (*lo_m_)[static_cast<size_t>(rng_.uniformInt(0, lo_m_->size() - 1))];
+    state->as<ob::SE2StateSpace::StateType>()->setXY(lo.x() + res_ * rng_.uniform01(),
+                                                     lo.y() + res_ * rng_.uniform01());
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    base_->sampleUniformNear(state, near, distance);
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double sigma) override {
+    base_->sampleGaussian(state, mean, sigma);
+  }
+
+ private:
+  ob::StateSamplerPtr base_;
+  std::shared_ptr<const std::vector<Vector2>> lo_m_;
+  double res_;
+  double share_;
+};
+
+// Corners of the cells within corridor_radius_cells (Chebyshev) of the grid path's cells that are
+// free on the grid inflated by the robot radius.
+std::shared_ptr<const std::vector<Vector2>> CorridorCells(const OccupancyGrid& grid,
+                                                          const std::vector<Vector2>& grid_path,
+                                                          const PathOptions& options) {
+  const OccupancyGrid inflated = grid.Inflated(options.robot_radius_m);
+  std::vector<uint8_t> in(inflated.occupied.size(), 0);
+  auto out = std::make_shared<std::vector<Vector2>>();
+  const int k = options.corridor_radius_cells;
+  for (const Vector2& p : grid_path) {
+    const GridCell c = grid.CellAt(p);
+    for (int dr = -k; dr <= k; ++dr) {
+      for (int dc = -k; dc <= k; ++dc) {
+        const GridCell n{c.col + dc, c.row + dr};
+        if (inflated.IsBlocked(n)) continue;
+        const size_t idx = static_cast<size_t>(n.row) * grid.width + n.col;
+        if (in[idx] != 0) continue;
+        in[idx] = 1;
+        out->push_back(grid.CellCenter(n) - Vector2::Constant(0.5 * grid.resolution_m));
+      }
+    }
+  }
+  return out;
+}
+
 ob::SpaceInformationPtr MakeSpaceInformation(const OccupancyGrid& grid,
+                                             const std::vector<Vector2>& grid_path,
                                              const PathOptions& options) {
   const Vector2 lo = grid.origin_m;
   const Vector2 hi = lo + grid.resolution_m * Vector2(grid.width, grid.height);
@@ -125,6 +187,14 @@ ob::SpaceInformationPtr MakeSpaceInformation(const OccupancyGrid& grid,
   if (options.reeds_shepp) {
     auto rs = std::make_shared<ob::ReedsSheppStateSpace>(options.turning_radius_m);
     rs->setBounds(bounds);
+    if (options.corridor_sample_fraction > 0.0) {
+      auto cells = CorridorCells(grid, grid_path, options);
+      const double res = grid.resolution_m, share = options.corridor_sample_fraction;
+      const uint64_t seed = options.seed;
+      rs->setStateSamplerAllocator([cells, res, share, seed](const ob::StateSpace* sp) {
+        return std::make_shared<CorridorSampler>(sp, cells, res, share, seed);
+      });
+    }
     space = rs;
   } else {
     auto rv = std::make_shared<ob::RealVectorStateSpace>(2);
@@ -379,7 +449,7 @@ PathResult PlanOmpl(const OccupancyGrid& grid, const Vector2& start, const Vecto
   ConfigureOmplOnce(options.seed);
   PathResult result;
   result.grid_length_m = grid_length_m;
-  const ob::SpaceInformationPtr si = MakeSpaceInformation(grid, options);
+  const ob::SpaceInformationPtr si = MakeSpaceInformation(grid, grid_path, options);
   const bool seeded = options.seed_with_grid_path && !options.reeds_shepp;
   std::optional<Candidate> seed;
   if (seeded) {

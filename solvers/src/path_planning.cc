@@ -83,6 +83,12 @@ void PathOptions::Validate() const {
   if (!(simplify_time_fraction >= 0.0 && simplify_time_fraction < 1.0)) {
     throw std::invalid_argument("PathOptions: simplify_time_fraction must be in [0, 1)");
   }
+  if (!(corridor_sample_fraction >= 0.0 && corridor_sample_fraction <= 1.0)) {
+    throw std::invalid_argument("PathOptions: corridor_sample_fraction must be in [0, 1]");
+  }
+  if (corridor_radius_cells < 0) {
+    throw std::invalid_argument("PathOptions: corridor_radius_cells must be >= 0");
+  }
   if (!(check_resolution_m > 0.0))
     throw std::invalid_argument("PathOptions: check_resolution_m must be > 0");
   if (reeds_shepp && planner == "grid") {

@@ -192,6 +192,12 @@ TEST(PathOptions, ValidatesTheBudgetShares) {
   o.sampling_time_fraction = 0.5;
   o.simplify_time_fraction = 1.0;
   EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o.simplify_time_fraction = 0.1;
+  o.corridor_sample_fraction = 1.5;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o.corridor_sample_fraction = 0.5;
+  o.corridor_radius_cells = -1;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
 
 }  // namespace

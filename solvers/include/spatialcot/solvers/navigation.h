@@ -130,6 +130,11 @@ struct PathOptions {
   /// deterministic for a seed. Without a seed the sampler has the budget but
   /// simplify_time_fraction.
   double sampling_time_fraction = 0.25;
+  /// Reeds-Shepp: share of RRT*'s samples whose position is drawn in the grid path's corridor
+  /// (cells within corridor_radius_cells of it), since uniform samples rarely land in a passage
+  /// a cell or two wide; 0 = OMPL's uniform sampler alone.
+  double corridor_sample_fraction = 0.5;
+  int corridor_radius_cells = 2;
   /// Share of time_limit_s kept for simplifying the sampled path after the sampler stops.
   double simplify_time_fraction = 0.1;
   /// Collision-check resolution along motions for Reeds-Shepp, metres (straight segments are
