@@ -6,3 +6,9 @@ spatialcot_set_warnings(scenegraph_bench)
 add_executable(scenegraph_compare scenegraph_compare.cc)
 target_link_libraries(scenegraph_compare PRIVATE spatialcot::scenegraph)
 spatialcot_set_warnings(scenegraph_compare)
+
+# Egocentric perception + navigation map on ProcTHOR tiny-val turn-in-place views (renders with
+# sim): CPU time per frame and map precision/recall against the house's ground truth.
+add_executable(egonav_bench egonav_bench.cc)
+target_link_libraries(egonav_bench PRIVATE spatialcot::scenegraph spatialcot::sim)
+spatialcot_set_warnings(egonav_bench)

@@ -126,8 +126,12 @@ struct PlaneFit {
   int inliers = 0;
 };
 
-// Least-squares plane (PCA) through the points within `band` of `plane`; normal kept up.
-PlaneFit RefinePlane(const std::vector<Vector3>& pts, const PlaneFit& plane, double band) {
+// Least-squares plane (PCA) through the points within `band` of `plane`, normal kept up; when
+// the points' spread across their narrowest horizontal direction is below `min_spread_m` their
+// tilt is not observable (a sliver of floor far ahead), and the plane is level through their
+// mean.
+PlaneFit RefinePlane(const std::vector<Vector3>& pts, const PlaneFit& plane, double band,
+                     double min_spread_m) {
   Vector3 mean = Vector3::Zero();
   int n = 0;
   for (const Vector3& p : pts) {
@@ -146,6 +150,8 @@ PlaneFit RefinePlane(const std::vector<Vector3>& pts, const PlaneFit& plane, dou
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   Vector3 normal = eig.eigenvectors().col(0).normalized();
   if (normal.z() < 0) normal = -normal;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig_xy(cov.topLeftCorner<2, 2>() / n);
+  if (std::sqrt(std::max(0.0, eig_xy.eigenvalues()(0))) < min_spread_m) normal = Vector3::UnitZ();
   PlaneFit out{normal, -normal.dot(mean), 0};
   for (const Vector3& p : pts) out.inliers += std::abs(out.normal.dot(p) + out.offset) <= band;
   return out;
@@ -156,10 +162,24 @@ PlaneFit RefinePlane(const std::vector<Vector3>& pts, const PlaneFit& plane, dou
 // the camera; refined twice by least squares on all candidates.
 std::optional<PlaneFit> FindFloorPlane(const Samples& s, const Vector3& p_WC,
                                        const EgocentricOptions& o) {
+  // Candidates: in the slab, on a locally near-horizontal surface (the cross product of the
+  // differences to the samples candidate_normal_step apart; depth noise moves floor samples
+  // along their rays, nearly parallel to the floor, so floor normals stay vertical at range).
   std::vector<Vector3> cand;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s.valid[i] && s.p_W[i].z() < p_WC.z() - o.floor_min_depth_below_camera_m) {
-      cand.push_back(s.p_W[i]);
+  const int k = o.floor_normal_step_samples;
+  const double min_local_nz = std::cos(o.floor_max_local_tilt_deg * kDegToRad);
+  for (int r = k; r < s.gh - k; ++r) {
+    for (int c = k; c < s.gw - k; ++c) {
+      const size_t i = size_t(r) * s.gw + c;
+      if (!s.valid[i] ||
+          std::abs(p_WC.z() - s.p_W[i].z() - o.camera_height_m) > o.camera_height_tolerance_m) {
+        continue;
+      }
+      const size_t l = i - k, rt = i + k, up = i - size_t(k) * s.gw, dn = i + size_t(k) * s.gw;
+      if (!s.valid[l] || !s.valid[rt] || !s.valid[up] || !s.valid[dn]) continue;
+      const Vector3 n = (s.p_W[rt] - s.p_W[l]).cross(s.p_W[dn] - s.p_W[up]);
+      const double len = n.norm();
+      if (len > 1e-12 && std::abs(n.z()) >= min_local_nz * len) cand.push_back(s.p_W[i]);
     }
   }
   if (int(cand.size()) < std::max(3, o.min_floor_samples)) return std::nullopt;
@@ -191,14 +211,21 @@ std::optional<PlaneFit> FindFloorPlane(const Samples& s, const Vector3& p_WC,
   const auto height_under_camera = [&](const PlaneFit& p) {
     return -(p.normal.x() * p_WC.x() + p.normal.y() * p_WC.y() + p.offset) / p.normal.z();
   };
+  const auto plausible = [&](const PlaneFit& p) {
+    return std::abs(p_WC.z() - height_under_camera(p) - o.camera_height_m) <=
+           o.camera_height_tolerance_m;
+  };
   const PlaneFit* chosen = nullptr;
   for (const PlaneFit& p : planes) {
-    if (p.inliers < o.lowest_plane_min_fraction * best) continue;
+    if (p.inliers < o.lowest_plane_min_fraction * best || !plausible(p)) continue;
     if (chosen == nullptr || height_under_camera(p) < height_under_camera(*chosen)) chosen = &p;
   }
-  PlaneFit fit = RefinePlane(cand, *chosen, o.ransac_distance_m);
-  fit = RefinePlane(cand, fit, o.ransac_distance_m);
-  if (fit.normal.z() < min_nz || fit.inliers < o.min_floor_samples) return std::nullopt;
+  if (chosen == nullptr) return std::nullopt;
+  PlaneFit fit = RefinePlane(cand, *chosen, o.ransac_distance_m, o.floor_min_spread_for_tilt_m);
+  fit = RefinePlane(cand, fit, o.ransac_distance_m, o.floor_min_spread_for_tilt_m);
+  if (fit.normal.z() < min_nz || fit.inliers < o.min_floor_samples || !plausible(fit)) {
+    return std::nullopt;
+  }
   return fit;
 }
 
@@ -473,15 +500,21 @@ void EgocentricOptions::Validate() const {
   };
   require(pixel_stride >= 1 && pixel_stride <= 16, "pixel_stride must be in [1, 16]");
   require(max_range_m > 0 && std::isfinite(max_range_m), "max_range_m must be finite and > 0");
-  require(floor_min_depth_below_camera_m >= 0, "floor_min_depth_below_camera_m must be >= 0");
+  require(camera_height_m > 0 && std::isfinite(camera_height_m),
+          "camera_height_m must be finite and > 0");
+  require(camera_height_tolerance_m >= 0 && camera_height_tolerance_m < camera_height_m,
+          "camera_height_tolerance_m must be in [0, camera_height_m)");
   require(max_floor_tilt_deg > 0 && max_floor_tilt_deg < 90, "max_floor_tilt_deg must be in (0, 90)");
+  require(floor_max_local_tilt_deg > 0 && floor_max_local_tilt_deg < 90,
+          "floor_max_local_tilt_deg must be in (0, 90)");
+  require(floor_normal_step_samples >= 1, "floor_normal_step_samples must be >= 1");
+  require(floor_min_spread_for_tilt_m >= 0, "floor_min_spread_for_tilt_m must be >= 0");
   require(ransac_distance_m > 0, "ransac_distance_m must be > 0");
   require(ransac_iterations > 0, "ransac_iterations must be > 0");
   require(ransac_sample_points >= 3, "ransac_sample_points must be >= 3");
   require(lowest_plane_min_fraction > 0 && lowest_plane_min_fraction <= 1,
           "lowest_plane_min_fraction must be in (0, 1]");
   require(min_floor_samples >= 3, "min_floor_samples must be >= 3");
-  require(std::isfinite(fallback_floor_z_W), "fallback_floor_z_W must be finite");
   require(floor_tolerance_m > 0, "floor_tolerance_m must be > 0");
   require(obstacle_min_height_m >= floor_tolerance_m,
           "obstacle_min_height_m must be >= floor_tolerance_m");
@@ -525,7 +558,8 @@ Result<EgocentricView> PerceiveEgocentric(const PointCloud& cloud_C, const Pinho
   Samples s = SampleCloud(cloud_C, camera.X_WC(), o);
   const std::optional<PlaneFit> fit = FindFloorPlane(s, view.p_WC, o);
   view.floor_found = fit.has_value();
-  const PlaneFit plane = fit ? *fit : PlaneFit{Vector3::UnitZ(), -o.fallback_floor_z_W, 0};
+  const PlaneFit plane =
+      fit ? *fit : PlaneFit{Vector3::UnitZ(), -(view.p_WC.z() - o.camera_height_m), 0};
   std::vector<Vector3> floor_points;
   for (size_t i = 0; i < s.size(); i += 7) {
     if (s.valid[i] && std::abs(plane.normal.dot(s.p_W[i]) + plane.offset) <= o.ransac_distance_m)

@@ -101,7 +101,9 @@ void NavigationMap::Integrate(const EgocentricView& view, const PinholeCamera& c
   Vector2 hi = cam + Vector2::Constant(options_.robot_radius_m + options_.resolution_m);
   for (const Vector2& p : view.floor_xy_W) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   for (const Vector2& p : view.obstacle_xy_W) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  GrowToHold(lo, hi);
+  // A cell of margin: a point on the grid's far edge would index one past it.
+  GrowToHold(lo - Vector2::Constant(options_.resolution_m),
+             hi + Vector2::Constant(options_.resolution_m));
 
   const size_t n = size_t(width_) * height_;
   const auto index = [&](const Vector2& p) {
@@ -159,11 +161,13 @@ void NavigationMap::Integrate(const EgocentricView& view, const PinholeCamera& c
 
 // Marks free (2) the cells along the segment from the camera's cell to each floor cell, but the
 // last carve_stop_short_cells before it; cells with obstacles seen in this view are passed over
-// (the ray went above a low obstacle), not freed.
+// (the ray went above a low obstacle), not freed. A carved cell without a region takes the
+// region of the floor cell its ray ends on (the floor under the camera's blind spot).
 void NavigationMap::CarveRays(const Vector2& cam, const std::vector<size_t>& floor_cells,
-                              std::vector<uint8_t>& free) const {
+                              std::vector<uint8_t>& free) {
   const MapIndex a = IndexAt(cam);
   for (const size_t target : floor_cells) {
+    const uint32_t region = region_label_[target];
     const int tc = int(target % width_), tr = int(target / width_);
     const int dc = tc - a.col, dr = tr - a.row;
     const int steps = std::max(std::abs(dc), std::abs(dr));
@@ -172,6 +176,7 @@ void NavigationMap::CarveRays(const Vector2& cam, const std::vector<size_t>& flo
       const int r = a.row + int(std::lround(double(dr) * k / steps));
       const size_t i = size_t(r) * width_ + c;
       if (free[i] == 0) free[i] = 2;
+      if (region_label_[i] == 0) region_label_[i] = region;
     }
   }
 }

@@ -4,9 +4,9 @@
 // camera's pose X_WC (the robot's odometry). The tabletop analogue is builder.h.
 //
 // Pipeline (docs/scenegraph.md, "Egocentric perception and the navigation map"): every
-// `pixel_stride`-th pixel within `max_range_m` -> W -> floor plane by seeded RANSAC on points
-// well below the camera with near-vertical plane normals (the lowest well-supported plane;
-// fallback: z_W = fallback_floor_z_W) -> per pixel: floor, wall, door, above the robot, or an
+// `pixel_stride`-th pixel within `max_range_m` -> W -> floor plane by seeded RANSAC on the points
+// about the camera mount's height below the camera, planes within max_floor_tilt_deg of level
+// (the lowest well-supported one; fallback: the level plane camera_height_m below the camera) -> per pixel: floor, wall, door, above the robot, or an
 // obstacle (in the height band [obstacle_min_height_m, robot_height_m] above the floor) -> objects:
 // labels mode, one per object instance label; geometric mode, pixel-grid Euclidean clusters of the
 // obstacle points that are not walls (walls: vertical planar patches reaching wall_min_top_m),
@@ -57,23 +57,34 @@ struct EgocentricOptions {
   double max_range_m = 5.0;
 
   // --- floor plane ---
-  /// RANSAC candidates lie at least this far below the camera (leaves out table tops and beds
-  /// near the camera's height, never the floor for a camera 0.88 m up).
-  double floor_min_depth_below_camera_m = 0.35;
+  /// The robot's camera mount: the optical centre stands camera_height_m above the floor (the
+  /// ObjectNav agent: 0.88 m), known to within camera_height_tolerance_m (wheels, a bump). RANSAC
+  /// candidates are the samples that far below the camera, and the plane found must pass under
+  /// the camera that far down: a bed top or the foot of a wall close in front is not the floor.
+  double camera_height_m = 0.88;
+  double camera_height_tolerance_m = 0.1;
   /// A plane whose normal is more than this from +z_W is not a floor.
   double max_floor_tilt_deg = 10.0;
+  /// Candidates also lie on a locally near-horizontal surface: the normal from the samples
+  /// floor_normal_step_samples away (left/right, up/down) within floor_max_local_tilt_deg of
+  /// +z_W (leaves out the foot of a wall or a box side filling the view).
+  double floor_max_local_tilt_deg = 30.0;
+  int floor_normal_step_samples = 2;
+  /// The plane's tilt is fitted only when its inliers spread at least this much (standard
+  /// deviation across their narrowest horizontal direction); a narrower patch (a sliver of floor
+  /// between furniture) does not determine the tilt, and the floor is fitted level through it.
+  double floor_min_spread_for_tilt_m = 0.5;
   /// RANSAC inlier band, iterations, sample of candidate points, seed.
   double ransac_distance_m = 0.02;
   int ransac_iterations = 100;
   int ransac_sample_points = 1500;
   uint64_t seed = 1;
   /// Among planes with at least this fraction of the best plane's inliers, the lowest is the
-  /// floor (the floor is the lowest horizontal surface; a bed top may be larger in view).
+  /// floor (the floor is the lowest horizontal surface).
   double lowest_plane_min_fraction = 0.5;
-  /// Fewest inlier samples for a plane found by RANSAC; with fewer, the floor is the plane
-  /// z_W = fallback_floor_z_W (the odometry's floor) and EgocentricView::floor_found is false.
+  /// Fewest inlier samples for a plane found by RANSAC; with fewer, the floor is the level plane
+  /// camera_height_m below the camera and EgocentricView::floor_found is false.
   int min_floor_samples = 150;
-  double fallback_floor_z_W = 0.0;
 
   // --- classification (heights above the floor plane) ---
   /// Floor points: |height| <= floor_tolerance_m (depth noise on the floor at 5 m is ~1 cm).

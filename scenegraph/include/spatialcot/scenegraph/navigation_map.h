@@ -34,9 +34,9 @@ struct MapIndex {
 /// Settings. Lengths in metres. Validate() throws std::invalid_argument naming the bad field.
 struct NavigationMapOptions {
   double resolution_m = 0.05;
-  /// The grid starts as a square of this side centred on the first camera and grows (in steps of
-  /// grow_step_m, keeping cell indices' meaning relative to origin_W) to hold every view's
-  /// max_range_m around its camera.
+  /// The grid starts as a square of this side centred on the first view (its camera and points)
+  /// and grows on any side, in steps of grow_step_m, to hold every later view (origin_W moves
+  /// by whole cells, so a cell keeps its place in W).
   double initial_extent_m = 20.0;
   double grow_step_m = 5.0;
   /// Per view, a cell is seen occupied when at least this many obstacle samples fall in it (one
@@ -154,7 +154,7 @@ class NavigationMap {
   void GrowToHold(const Vector2& min_W, const Vector2& max_W);
   void FuseObjects(const EgocentricView& view);
   void CarveRays(const Vector2& cam_W, const std::vector<size_t>& floor_cells,
-                 std::vector<uint8_t>& free) const;
+                 std::vector<uint8_t>& free);
   MapCell StateOf(size_t i) const;
   std::vector<SceneFrontier> FrontiersWithCells(std::vector<std::vector<int>>* cells) const;
 
