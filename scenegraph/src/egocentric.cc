@@ -528,8 +528,9 @@ void EgocentricOptions::Validate() const {
           "wall_normal_angle_deg must be in (0, 90)");
   require(wall_min_top_m > robot_height_m, "wall_min_top_m must be > robot_height_m");
   require(wall_min_pixels >= 1, "wall_min_pixels must be >= 1");
-  require(wall_min_width_m > 0 && wall_min_top_wide_m > robot_height_m,
-          "wall_min_width_m must be > 0 and wall_min_top_wide_m > robot_height_m");
+  require(wall_min_width_m > 0 && wall_min_cut_width_m > 0 && wall_min_top_wide_m > robot_height_m,
+          "wall_min_width_m and wall_min_cut_width_m must be > 0, wall_min_top_wide_m > "
+          "robot_height_m");
   require(normal_smoothing_samples >= 0 && normal_step_samples >= 1,
           "normal_smoothing_samples must be >= 0 and normal_step_samples >= 1");
 }

@@ -124,9 +124,13 @@ void MarkGeometricWalls(Samples& s, const EgocentricOptions& o) {
   std::vector<int> size(n, 0);
   std::vector<double> top(n, -1e300);
   std::vector<Vector2> lo(n, Vector2::Constant(1e300)), hi(n, Vector2::Constant(-1e300));
+  std::vector<uint8_t> cut(n, 0);
+  // Rows within the smoothing and normal reach of the image's top edge count as the edge.
+  const size_t top_rows = size_t(o.normal_smoothing_samples + o.normal_step_samples + 1);
   for (size_t i = 0; i < s.size(); ++i) {
     if (comp[i] < 0) continue;
     const int k = comp[i];
+    cut[k] |= i / s.gw < top_rows;
     ++size[k];
     top[k] = std::max(top[k], double(s.h_m[i]));
     lo[k] = lo[k].cwiseMin(s.p_W[i].head<2>());
@@ -138,7 +142,8 @@ void MarkGeometricWalls(Samples& s, const EgocentricOptions& o) {
     if (size[k] * weight < o.wall_min_pixels) continue;
     const double width_m = (hi[k] - lo[k]).norm();
     wall[k] = top[k] >= o.wall_min_top_m ||
-              (width_m >= o.wall_min_width_m && top[k] >= o.wall_min_top_wide_m);
+              (width_m >= o.wall_min_width_m && top[k] >= o.wall_min_top_wide_m) ||
+              (cut[k] && width_m >= o.wall_min_cut_width_m && top[k] >= o.robot_height_m);
   }
   for (size_t i = 0; i < s.size(); ++i) {
     if (comp[i] >= 0 && wall[comp[i]]) s.cls[i] = PixelClass::kWall;

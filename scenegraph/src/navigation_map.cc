@@ -129,14 +129,30 @@ void NavigationMap::Integrate(const EgocentricView& view, const PinholeCamera& c
       region_label_[i] = view.floor_region[k];
     }
   }
-  if (options_.carve_rays) CarveRays(cam, floor_cells, free);
-  // The robot's own disc.
+  if (options_.carve_rays) {
+    // Nearest first: a carved cell takes the region of the first ray over it, the one to the
+    // nearest floor in that direction (the room the camera stands in, not one seen through a
+    // door).
+    const MapIndex cc = IndexAt(cam);
+    const auto d2 = [&](size_t i) {
+      const int64_t dc = int64_t(i % width_) - cc.col, dr = int64_t(i / width_) - cc.row;
+      return dc * dc + dr * dr;
+    };
+    std::sort(floor_cells.begin(), floor_cells.end(),
+              [&](size_t a, size_t b) { return std::make_pair(d2(a), a) < std::make_pair(d2(b), b); });
+    CarveRays(cam, floor_cells, free);
+  }
+  // The robot's own disc: every cell whose square comes within robot_radius_m of the camera
+  // (IsFreeForRobot's test), since the robot stands there.
   const MapIndex cc = IndexAt(cam);
-  const int reach = int(std::ceil(options_.robot_radius_m / options_.resolution_m));
+  const int reach = int(std::ceil(options_.robot_radius_m / options_.resolution_m)) + 1;
+  const double res = options_.resolution_m;
   for (int dr = -reach; dr <= reach; ++dr) {
     for (int dc = -reach; dc <= reach; ++dc) {
       const MapIndex c{cc.col + dc, cc.row + dr};
-      if (!InBounds(c) || (CellCentre(c) - cam).norm() > options_.robot_radius_m) continue;
+      const Vector2 corner = origin_W_ + res * Vector2(c.col, c.row);
+      const Vector2 d = (corner - cam).cwiseMax(cam - corner - Vector2::Constant(res));
+      if (!InBounds(c) || d.cwiseMax(0.0).norm() > options_.robot_radius_m) continue;
       free[size_t(c.row) * width_ + c.col] = 1;
     }
   }

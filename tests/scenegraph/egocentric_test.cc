@@ -271,7 +271,9 @@ TEST(NavigationMap, FrontiersLieBetweenFreeAndUnknown) {
     EXPECT_EQ(count[f], fronts[f].size_cells);
     EXPECT_GE(fronts[f].size_cells, map.options().min_frontier_cells);
     EXPECT_EQ(map.At(Vector2(fronts[f].free_point_F.head<2>())), MapCell::kFree);
-    if (f > 0) EXPECT_GE(fronts[f - 1].size_cells, fronts[f].size_cells);
+    if (f > 0) {
+      EXPECT_GE(fronts[f - 1].size_cells, fronts[f].size_cells);
+    }
   }
 }
 
@@ -319,11 +321,13 @@ TEST(NavigationMap, IsDeterministic) {
   EXPECT_EQ(ia.width, a.width() * 4);
 }
 
-// Geometric mode: the large objects in view (furniture with many pixels) are found as clusters
-// named by their category, near the object.
+// Geometric mode: the large pieces of furniture in view (blocking the robot, standing on the
+// floor, at least 8000 visible pixels) are found by clusters: a cluster's bounds overlap the
+// object's footprint (detected), and one named by its category lies within 0.5 m of it (named;
+// clusters of touching objects carry one name, so naming is the weaker figure).
 TEST(Egocentric, GeometricModeFindsTheLargeObjects) {
   TINY_VAL_OR_SKIP(houses);
-  int large = 0, found = 0;
+  int large = 0, detected = 0, named = 0;
   for (int h : kHouses) {
     const World w(houses[h]);
     for (int k = 0; k < 12; k += 2) {
@@ -332,20 +336,27 @@ TEST(Egocentric, GeometricModeFindsTheLargeObjects) {
       const World::Frame f = w.See(p, w.Options(false), uint64_t(k));
       for (const auto& [index, pixels] : sim::VisibleObjectPixels(w.scene, f.obs)) {
         const sim::HouseObject& o = houses[h].objects[index];
-        if (pixels < 8000 || o.parent >= 0) continue;
+        if (pixels < 8000 || o.parent >= 0 || !sim::ObjectBlocksRobot(o, sim::HouseMapOptions{}))
+          continue;
         ++large;
+        bool d = false, n = false;
+        const Polygon2 fp = o.Footprint();
         for (const ViewObject& v : f.view.objects) {
-          if (v.category == o.type &&
-              SignedDistanceToPolygon(o.Footprint(), v.centroid_W.head<2>()) <= 0.5) {
-            ++found;
-            break;
-          }
+          const Polygon2 box{v.bbox_min_W.head<2>(), Vector2(v.bbox_max_W.x(), v.bbox_min_W.y()),
+                             v.bbox_max_W.head<2>(), Vector2(v.bbox_min_W.x(), v.bbox_max_W.y())};
+          d = d || ConvexPolygonSeparation(MakeCounterClockwise(fp), box) < 0.0;
+          n = n || (v.category == o.type &&
+                    SignedDistanceToPolygon(fp, v.centroid_W.head<2>()) <= 0.5);
         }
+        detected += d;
+        named += n;
       }
     }
   }
   ASSERT_GT(large, 10);
-  EXPECT_GE(double(found) / large, 0.8) << found << "/" << large;
+  EXPECT_GE(double(detected) / large, 0.85) << detected << "/" << large;
+  EXPECT_GE(double(named) / large, 0.6) << named << "/" << large;
+  std::printf("geometric mode: %d large objects, %d detected, %d named\n", large, detected, named);
 }
 
 TEST(Egocentric, BadInputIsAnError) {

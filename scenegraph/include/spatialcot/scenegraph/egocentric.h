@@ -113,14 +113,17 @@ struct EgocentricOptions {
   /// 4-connected when their normals differ by less than wall_normal_angle_deg and they are
   /// coplanar within the cluster distance, form a wall patch; a patch of at least
   /// wall_min_pixels is a wall when it reaches wall_min_top_m above the floor (furniture stays
-  /// lower), or, cut by the image's top edge near the camera, when it is at least
-  /// wall_min_width_m wide and reaches wall_min_top_wide_m (wider and taller than a counter or a
-  /// sofa's back).
+  /// lower); or when it is at least wall_min_width_m wide and reaches wall_min_top_wide_m
+  /// (wider and taller than a counter or a sofa's back); or, cut by the image's top edge (a wall
+  /// close in front, whose top the camera cannot see), when it is at least wall_min_cut_width_m
+  /// wide and rises above the robot (tall furniture close by, cut the same way, is then taken
+  /// for a wall: still an obstacle on the map, but not an object).
   double wall_max_normal_z = 0.2;
   double wall_normal_angle_deg = 12.0;
   double wall_min_top_m = 2.05;
   double wall_min_width_m = 1.5;
   double wall_min_top_wide_m = 1.3;
+  double wall_min_cut_width_m = 0.6;
   int wall_min_pixels = 800;
   /// Normals: the samples are box-filtered over (2 r + 1)^2 samples (r =
   /// normal_smoothing_samples) against the depth noise (2 mm x depth^2), then differenced
