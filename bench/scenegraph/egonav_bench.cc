@@ -161,6 +161,7 @@ int Run(int argc, char** argv) {
       std::filesystem::create_directories(png_dir);
       scenegraph::NavigationMapImageOptions io;
       io.regions = true;
+      io.crop_to_seen = true;
       const Status s = WritePng(std::filesystem::path(png_dir) / ("map-" + std::to_string(h) + ".png"),
                                 scenegraph::DrawNavigationMap(map, io));
       if (!s.ok()) std::fprintf(stderr, "warning: %s\n", s.message().c_str());

@@ -167,6 +167,9 @@ void NavigationMapImageOptions::Validate() const {
   if (pixels_per_cell < 1 || pixels_per_cell > 32) {
     throw std::invalid_argument("NavigationMapImageOptions: pixels_per_cell must be in [1, 32]");
   }
+  if (crop_margin_cells < 0) {
+    throw std::invalid_argument("NavigationMapImageOptions: crop_margin_cells must be >= 0");
+  }
 }
 
 namespace {
@@ -199,15 +202,31 @@ constexpr std::array<Rgb, 6> kFrontierPalette{
 ImageRgb8 DrawNavigationMap(const NavigationMap& map, const NavigationMapImageOptions& options) {
   options.Validate();
   const int k = options.pixels_per_cell;
-  ImageRgb8 img(std::max(1, map.width() * k), std::max(1, map.height() * k), 128);
+  // The drawn window of cells: [c0, c1) x [r0, r1).
+  int c0 = 0, r0 = 0, c1 = map.width(), r1 = map.height();
+  if (options.crop_to_seen) {
+    int lo_c = map.width(), lo_r = map.height(), hi_c = -1, hi_r = -1;
+    for (int r = 0; r < map.height(); ++r)
+      for (int c = 0; c < map.width(); ++c) {
+        if (map.At(MapIndex{c, r}) == MapCell::kUnknown) continue;
+        lo_c = std::min(lo_c, c), lo_r = std::min(lo_r, r);
+        hi_c = std::max(hi_c, c), hi_r = std::max(hi_r, r);
+      }
+    if (hi_c >= 0) {
+      const int m = options.crop_margin_cells;
+      c0 = std::max(0, lo_c - m), r0 = std::max(0, lo_r - m);
+      c1 = std::min(map.width(), hi_c + 1 + m), r1 = std::min(map.height(), hi_r + 1 + m);
+    }
+  }
+  ImageRgb8 img(std::max(1, (c1 - c0) * k), std::max(1, (r1 - r0) * k), 128);
   const auto fill_cell = [&](int c, int r, const Rgb& rgb) {
-    if (c < 0 || r < 0 || c >= map.width() || r >= map.height()) return;
-    const int v0 = (map.height() - 1 - r) * k, u0 = c * k;
+    if (c < c0 || r < r0 || c >= c1 || r >= r1) return;
+    const int v0 = (r1 - 1 - r) * k, u0 = (c - c0) * k;
     for (int v = v0; v < v0 + k; ++v)
       for (int u = u0; u < u0 + k; ++u) std::copy(rgb.begin(), rgb.end(), img.at(u, v));
   };
-  for (int r = 0; r < map.height(); ++r) {
-    for (int c = 0; c < map.width(); ++c) {
+  for (int r = r0; r < r1; ++r) {
+    for (int c = c0; c < c1; ++c) {
       const MapCell s = map.At(MapIndex{c, r});
       if (s == MapCell::kUnknown) continue;
       Rgb rgb = s == MapCell::kFree ? Rgb{255, 255, 255} : Rgb{0, 0, 0};

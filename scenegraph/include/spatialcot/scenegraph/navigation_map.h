@@ -183,6 +183,10 @@ struct NavigationMapImageOptions {
   bool trajectory = true;
   /// Tint free cells by room type (the map's room types).
   bool regions = false;
+  /// Draw only the bounds of the known cells, grown by crop_margin_cells (the whole grid when
+  /// nothing is known).
+  bool crop_to_seen = false;
+  int crop_margin_cells = 10;
   void Validate() const;
 };
 
