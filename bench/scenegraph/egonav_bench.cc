@@ -54,8 +54,8 @@ bool BlockedNear(const sim::HouseMap& truth, const Vector2& p, double margin_m) 
 struct Totals {
   int frames = 0;
   double perceive_ms = 0, integrate_ms = 0, max_perceive_ms = 0;
-  long free = 0, free_ok = 0, occ = 0, occ_ok = 0, near3 = 0, near3_ok = 0, near5 = 0,
-       near5_ok = 0, objects = 0, objects_ok = 0;
+  long free = 0, free_ok = 0, occ = 0, occ_ok = 0, near3 = 0, near3_ok = 0, near5 = 0, near5_ok = 0,
+       objects = 0, objects_ok = 0;
 };
 
 int Run(int argc, char** argv) {
@@ -64,12 +64,17 @@ int Run(int argc, char** argv) {
   std::string png_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--houses" && i + 1 < argc) n_houses = std::atoi(argv[++i]);
-    else if (a == "--stride" && i + 1 < argc) stride = std::atoi(argv[++i]);
-    else if (a == "--geometric") geometric = true;
-    else if (a == "--png" && i + 1 < argc) png_dir = argv[++i];
+    if (a == "--houses" && i + 1 < argc)
+      n_houses = std::atoi(argv[++i]);
+    else if (a == "--stride" && i + 1 < argc)
+      stride = std::atoi(argv[++i]);
+    else if (a == "--geometric")
+      geometric = true;
+    else if (a == "--png" && i + 1 < argc)
+      png_dir = argv[++i];
     else {
-      std::fprintf(stderr, "usage: egonav_bench [--houses N] [--geometric] [--stride S] [--png DIR]\n");
+      std::fprintf(stderr,
+                   "usage: egonav_bench [--houses N] [--geometric] [--stride S] [--png DIR]\n");
       return 2;
     }
   }
@@ -162,8 +167,9 @@ int Run(int argc, char** argv) {
       scenegraph::NavigationMapImageOptions io;
       io.regions = true;
       io.crop_to_seen = true;
-      const Status s = WritePng(std::filesystem::path(png_dir) / ("map-" + std::to_string(h) + ".png"),
-                                scenegraph::DrawNavigationMap(map, io));
+      const Status s =
+          WritePng(std::filesystem::path(png_dir) / ("map-" + std::to_string(h) + ".png"),
+                   scenegraph::DrawNavigationMap(map, io));
       if (!s.ok()) std::fprintf(stderr, "warning: %s\n", s.message().c_str());
     }
     std::printf("%5d %6d %9.2f %9.2f %8.4f %8.4f %8.3f %8.3f %4ld/%-4ld\n", h, t.frames,

@@ -41,7 +41,8 @@ struct LabelTable {
   explicit LabelTable(const EgocentricOptions& o) {
     uint32_t max_label = 0;
     for (const auto& [label, name] : o.label_categories) max_label = std::max(max_label, label);
-    const size_t n = o.label_categories.empty() ? 0 : size_t(std::min<uint32_t>(max_label, 1u << 24)) + 1;
+    const size_t n =
+        o.label_categories.empty() ? 0 : size_t(std::min<uint32_t>(max_label, 1u << 24)) + 1;
     kind.assign(n, LabelKind::kUnknown);
     category.assign(n, nullptr);
     for (const auto& [label, name] : o.label_categories) {
@@ -61,7 +62,8 @@ struct LabelTable {
 // --- input and sampling -------------------------------------------------------------------
 
 Status CheckInput(const PointCloud& cloud, const PinholeCamera& camera) {
-  if (cloud.points.empty()) return InvalidArgumentError("egocentric perception: the cloud is empty");
+  if (cloud.points.empty())
+    return InvalidArgumentError("egocentric perception: the cloud is empty");
   if (!cloud.organized()) {
     return InvalidArgumentError(
         "egocentric perception needs an organized cloud (width x height, one point per pixel); "
@@ -69,16 +71,15 @@ Status CheckInput(const PointCloud& cloud, const PinholeCamera& camera) {
   }
   if (size_t(cloud.width) * size_t(cloud.height) != cloud.points.size()) {
     return InvalidArgumentError("egocentric perception: the cloud's width x height (" +
-                                std::to_string(cloud.width) + " x " +
-                                std::to_string(cloud.height) + ") is not its number of points (" +
+                                std::to_string(cloud.width) + " x " + std::to_string(cloud.height) +
+                                ") is not its number of points (" +
                                 std::to_string(cloud.points.size()) + ")");
   }
   if (cloud.width != camera.width_px() || cloud.height != camera.height_px()) {
     return InvalidArgumentError("egocentric perception: the cloud is " +
-                                std::to_string(cloud.width) + " x " +
-                                std::to_string(cloud.height) + " but the camera's image is " +
-                                std::to_string(camera.width_px()) + " x " +
-                                std::to_string(camera.height_px()));
+                                std::to_string(cloud.width) + " x " + std::to_string(cloud.height) +
+                                " but the camera's image is " + std::to_string(camera.width_px()) +
+                                " x " + std::to_string(camera.height_px()));
   }
   if (!camera.X_WC().matrix().allFinite()) {
     return InvalidArgumentError("egocentric perception: the camera pose X_WC is not finite");
@@ -268,11 +269,21 @@ void Classify(Samples& s, const SupportSurface& floor, const LabelTable& labels,
       c = PixelClass::kNone;
     } else if (o.segment_by_labels) {
       switch (labels.KindOf(s.label[i])) {
-        case LabelKind::kFloor: c = on_floor ? PixelClass::kFloor : PixelClass::kOther; break;
-        case LabelKind::kWall: c = PixelClass::kWall; break;
-        case LabelKind::kDoor: c = PixelClass::kDoor; break;
-        case LabelKind::kCeiling: c = PixelClass::kOther; break;
-        case LabelKind::kObject: c = PixelClass::kObject; break;
+        case LabelKind::kFloor:
+          c = on_floor ? PixelClass::kFloor : PixelClass::kOther;
+          break;
+        case LabelKind::kWall:
+          c = PixelClass::kWall;
+          break;
+        case LabelKind::kDoor:
+          c = PixelClass::kDoor;
+          break;
+        case LabelKind::kCeiling:
+          c = PixelClass::kOther;
+          break;
+        case LabelKind::kObject:
+          c = PixelClass::kObject;
+          break;
         case LabelKind::kUnknown:
           c = on_floor ? PixelClass::kFloor : in_band ? PixelClass::kObstacle : PixelClass::kOther;
           break;
@@ -410,8 +421,8 @@ void LabelObjects(Samples& s, const LabelTable& labels, const EgocentricOptions&
   MakeObjects(s, std::move(groups), labels, o, image_w, image_h, view);
 }
 
-void GeometricObjects(Samples& s, const LabelTable& labels, const EgocentricOptions& o,
-                      int image_w, int image_h, EgocentricView& view) {
+void GeometricObjects(Samples& s, const LabelTable& labels, const EgocentricOptions& o, int image_w,
+                      int image_h, EgocentricView& view) {
   egocentric_internal::MarkGeometricWalls(s, o);
   int n = 0;
   const std::vector<int> cluster = egocentric_internal::GeometricClusters(s, o, &n);
@@ -457,9 +468,9 @@ void RegionsAndDoors(const Samples& s, const LabelTable& labels, const Egocentri
     ViewDoor door;
     door.label = uint32_t(door_key[d.members.front()]);
     door.centroid_W = ExtentOf(s, d.members).mean;
-    door.floor_point_W = door.centroid_W -
-                         (view.floor.normal.dot(door.centroid_W) + view.floor.offset) *
-                             view.floor.normal;
+    door.floor_point_W =
+        door.centroid_W -
+        (view.floor.normal.dot(door.centroid_W) + view.floor.offset) * view.floor.normal;
     door.pixels = int(d.members.size()) * weight;
     door.image_point_norm = RepresentativePoint(s, group_of, int(g), d.members, image_w, image_h);
     view.doors.push_back(std::move(door));
@@ -504,7 +515,8 @@ void EgocentricOptions::Validate() const {
           "camera_height_m must be finite and > 0");
   require(camera_height_tolerance_m >= 0 && camera_height_tolerance_m < camera_height_m,
           "camera_height_tolerance_m must be in [0, camera_height_m)");
-  require(max_floor_tilt_deg > 0 && max_floor_tilt_deg < 90, "max_floor_tilt_deg must be in (0, 90)");
+  require(max_floor_tilt_deg > 0 && max_floor_tilt_deg < 90,
+          "max_floor_tilt_deg must be in (0, 90)");
   require(floor_max_local_tilt_deg > 0 && floor_max_local_tilt_deg < 90,
           "floor_max_local_tilt_deg must be in (0, 90)");
   require(floor_normal_step_samples >= 1, "floor_normal_step_samples must be >= 1");
@@ -535,15 +547,41 @@ void EgocentricOptions::Validate() const {
           "normal_smoothing_samples must be >= 0 and normal_step_samples >= 1");
 }
 
+std::optional<Vector2> NearestPixelOfClass(const EgocentricView& view, const Vector2& xy_norm,
+                                           PixelClass c) {
+  const int W = view.width, H = view.height;
+  if (W <= 0 || H <= 0 || view.pixel_class.size() != size_t(W) * H) return std::nullopt;
+  const double tu = xy_norm.x() * W, tv = xy_norm.y() * H;
+  std::optional<Vector2> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < H; ++v) {
+    const double dv = v + 0.5 - tv;
+    if (dv * dv >= best_d) continue;
+    for (int u = 0; u < W; ++u) {
+      if (view.pixel_class[size_t(v) * W + u] != uint8_t(c)) continue;
+      const double du = u + 0.5 - tu, d = du * du + dv * dv;
+      if (d < best_d) best_d = d, best = Vector2((u + 0.5) / W, (v + 0.5) / H);
+    }
+  }
+  return best;
+}
+
 const char* PixelClassName(PixelClass c) {
   switch (c) {
-    case PixelClass::kNone: return "none";
-    case PixelClass::kFloor: return "floor";
-    case PixelClass::kObstacle: return "obstacle";
-    case PixelClass::kObject: return "object";
-    case PixelClass::kWall: return "wall";
-    case PixelClass::kDoor: return "door";
-    case PixelClass::kOther: return "other";
+    case PixelClass::kNone:
+      return "none";
+    case PixelClass::kFloor:
+      return "floor";
+    case PixelClass::kObstacle:
+      return "obstacle";
+    case PixelClass::kObject:
+      return "object";
+    case PixelClass::kWall:
+      return "wall";
+    case PixelClass::kDoor:
+      return "door";
+    case PixelClass::kOther:
+      return "other";
   }
   return "none";
 }

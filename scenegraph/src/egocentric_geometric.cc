@@ -91,8 +91,8 @@ std::vector<int> Components(const Samples& s, Member member, Joins joins, int* n
       const int i = stack.back();
       stack.pop_back();
       const int c = i % s.gw, r = i / s.gw;
-      const int nb[4] = {c > 0 ? i - 1 : -1, c + 1 < s.gw ? i + 1 : -1,
-                         r > 0 ? i - s.gw : -1, r + 1 < s.gh ? i + s.gw : -1};
+      const int nb[4] = {c > 0 ? i - 1 : -1, c + 1 < s.gw ? i + 1 : -1, r > 0 ? i - s.gw : -1,
+                         r + 1 < s.gh ? i + s.gw : -1};
       for (int j : nb) {
         if (j < 0 || comp[j] >= 0 || !member(size_t(j)) || !joins(size_t(i), size_t(j))) continue;
         comp[j] = n;
@@ -156,8 +156,7 @@ std::vector<int> GeometricClusters(const Samples& s, const EgocentricOptions& o,
            s.cls[i] != PixelClass::kNone && s.h_m[i] >= o.obstacle_min_height_m;
   };
   const auto joins = [&](size_t a, size_t b) {
-    return (s.p_W[a] - s.p_W[b]).norm() <
-           JoinDistance(o, std::min(s.range_m[a], s.range_m[b]));
+    return (s.p_W[a] - s.p_W[b]).norm() < JoinDistance(o, std::min(s.range_m[a], s.range_m[b]));
   };
   int n = 0;
   std::vector<int> comp = Components(s, member, joins, &n);

@@ -138,8 +138,9 @@ void NavigationMap::Integrate(const EgocentricView& view, const PinholeCamera& c
       const int64_t dc = int64_t(i % width_) - cc.col, dr = int64_t(i / width_) - cc.row;
       return dc * dc + dr * dr;
     };
-    std::sort(floor_cells.begin(), floor_cells.end(),
-              [&](size_t a, size_t b) { return std::make_pair(d2(a), a) < std::make_pair(d2(b), b); });
+    std::sort(floor_cells.begin(), floor_cells.end(), [&](size_t a, size_t b) {
+      return std::make_pair(d2(a), a) < std::make_pair(d2(b), b);
+    });
     CarveRays(cam, floor_cells, free);
   }
   // The robot's own disc: every cell whose square comes within robot_radius_m of the camera

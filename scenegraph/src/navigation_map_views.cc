@@ -36,9 +36,7 @@ std::vector<SceneFrontier> NavigationMap::FrontiersWithCells(
           unknown(c - 1, r) || unknown(c + 1, r) || unknown(c, r - 1) || unknown(c, r + 1);
     }
   }
-  const double floor_z = floor_.n_inliers > 0 || floor_.offset != 0.0
-                             ? -floor_.offset / std::max(1e-9, floor_.normal.z())
-                             : 0.0;
+  const double floor_z = -floor_.offset / std::max(1e-9, floor_.normal.z());
   std::vector<SceneFrontier> out;
   std::vector<std::vector<int>> out_cells;
   std::vector<int> stack, members;
@@ -184,12 +182,24 @@ Rgb HashedColour(const std::string& name) {
   const double x = 1.0 - std::abs(std::fmod(hue, 2.0) - 1.0);
   double r = 0, g = 0, b = 0;
   switch (int(hue)) {
-    case 0: r = 1, g = x; break;
-    case 1: r = x, g = 1; break;
-    case 2: g = 1, b = x; break;
-    case 3: g = x, b = 1; break;
-    case 4: r = x, b = 1; break;
-    default: r = 1, b = x; break;
+    case 0:
+      r = 1, g = x;
+      break;
+    case 1:
+      r = x, g = 1;
+      break;
+    case 2:
+      g = 1, b = x;
+      break;
+    case 3:
+      g = x, b = 1;
+      break;
+    case 4:
+      r = x, b = 1;
+      break;
+    default:
+      r = 1, b = x;
+      break;
   }
   return {uint8_t(40 + 180 * r), uint8_t(40 + 180 * g), uint8_t(40 + 180 * b)};
 }

@@ -2,16 +2,18 @@
 // frames rendered in ProcTHOR tiny-val houses (sim links into this test only; the scenegraph
 // library never sees sim). Ground truth: the house's HouseMap with robot radius 0 (cells on a
 // room's floor that no wall or object box touches) and the house's objects.
+#include "spatialcot/scenegraph/egocentric.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <optional>
 #include <set>
 
 #include "../data_files.h"
-#include "spatialcot/scenegraph/egocentric.h"
 #include "spatialcot/scenegraph/navigation_map.h"
 #include "spatialcot/sim/house.h"
 #include "spatialcot/sim/house_map.h"
@@ -36,9 +38,9 @@ const std::vector<sim::House>* TinyVal() {
   return houses ? &*houses : nullptr;
 }
 
-#define TINY_VAL_OR_SKIP(var)                                                          \
-  SPATIALCOT_DATA_OR_SKIP(var##_path, "houses/procthor/tiny-val.jsonl.gz");            \
-  const std::vector<sim::House>* var##_ptr = TinyVal();                                \
+#define TINY_VAL_OR_SKIP(var)                                                            \
+  SPATIALCOT_DATA_OR_SKIP(var##_path, "houses/procthor/tiny-val.jsonl.gz");              \
+  const std::vector<sim::House>* var##_ptr = TinyVal();                                  \
   if (var##_ptr == nullptr) GTEST_SKIP() << "tiny-val or its asset database unreadable"; \
   const std::vector<sim::House>& var = *var##_ptr
 
@@ -53,11 +55,12 @@ struct World {
       : house(&h),
         scene(sim::HouseScene::Build(h)),
         nav(sim::HouseMap::Build(h)),
-        truth(sim::HouseMap::Build(h, [] {
-          sim::HouseMapOptions o;
-          o.robot_radius_m = 0.0;
-          return o;
-        }())),
+        truth(sim::HouseMap::Build(h,
+                                   [] {
+                                     sim::HouseMapOptions o;
+                                     o.robot_radius_m = 0.0;
+                                     return o;
+                                   }())),
         labels(sim::HouseSensorLabelsOf(scene)) {}
 
   // The agent's suggested start when navigable, else the first navigable cell.
@@ -184,10 +187,16 @@ TEST(Egocentric, RegionsAndDoorsInView) {
         const sim::HouseInstance& inst = w.scene.instances()[r.label - 1];
         ASSERT_EQ(inst.surface, sim::HouseSurface::kFloor);
         EXPECT_EQ(r.room_type, houses[h].rooms[inst.index].type);
-        EXPECT_TRUE(PolygonContains(houses[h].rooms[inst.index].floor_F, r.centroid_W.head<2>(), 0.3));
+        EXPECT_TRUE(
+            PolygonContains(houses[h].rooms[inst.index].floor_F, r.centroid_W.head<2>(), 0.3));
         const int u = int(r.image_point_norm.x() * f.view.width);
         const int v = int(r.image_point_norm.y() * f.view.height);
         EXPECT_EQ(f.view.ClassAt(u, v), PixelClass::kFloor);
+        // The floor pixel nearest a floor pixel is itself.
+        const std::optional<Vector2> q =
+            NearestPixelOfClass(f.view, r.image_point_norm, PixelClass::kFloor);
+        ASSERT_TRUE(q.has_value());
+        EXPECT_NEAR((*q - r.image_point_norm).norm(), 0.0, 1e-12);
         ++regions;
       }
       for (const ViewDoor& d : f.view.doors) {
@@ -286,7 +295,8 @@ TEST(NavigationMap, FusesObjectsAcrossViews) {
   std::set<uint32_t> labels;
   for (const MapObject& o : map.objects()) {
     EXPECT_TRUE(labels.insert(o.label).second) << "label " << o.label << " twice";
-    const sim::HouseObject& truth = houses[kHouses[0]].objects[w.scene.instances()[o.label - 1].index];
+    const sim::HouseObject& truth =
+        houses[kHouses[0]].objects[w.scene.instances()[o.label - 1].index];
     EXPECT_EQ(o.category, truth.type);
     EXPECT_LE(SignedDistanceToPolygon(truth.Footprint(), o.p_W.head<2>()), 0.3) << truth.type;
     EXPECT_LE(o.first_step, o.last_step);
@@ -345,8 +355,8 @@ TEST(Egocentric, GeometricModeFindsTheLargeObjects) {
           const Polygon2 box{v.bbox_min_W.head<2>(), Vector2(v.bbox_max_W.x(), v.bbox_min_W.y()),
                              v.bbox_max_W.head<2>(), Vector2(v.bbox_min_W.x(), v.bbox_max_W.y())};
           d = d || ConvexPolygonSeparation(MakeCounterClockwise(fp), box) < 0.0;
-          n = n || (v.category == o.type &&
-                    SignedDistanceToPolygon(fp, v.centroid_W.head<2>()) <= 0.5);
+          n = n ||
+              (v.category == o.type && SignedDistanceToPolygon(fp, v.centroid_W.head<2>()) <= 0.5);
         }
         detected += d;
         named += n;
@@ -387,6 +397,16 @@ TEST(Egocentric, BadInputIsAnError) {
   EXPECT_FALSE(v->floor_found);
   EXPECT_EQ(v->n_samples, 0);
   EXPECT_EQ(v->pixel_class.size(), 48u);
+  EXPECT_FALSE(NearestPixelOfClass(*v, Vector2(0.5, 0.5), PixelClass::kFloor).has_value());
+  EgocentricView hand;
+  hand.width = 4;
+  hand.height = 2;
+  hand.pixel_class.assign(8, uint8_t(PixelClass::kWall));
+  hand.pixel_class[7] = uint8_t(PixelClass::kFloor);  // u = 3, v = 1
+  const std::optional<Vector2> q = NearestPixelOfClass(hand, Vector2(0, 0), PixelClass::kFloor);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_DOUBLE_EQ(q->x(), 3.5 / 4);
+  EXPECT_DOUBLE_EQ(q->y(), 1.5 / 2);
   o.pixel_stride = 0;
   EXPECT_THROW(o.Validate(), std::invalid_argument);
   EgocentricOptions o2;

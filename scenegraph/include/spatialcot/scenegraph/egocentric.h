@@ -6,16 +6,17 @@
 // Pipeline (docs/scenegraph.md, "Egocentric perception and the navigation map"): every
 // `pixel_stride`-th pixel within `max_range_m` -> W -> floor plane by seeded RANSAC on the points
 // about the camera mount's height below the camera, planes within max_floor_tilt_deg of level
-// (the lowest well-supported one; fallback: the level plane camera_height_m below the camera) -> per pixel: floor, wall, door, above the robot, or an
-// obstacle (in the height band [obstacle_min_height_m, robot_height_m] above the floor) -> objects:
-// labels mode, one per object instance label; geometric mode, pixel-grid Euclidean clusters of the
-// obstacle points that are not walls (walls: vertical planar patches reaching wall_min_top_m),
-// each named by the majority category of its labels -> regions by floor instance label -> doors by
-// door-frame label.
+// (the lowest well-supported one; fallback: the level plane camera_height_m below the camera) ->
+// per pixel: floor, wall, door, above the robot, or an obstacle (in the height band
+// [obstacle_min_height_m, robot_height_m] above the floor) -> objects: labels mode, one per object
+// instance label; geometric mode, pixel-grid Euclidean clusters of the obstacle points that are not
+// walls (walls: vertical planar patches reaching wall_min_top_m), each named by the majority
+// category of its labels -> regions by floor instance label -> doors by door-frame label.
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -217,6 +218,12 @@ struct EgocentricView {
 /// error (an empty view, floor by the fallback).
 Result<EgocentricView> PerceiveEgocentric(const PointCloud& cloud_C, const PinholeCamera& camera,
                                           const EgocentricOptions& options);
+
+/// The pixel of class `c` nearest `xy_norm` (normalized image coordinates, pixel centres; e.g. the
+/// floor pixel nearest a proposed point that is not on the floor); nullopt when the view has
+/// none.
+std::optional<Vector2> NearestPixelOfClass(const EgocentricView& view, const Vector2& xy_norm,
+                                           PixelClass c);
 
 /// The name of a pixel class ("none", "floor", "obstacle", "object", "wall", "door", "other").
 const char* PixelClassName(PixelClass c);

@@ -193,6 +193,7 @@ struct NavigationMapImageOptions {
 /// The map seen from above, x right and y up the page: unknown grey, free white, occupied black,
 /// frontiers in one colour each (a fixed palette), objects as filled squares of their bounds'
 /// footprint in a colour per category (hashed), the trajectory in blue. Same map, same pixels.
-ImageRgb8 DrawNavigationMap(const NavigationMap& map, const NavigationMapImageOptions& options = {});
+ImageRgb8 DrawNavigationMap(const NavigationMap& map,
+                            const NavigationMapImageOptions& options = {});
 
 }  // namespace spatialcot::scenegraph
