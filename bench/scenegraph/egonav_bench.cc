@@ -9,7 +9,10 @@
 //                  room within 3 / 5 m, mapped free;
 //   objects         fused map objects whose centroid is within 0.3 m of their instance's
 //                  footprint and whose category is its type (labels mode).
-// Usage: build/bin/egonav_bench [--houses N] [--geometric] [--stride S] [--png DIR]
+// With --walk N, instead of the turn in place the agent makes N seeded random actions (forward
+// 60 %, turn left or right 20 % each; a blocked move stops, as the world does) and every view is
+// integrated; recall is then not printed (the room is not the reference).
+// Usage: build/bin/egonav_bench [--houses N] [--geometric] [--stride S] [--walk N] [--png DIR]
 // (docs/scenegraph.md, "Egocentric perception and the navigation map").
 #include <time.h>
 
@@ -23,9 +26,11 @@
 #include <vector>
 
 #include "spatialcot/core/io.h"
+#include "spatialcot/core/random.h"
 #include "spatialcot/scenegraph/egocentric.h"
 #include "spatialcot/scenegraph/navigation_map.h"
 #include "spatialcot/sim/house.h"
+#include "spatialcot/sim/house_agent.h"
 #include "spatialcot/sim/house_map.h"
 #include "spatialcot/sim/house_render.h"
 
@@ -51,6 +56,14 @@ bool BlockedNear(const sim::HouseMap& truth, const Vector2& p, double margin_m) 
   return false;
 }
 
+// A recall figure, "-" for walks (the agent's start room is not their reference).
+std::string Recall(long ok, long n, int walk) {
+  if (walk > 0 || n == 0) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", double(ok) / n);
+  return buf;
+}
+
 struct Totals {
   int frames = 0;
   double perceive_ms = 0, integrate_ms = 0, max_perceive_ms = 0;
@@ -59,22 +72,25 @@ struct Totals {
 };
 
 int Run(int argc, char** argv) {
-  int n_houses = 20, stride = 2;
+  int n_houses = 20, stride = 2, walk = 0;
   bool geometric = false;
   std::string png_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--houses" && i + 1 < argc)
+    if (a == "--houses" && i + 1 < argc) {
       n_houses = std::atoi(argv[++i]);
-    else if (a == "--stride" && i + 1 < argc)
+    } else if (a == "--stride" && i + 1 < argc) {
       stride = std::atoi(argv[++i]);
-    else if (a == "--geometric")
+    } else if (a == "--walk" && i + 1 < argc) {
+      walk = std::atoi(argv[++i]);
+    } else if (a == "--geometric") {
       geometric = true;
-    else if (a == "--png" && i + 1 < argc)
+    } else if (a == "--png" && i + 1 < argc) {
       png_dir = argv[++i];
-    else {
+    } else {
       std::fprintf(stderr,
-                   "usage: egonav_bench [--houses N] [--geometric] [--stride S] [--png DIR]\n");
+                   "usage: egonav_bench [--houses N] [--geometric] [--stride S] [--walk N] "
+                   "[--png DIR]\n");
       return 2;
     }
   }
@@ -116,9 +132,27 @@ int Run(int argc, char** argv) {
     eo.label_regions = labels.label_regions;
     scenegraph::NavigationMap map;
     Totals t;
-    for (int k = 0; k < 12; ++k) {
+    const Result<sim::HouseAgent> agent0 = sim::HouseAgent::Create(nav, start);
+    if (!agent0.ok()) {
+      std::fprintf(stderr, "error: %s\n", agent0.status().message().c_str());
+      return 1;
+    }
+    sim::HouseAgent agent = *agent0;
+    RandomGenerator rng(uint64_t(1000 + h));
+    const int n_views = walk > 0 ? walk + 1 : 12;
+    for (int k = 0; k < n_views; ++k) {
       sim::HouseAgentPose p = start;
-      p.yaw_rad += k * std::numbers::pi / 6;
+      if (walk > 0) {
+        if (k > 0) {
+          const double u = rng.Uniform();
+          agent.Step(u < 0.6   ? sim::HouseAction::kMoveForward
+                     : u < 0.8 ? sim::HouseAction::kTurnLeft
+                               : sim::HouseAction::kTurnRight);
+        }
+        p = agent.pose();
+      } else {
+        p.yaw_rad += k * std::numbers::pi / 6;
+      }
       sim::HouseRenderOptions ro;
       ro.seed = uint64_t(k);
       const sim::HouseObservation obs = sim::RenderHouse(scene, p, ro);
@@ -172,10 +206,10 @@ int Run(int argc, char** argv) {
                    scenegraph::DrawNavigationMap(map, io));
       if (!s.ok()) std::fprintf(stderr, "warning: %s\n", s.message().c_str());
     }
-    std::printf("%5d %6d %9.2f %9.2f %8.4f %8.4f %8.3f %8.3f %4ld/%-4ld\n", h, t.frames,
+    std::printf("%5d %6d %9.2f %9.2f %8.4f %8.4f %8s %8s %4ld/%-4ld\n", h, t.frames,
                 t.perceive_ms / t.frames, t.integrate_ms / t.frames, double(t.free_ok) / t.free,
-                double(t.occ_ok) / std::max(1L, t.occ), double(t.near3_ok) / std::max(1L, t.near3),
-                double(t.near5_ok) / std::max(1L, t.near5), t.objects_ok, t.objects);
+                double(t.occ_ok) / std::max(1L, t.occ), Recall(t.near3_ok, t.near3, walk).c_str(),
+                Recall(t.near5_ok, t.near5, walk).c_str(), t.objects_ok, t.objects);
     all.frames += t.frames;
     all.perceive_ms += t.perceive_ms;
     all.integrate_ms += t.integrate_ms;
@@ -184,11 +218,12 @@ int Run(int argc, char** argv) {
     all.near3 += t.near3, all.near3_ok += t.near3_ok, all.near5 += t.near5;
     all.near5_ok += t.near5_ok, all.objects += t.objects, all.objects_ok += t.objects_ok;
   }
-  std::printf("%5s %6d %9.2f %9.2f %8.4f %8.4f %8.3f %8.3f %4ld/%-4ld  (max perceive %.1f ms)\n",
-              "all", all.frames, all.perceive_ms / all.frames, all.integrate_ms / all.frames,
+  std::printf("%5s %6d %9.2f %9.2f %8.4f %8.4f %8s %8s %4ld/%-4ld  (max perceive %.1f ms)\n", "all",
+              all.frames, all.perceive_ms / all.frames, all.integrate_ms / all.frames,
               double(all.free_ok) / all.free, double(all.occ_ok) / std::max(1L, all.occ),
-              double(all.near3_ok) / all.near3, double(all.near5_ok) / all.near5, all.objects_ok,
-              all.objects, all.max_perceive_ms);
+              Recall(all.near3_ok, all.near3, walk).c_str(),
+              Recall(all.near5_ok, all.near5, walk).c_str(), all.objects_ok, all.objects,
+              all.max_perceive_ms);
   return 0;
 }
 
