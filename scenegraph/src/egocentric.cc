@@ -489,6 +489,11 @@ void FillOutputs(const Samples& s, const LabelTable& labels, const EgocentricOpt
       view.floor_region.push_back(labels.KindOf(s.label[i]) == LabelKind::kFloor ? s.label[i] : 0);
     } else if (s.h_m[i] >= o.obstacle_min_height_m && s.h_m[i] <= o.robot_height_m &&
                s.cls[i] != PixelClass::kNone) {
+      // Labels mode: a floor or ceiling point is never an obstacle, whatever its noise.
+      const LabelKind kind = labels.KindOf(s.label[i]);
+      if (o.segment_by_labels && (kind == LabelKind::kFloor || kind == LabelKind::kCeiling)) {
+        continue;
+      }
       view.obstacle_xy_W.push_back(xy);
     }
   }

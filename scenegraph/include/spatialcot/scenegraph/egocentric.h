@@ -186,7 +186,8 @@ struct EgocentricView {
   /// The camera centre, W.
   Vector3 p_WC = Vector3::Zero();
   /// Floor-plane points (x, y) of the floor samples and of the obstacle samples (every sample in
-  /// the obstacle band that is not floor: walls, doors, objects and the rest), W, metres.
+  /// the obstacle band that is not floor: walls, doors, objects and the rest; in labels mode never a
+  /// floor- or ceiling-labelled one), W, metres.
   /// floor_region is parallel to floor_xy_W: the floor instance label of each floor sample (0
   /// none).
   std::vector<Vector2> floor_xy_W;
