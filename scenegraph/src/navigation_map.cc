@@ -101,7 +101,9 @@ void NavigationMap::Integrate(const EgocentricView& view, const PinholeCamera& c
   Vector2 hi = cam + Vector2::Constant(options_.robot_radius_m + options_.resolution_m);
   for (const Vector2& p : view.floor_xy_W) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   for (const Vector2& p : view.obstacle_xy_W) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  GrowToHold(lo, hi);
+  // A cell of margin: a point on the grid's far edge would index one past it.
+  GrowToHold(lo - Vector2::Constant(options_.resolution_m),
+             hi + Vector2::Constant(options_.resolution_m));
 
   const size_t n = size_t(width_) * height_;
   const auto index = [&](const Vector2& p) {
@@ -127,14 +129,31 @@ void NavigationMap::Integrate(const EgocentricView& view, const PinholeCamera& c
       region_label_[i] = view.floor_region[k];
     }
   }
-  if (options_.carve_rays) CarveRays(cam, floor_cells, free);
-  // The robot's own disc.
+  if (options_.carve_rays) {
+    // Nearest first: a carved cell takes the region of the first ray over it, the one to the
+    // nearest floor in that direction (the room the camera stands in, not one seen through a
+    // door).
+    const MapIndex cc = IndexAt(cam);
+    const auto d2 = [&](size_t i) {
+      const int64_t dc = int64_t(i % width_) - cc.col, dr = int64_t(i / width_) - cc.row;
+      return dc * dc + dr * dr;
+    };
+    std::sort(floor_cells.begin(), floor_cells.end(), [&](size_t a, size_t b) {
+      return std::make_pair(d2(a), a) < std::make_pair(d2(b), b);
+    });
+    CarveRays(cam, floor_cells, free);
+  }
+  // The robot's own disc: every cell whose square comes within robot_radius_m of the camera
+  // (IsFreeForRobot's test), since the robot stands there.
   const MapIndex cc = IndexAt(cam);
-  const int reach = int(std::ceil(options_.robot_radius_m / options_.resolution_m));
+  const int reach = int(std::ceil(options_.robot_radius_m / options_.resolution_m)) + 1;
+  const double res = options_.resolution_m;
   for (int dr = -reach; dr <= reach; ++dr) {
     for (int dc = -reach; dc <= reach; ++dc) {
       const MapIndex c{cc.col + dc, cc.row + dr};
-      if (!InBounds(c) || (CellCentre(c) - cam).norm() > options_.robot_radius_m) continue;
+      const Vector2 corner = origin_W_ + res * Vector2(c.col, c.row);
+      const Vector2 d = (corner - cam).cwiseMax(cam - corner - Vector2::Constant(res));
+      if (!InBounds(c) || d.cwiseMax(0.0).norm() > options_.robot_radius_m) continue;
       free[size_t(c.row) * width_ + c.col] = 1;
     }
   }
@@ -159,11 +178,13 @@ void NavigationMap::Integrate(const EgocentricView& view, const PinholeCamera& c
 
 // Marks free (2) the cells along the segment from the camera's cell to each floor cell, but the
 // last carve_stop_short_cells before it; cells with obstacles seen in this view are passed over
-// (the ray went above a low obstacle), not freed.
+// (the ray went above a low obstacle), not freed. A carved cell without a region takes the
+// region of the floor cell its ray ends on (the floor under the camera's blind spot).
 void NavigationMap::CarveRays(const Vector2& cam, const std::vector<size_t>& floor_cells,
-                              std::vector<uint8_t>& free) const {
+                              std::vector<uint8_t>& free) {
   const MapIndex a = IndexAt(cam);
   for (const size_t target : floor_cells) {
+    const uint32_t region = region_label_[target];
     const int tc = int(target % width_), tr = int(target / width_);
     const int dc = tc - a.col, dr = tr - a.row;
     const int steps = std::max(std::abs(dc), std::abs(dr));
@@ -172,6 +193,7 @@ void NavigationMap::CarveRays(const Vector2& cam, const std::vector<size_t>& flo
       const int r = a.row + int(std::lround(double(dr) * k / steps));
       const size_t i = size_t(r) * width_ + c;
       if (free[i] == 0) free[i] = 2;
+      if (region_label_[i] == 0) region_label_[i] = region;
     }
   }
 }

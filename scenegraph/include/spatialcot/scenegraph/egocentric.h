@@ -4,18 +4,19 @@
 // camera's pose X_WC (the robot's odometry). The tabletop analogue is builder.h.
 //
 // Pipeline (docs/scenegraph.md, "Egocentric perception and the navigation map"): every
-// `pixel_stride`-th pixel within `max_range_m` -> W -> floor plane by seeded RANSAC on points
-// well below the camera with near-vertical plane normals (the lowest well-supported plane;
-// fallback: z_W = fallback_floor_z_W) -> per pixel: floor, wall, door, above the robot, or an
-// obstacle (in the height band [obstacle_min_height_m, robot_height_m] above the floor) -> objects:
-// labels mode, one per object instance label; geometric mode, pixel-grid Euclidean clusters of the
-// obstacle points that are not walls (walls: vertical planar patches reaching wall_min_top_m),
-// each named by the majority category of its labels -> regions by floor instance label -> doors by
-// door-frame label.
+// `pixel_stride`-th pixel within `max_range_m` -> W -> floor plane by seeded RANSAC on the points
+// about the camera mount's height below the camera, planes within max_floor_tilt_deg of level
+// (the lowest well-supported one; fallback: the level plane camera_height_m below the camera) ->
+// per pixel: floor, wall, door, above the robot, or an obstacle (in the height band
+// [obstacle_min_height_m, robot_height_m] above the floor) -> objects: labels mode, one per object
+// instance label; geometric mode, pixel-grid Euclidean clusters of the obstacle points that are not
+// walls (walls: vertical planar patches reaching wall_min_top_m), each named by the majority
+// category of its labels -> regions by floor instance label -> doors by door-frame label.
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,23 +58,34 @@ struct EgocentricOptions {
   double max_range_m = 5.0;
 
   // --- floor plane ---
-  /// RANSAC candidates lie at least this far below the camera (leaves out table tops and beds
-  /// near the camera's height, never the floor for a camera 0.88 m up).
-  double floor_min_depth_below_camera_m = 0.35;
+  /// The robot's camera mount: the optical centre stands camera_height_m above the floor (the
+  /// ObjectNav agent: 0.88 m), known to within camera_height_tolerance_m (wheels, a bump). RANSAC
+  /// candidates are the samples that far below the camera, and the plane found must pass under
+  /// the camera that far down: a bed top or the foot of a wall close in front is not the floor.
+  double camera_height_m = 0.88;
+  double camera_height_tolerance_m = 0.1;
   /// A plane whose normal is more than this from +z_W is not a floor.
   double max_floor_tilt_deg = 10.0;
+  /// Candidates also lie on a locally near-horizontal surface: the normal from the samples
+  /// floor_normal_step_samples away (left/right, up/down) within floor_max_local_tilt_deg of
+  /// +z_W (leaves out the foot of a wall or a box side filling the view).
+  double floor_max_local_tilt_deg = 30.0;
+  int floor_normal_step_samples = 2;
+  /// The plane's tilt is fitted only when its inliers spread at least this much (standard
+  /// deviation across their narrowest horizontal direction); a narrower patch (a sliver of floor
+  /// between furniture) does not determine the tilt, and the floor is fitted level through it.
+  double floor_min_spread_for_tilt_m = 0.5;
   /// RANSAC inlier band, iterations, sample of candidate points, seed.
   double ransac_distance_m = 0.02;
   int ransac_iterations = 100;
   int ransac_sample_points = 1500;
   uint64_t seed = 1;
   /// Among planes with at least this fraction of the best plane's inliers, the lowest is the
-  /// floor (the floor is the lowest horizontal surface; a bed top may be larger in view).
+  /// floor (the floor is the lowest horizontal surface).
   double lowest_plane_min_fraction = 0.5;
-  /// Fewest inlier samples for a plane found by RANSAC; with fewer, the floor is the plane
-  /// z_W = fallback_floor_z_W (the odometry's floor) and EgocentricView::floor_found is false.
+  /// Fewest inlier samples for a plane found by RANSAC; with fewer, the floor is the level plane
+  /// camera_height_m below the camera and EgocentricView::floor_found is false.
   int min_floor_samples = 150;
-  double fallback_floor_z_W = 0.0;
 
   // --- classification (heights above the floor plane) ---
   /// Floor points: |height| <= floor_tolerance_m (depth noise on the floor at 5 m is ~1 cm).
@@ -102,14 +114,17 @@ struct EgocentricOptions {
   /// 4-connected when their normals differ by less than wall_normal_angle_deg and they are
   /// coplanar within the cluster distance, form a wall patch; a patch of at least
   /// wall_min_pixels is a wall when it reaches wall_min_top_m above the floor (furniture stays
-  /// lower), or, cut by the image's top edge near the camera, when it is at least
-  /// wall_min_width_m wide and reaches wall_min_top_wide_m (wider and taller than a counter or a
-  /// sofa's back).
+  /// lower); or when it is at least wall_min_width_m wide and reaches wall_min_top_wide_m
+  /// (wider and taller than a counter or a sofa's back); or, cut by the image's top edge (a wall
+  /// close in front, whose top the camera cannot see), when it is at least wall_min_cut_width_m
+  /// wide and rises above the robot (tall furniture close by, cut the same way, is then taken
+  /// for a wall: still an obstacle on the map, but not an object).
   double wall_max_normal_z = 0.2;
   double wall_normal_angle_deg = 12.0;
   double wall_min_top_m = 2.05;
   double wall_min_width_m = 1.5;
   double wall_min_top_wide_m = 1.3;
+  double wall_min_cut_width_m = 0.6;
   int wall_min_pixels = 800;
   /// Normals: the samples are box-filtered over (2 r + 1)^2 samples (r =
   /// normal_smoothing_samples) against the depth noise (2 mm x depth^2), then differenced
@@ -171,7 +186,8 @@ struct EgocentricView {
   /// The camera centre, W.
   Vector3 p_WC = Vector3::Zero();
   /// Floor-plane points (x, y) of the floor samples and of the obstacle samples (every sample in
-  /// the obstacle band that is not floor: walls, doors, objects and the rest), W, metres.
+  /// the obstacle band that is not floor: walls, doors, objects and the rest; in labels mode never a
+  /// floor- or ceiling-labelled one), W, metres.
   /// floor_region is parallel to floor_xy_W: the floor instance label of each floor sample (0
   /// none).
   std::vector<Vector2> floor_xy_W;
@@ -203,6 +219,12 @@ struct EgocentricView {
 /// error (an empty view, floor by the fallback).
 Result<EgocentricView> PerceiveEgocentric(const PointCloud& cloud_C, const PinholeCamera& camera,
                                           const EgocentricOptions& options);
+
+/// The pixel of class `c` nearest `xy_norm` (normalized image coordinates, pixel centres; e.g. the
+/// floor pixel nearest a proposed point that is not on the floor); nullopt when the view has
+/// none.
+std::optional<Vector2> NearestPixelOfClass(const EgocentricView& view, const Vector2& xy_norm,
+                                           PixelClass c);
 
 /// The name of a pixel class ("none", "floor", "obstacle", "object", "wall", "door", "other").
 const char* PixelClassName(PixelClass c);
