@@ -2,11 +2,13 @@
 // views: what it chooses and what its rationale says.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "spatialcot/core/random.h"
 #include "spatialcot/vlm/heuristic.h"
 #include "spatialcot/vlm/parse.h"
 
@@ -71,8 +73,9 @@ TEST(HeuristicNavigationPlan, FrontierTowardsTheLikelyRoomBeatsANearerOneInAnExp
   auto plan = PlanNavigation(v);
   ASSERT_TRUE(plan.ok()) << plan.status();
   EXPECT_EQ(plan->action, ActionKind::kGoTo);
-  EXPECT_EQ(plan->chosen.kind, NavigationPlaceKind::kFrontier);
-  EXPECT_EQ(plan->chosen.index, 1);
+  ASSERT_TRUE(plan->chosen.has_value());
+  EXPECT_EQ(plan->chosen->kind, NavigationPlaceKind::kFrontier);
+  EXPECT_EQ(plan->chosen->index, 1);
   ASSERT_GE(plan->in_view.size(), 3u);  // two frontiers and the kitchen floor
   EXPECT_GT(plan->in_view[0].score, plan->in_view[1].score);
   auto out = Ask(v);
@@ -101,8 +104,8 @@ TEST(HeuristicNavigationPlan, FrontierTowardsTheLikelyRoomBeatsANearerOneInAnExp
   NavigationView fresh = v;
   fresh.rooms_visited.clear();
   auto unexplored = PlanNavigation(fresh);
-  ASSERT_TRUE(unexplored.ok());
-  EXPECT_EQ(unexplored->chosen.index, 1);
+  ASSERT_TRUE(unexplored.ok() && unexplored->chosen.has_value());
+  EXPECT_EQ(unexplored->chosen->index, 1);
 }
 
 TEST(HeuristicNavigationPlan, ADoorToAnUnexploredRoomIsPreferredOverTheExploredKitchen) {
@@ -163,6 +166,9 @@ TEST(HeuristicNavigationPlan, LooksAroundOnceWhenNothingIsKnownThenTries) {
   auto first = Ask(v);
   ASSERT_TRUE(first.ok()) << first.status();
   EXPECT_EQ(first->adjustment, ViewAdjustment::kLookAround);
+  auto first_plan = PlanNavigation(v);
+  ASSERT_TRUE(first_plan.ok());
+  EXPECT_FALSE(first_plan->chosen.has_value());
   // Right after a look around it does not look around again.
   auto second = Ask(v, true, {first->raw_text});
   ASSERT_TRUE(second.ok()) << second.status();
@@ -225,10 +231,76 @@ TEST(HeuristicNavigationPlan, ATargetWithoutPriorExploresByDistanceAndSize) {
   v.frontiers[1].room_type = "";
   auto plan = PlanNavigation(v);
   ASSERT_TRUE(plan.ok()) << plan.status();
-  EXPECT_EQ(plan->chosen.kind, NavigationPlaceKind::kFrontier);
-  EXPECT_EQ(plan->chosen.index, 0);  // nearer and larger
+  ASSERT_TRUE(plan->chosen.has_value());
+  EXPECT_EQ(plan->chosen->kind, NavigationPlaceKind::kFrontier);
+  EXPECT_EQ(plan->chosen->index, 0);  // nearer and larger
   EXPECT_TRUE(Has(plan->thought, "I have no prior for where a dishwasher usually is"))
       << plan->thought;
+}
+
+NavigationView RandomView(RandomGenerator& rng) {
+  static const char* kRooms[] = {"", "Kitchen", "Bedroom", "Bathroom", "LivingRoom", "Garage"};
+  static const char* kTargets[] = {"bed", "fridge", "alarm clock", "toilet", "sofa", "dishwasher"};
+  auto room = [&] { return std::string(kRooms[rng.UniformInt(0, 5)]); };
+  auto point = [&] { return Vector2(rng.Uniform(), rng.Uniform(0.3, 1.0)); };
+  auto distance = [&] { return rng.Bernoulli(0.2) ? -1.0 : rng.Uniform(0.2, 9.0); };
+  auto bearing = [&] { return rng.Uniform(-3.14, 3.14); };
+  NavigationView v;
+  v.target_object = kTargets[rng.UniformInt(0, 5)];
+  v.current_room_type = room();
+  for (int i = 0, n = static_cast<int>(rng.UniformInt(0, 3)); i < n; ++i)
+    v.rooms_visited.push_back(room());
+  for (int i = 0, n = static_cast<int>(rng.UniformInt(0, 4)); i < n; ++i)
+    v.regions.push_back({room(), point(), rng.Bernoulli(0.7), distance(), rng.Bernoulli(0.3)});
+  for (int i = 0, n = static_cast<int>(rng.UniformInt(0, 3)); i < n; ++i)
+    v.frontiers.push_back({point(), room(), rng.Uniform(0.0, 4.0), distance(), bearing()});
+  for (int i = 0, n = static_cast<int>(rng.UniformInt(0, 2)); i < n; ++i)
+    v.doors.push_back({point(), room(), room(), distance(), bearing()});
+  for (int i = 0, n = static_cast<int>(rng.UniformInt(0, 3)); i < n; ++i)
+    v.remembered_frontiers.push_back({bearing(), distance(), room(), rng.Uniform(0.0, 3.0)});
+  if (rng.Bernoulli(0.15)) v.remembered_objects.push_back({v.target_object, distance(), bearing()});
+  if (rng.Bernoulli(0.15)) v.visible_objects.push_back({v.target_object, point()});
+  return v;
+}
+
+// Seeded random views: every answer parses, goes to a place of the view or turns, and the direct
+// mode makes the same choice.
+TEST(HeuristicNavigationPlan, RandomViewsGiveAnswersOfTheirOwnView) {
+  RandomGenerator rng(20261218);
+  int go = 0, turn = 0;
+  for (int k = 0; k < 400; ++k) {
+    const NavigationView v = RandomView(rng);
+    auto cot = Ask(v, true);
+    auto direct = Ask(v, false);
+    ASSERT_TRUE(cot.ok() && direct.ok()) << k << ": " << cot.status() << direct.status();
+    EXPECT_EQ(direct->action, cot->action) << k;
+    EXPECT_EQ(direct->points, cot->points) << k;
+    EXPECT_EQ(direct->adjustment, cot->adjustment) << k;
+    if (cot->action == ActionKind::kAdjustView) {
+      ++turn;
+      ASSERT_TRUE(cot->adjustment.has_value());
+      continue;
+    }
+    ++go;
+    ASSERT_EQ(cot->action, ActionKind::kGoTo) << k;
+    ASSERT_EQ(cot->points.size(), 1u);
+    std::vector<Vector2> places;
+    for (const auto& [type, p] : v.visible_objects) places.push_back(p);
+    for (const auto& f : v.frontiers) places.push_back(f.point_norm);
+    for (const auto& d : v.doors) places.push_back(d.point_norm);
+    for (const auto& r : v.regions)
+      if (r.navigable) places.push_back(r.point_norm);
+    const bool of_view = std::any_of(places.begin(), places.end(), [&](const Vector2& p) {
+      return (p - cot->points[0]).cwiseAbs().maxCoeff() <= 0.005 + 1e-9;
+    });
+    EXPECT_TRUE(of_view) << k << ": " << cot->raw_text;
+    if (!v.visible_objects.empty()) {
+      EXPECT_LE((v.visible_objects[0].second - cot->points[0]).cwiseAbs().maxCoeff(), 0.0051);
+    }
+  }
+  std::cout << "random views: " << go << " go-to answers, " << turn << " view adjustments\n";
+  EXPECT_GT(go, 100);
+  EXPECT_GT(turn, 20);
 }
 
 TEST(HeuristicNavigationPlan, OptionsAreValidated) {

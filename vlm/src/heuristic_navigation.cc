@@ -41,6 +41,7 @@ std::string RoomWords(const std::string& type) {
 }
 
 std::string Percent(double p) {
+  if (p > 0.0 && p < 0.005) return "under 1%";
   std::ostringstream os;
   os << static_cast<int>(std::lround(100.0 * p)) << "%";
   return os.str();
@@ -233,8 +234,10 @@ std::string PriorClause(const Context& c) {
 std::string WhereIAmClause(const Context& c) {
   const NavigationView& v = c.view;
   std::vector<std::string> others;
+  std::set<std::string> named;
   for (const auto& r : v.rooms_visited) {
-    if (CanonicalTypeName(r) != CanonicalTypeName(v.current_room_type)) {
+    if (!r.empty() && CanonicalTypeName(r) != CanonicalTypeName(v.current_room_type) &&
+        named.insert(CanonicalTypeName(r)).second) {
       others.push_back("the " + RoomWords(r));
     }
   }
@@ -282,10 +285,14 @@ std::string PlaceClause(const Context& c, const NavigationCandidate& n) {
     }
     case NavigationPlaceKind::kRegion: {
       const auto& r = v.regions[static_cast<size_t>(n.index)];
-      std::string s = r.room_type.empty() ? "the floor " + side + ", in a room I cannot name yet"
-                                          : "the " + RoomWords(r.room_type) + " floor " + side;
-      if (r.explored) s += " (a place I have already explored)";
-      return s;
+      std::vector<std::string> notes;
+      if (r.room_type.empty()) notes.push_back("in a room I cannot name yet");
+      if (r.explored) notes.push_back("explored already");
+      std::string s =
+          "the " + (r.room_type.empty() ? "" : RoomWords(r.room_type) + " ") + "floor " + side;
+      for (size_t i = 0; i < notes.size(); ++i) s += (i == 0 ? " (" : ", ") + notes[i];
+      if (!notes.empty()) s += ")";
+      return s + " is the most promising place in view";
     }
     default:
       return "";
@@ -317,8 +324,8 @@ std::string RunnerUpClause(const Context& c, const NavigationCandidate& best,
   } else if (second.prior < best.prior) {
     why = (second.leads_to.empty() ? std::string("an unknown room")
                                    : WithArticle(RoomWords(second.leads_to))) +
-          " is less likely to hold it (" + Percent(second.prior) + " against " +
-          Percent(best.prior) + ")";
+          " is less likely to hold the " + c.view.target_object + " (" + Percent(second.prior) +
+          " against " + Percent(best.prior) + ")";
   } else {
     why = "it promises less unexplored space";
   }
@@ -373,8 +380,12 @@ HeuristicNavigationChoice WhenNothingPromising(const Context& c,
                                                const std::vector<std::string>& history) {
   std::string in_view_reason = "nothing navigable is in view";
   if (!in_view.empty()) {
-    in_view_reason = "nothing in view is promising (the best, " + PlaceClause(c, in_view[0]) +
-                     ", has " + Percent(in_view[0].effective_prior) + ")";
+    in_view_reason = "nothing in view is promising (at best " +
+                     Percent(in_view[0].effective_prior) + ", " + ShortPlace(c, in_view[0]) +
+                     (in_view[0].leads_to.empty() || in_view[0].kind == NavigationPlaceKind::kRegion
+                          ? std::string()
+                          : " into the " + RoomWords(in_view[0].leads_to)) +
+                     ")";
   }
   const auto remembered = BestRememberedFrontier(c);
   const double best_in_view = in_view.empty() ? -1.0 : in_view[0].effective_prior;
@@ -440,14 +451,16 @@ Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
   Context c{view, priors, options.navigation, CanonicalTypeName(view.target_object), false,
             {},   0.5};
   c.known_target = priors.HasObjectType(view.target_object);
-  for (const auto& r : view.rooms_visited) c.explored.insert(CanonicalTypeName(r));
+  for (const auto& r : view.rooms_visited)
+    if (!r.empty()) c.explored.insert(CanonicalTypeName(r));
   c.unknown_prior = UnknownRoomPrior(c);
 
   for (size_t i = 0; i < view.visible_objects.size(); ++i) {
     if (CanonicalTypeName(view.visible_objects[i].first) != c.key) continue;
     HeuristicNavigationChoice out;
-    out.chosen.kind = NavigationPlaceKind::kVisibleTarget;
-    out.chosen.index = static_cast<int>(i);
+    out.chosen = NavigationCandidate{};
+    out.chosen->kind = NavigationPlaceKind::kVisibleTarget;
+    out.chosen->index = static_cast<int>(i);
     out.goal_norm = ClampToImage(view.visible_objects[i].second);
     out.thought = "I can see the " + view.target_object + " at " + FormatPoint(out.goal_norm) +
                   ", so I go to it.";
@@ -469,8 +482,9 @@ Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
     HeuristicNavigationChoice out;
     out.action = ActionKind::kAdjustView;
     out.adjustment = TurnTowards(o.bearing_rad);
-    out.chosen.kind = NavigationPlaceKind::kRememberedTarget;
-    out.chosen.index = static_cast<int>(*seen);
+    out.chosen = NavigationCandidate{};
+    out.chosen->kind = NavigationPlaceKind::kRememberedTarget;
+    out.chosen->index = static_cast<int>(*seen);
     out.thought = "I saw the " + view.target_object + " earlier" +
                   (o.distance_m >= 0 ? ", " + Metres(o.distance_m) + " away" : std::string()) +
                   " " + BearingSide(o.bearing_rad) + ", out of view now, so I " +

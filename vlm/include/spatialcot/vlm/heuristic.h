@@ -165,8 +165,9 @@ struct HeuristicNavigationChoice {
   ActionKind action = ActionKind::kGoTo;
   Vector2 goal_norm = Vector2::Zero();
   std::optional<ViewAdjustment> adjustment;
-  /// What was chosen (the place, or the remembered frontier / object turned to).
-  NavigationCandidate chosen;
+  /// What was chosen: the place gone to, or the remembered frontier / target turned to; nullopt
+  /// for a look around, or a turn with nothing to turn to.
+  std::optional<NavigationCandidate> chosen;
   /// The rationale, from the view's facts.
   std::string thought;
   /// The places in view that were scored, best first.
