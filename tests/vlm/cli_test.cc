@@ -72,6 +72,24 @@ TEST(VlmCli, ParseFormatsAndKinds) {
   EXPECT_EQ(Json::parse(run.out)["answer"], "yes");
 }
 
+TEST(VlmCli, ParseShowsViewAdjustments) {
+  CliRun run = RunCli("vlm parse",
+                      "Thought: the hall is behind me.\nAction: I should turn left "
+                      "to find the bed.");
+  ASSERT_EQ(run.code, 0) << run.out;
+  Json j = Json::parse(run.out);
+  EXPECT_EQ(j["kind"], "navigation");
+  EXPECT_EQ(j["action"], "adjust_view");
+  EXPECT_EQ(j["adjustment"], "turn_left");
+  EXPECT_TRUE(j["points"].empty());
+  run = RunCli("vlm parse --kind navigation", "look around");
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_EQ(Json::parse(run.out)["adjustment"], "look_around");
+  run = RunCli("vlm parse --kind navigation", "I should turn around to find the bed.");
+  EXPECT_EQ(run.code, 2) << run.out;
+  EXPECT_NE(run.out.find("turn left"), std::string::npos) << run.out;
+}
+
 TEST(VlmCli, ParseFailureExitsTwoWithJson) {
   CliRun run = RunCli("vlm parse", "Thought: I am not sure what to do.");
   EXPECT_EQ(run.code, 2);
