@@ -57,8 +57,8 @@ struct ParseOptions {
 Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& options = {});
 
 /// An answer parsed in the grammar it fits, when the task kind is not known: a move or done
-/// (tabletop), else a go-to (navigation), else an alignment answer (yes/no, a category, points),
-/// tried in that order with `options` otherwise as given.
+/// (tabletop), else a go-to or a view adjustment (navigation), else an alignment answer (yes/no,
+/// a category, points), tried in that order with `options` otherwise as given.
 struct KindedOutput {
   TaskKind kind = TaskKind::kTabletop;
   ReasonerOutput output;
