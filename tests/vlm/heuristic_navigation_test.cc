@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -320,6 +321,12 @@ TEST(HeuristicNavigationPlan, OptionsAreValidated) {
   EXPECT_THROW((void)PlanNavigation(KitchenView(), o), std::invalid_argument);
   NavigationView empty;
   EXPECT_EQ(PlanNavigation(empty).status().code(), StatusCode::kInvalidArgument);
+  NavigationView nan = KitchenView();
+  nan.frontiers[1].distance_m = std::nan("");
+  const auto refused = PlanNavigation(nan);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_TRUE(Has(refused.status().message(), "frontiers[1]")) << refused.status();
 }
 
 }  // namespace

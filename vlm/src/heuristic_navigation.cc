@@ -345,6 +345,48 @@ std::string Join(const std::vector<std::string>& parts) {
 
 // ---- the decision ----------------------------------------------------------------------------
 
+// A view with a non-finite number is the caller's bug; refused before it can poison the scores
+// (a NaN score would break the sort's ordering).
+Status CheckFinite(const NavigationView& v) {
+  auto bad = [](const std::string& what) {
+    return InvalidArgumentError("heuristic navigation: NavigationView::" + what + " is not finite");
+  };
+  auto point = [](const Vector2& p) { return p.allFinite(); };
+  for (size_t i = 0; i < v.regions.size(); ++i) {
+    const std::string at = "regions[" + std::to_string(i) + "]";
+    if (!point(v.regions[i].point_norm)) return bad(at + ".point_norm");
+    if (!std::isfinite(v.regions[i].distance_m)) return bad(at + ".distance_m");
+  }
+  for (size_t i = 0; i < v.frontiers.size(); ++i) {
+    const auto& f = v.frontiers[i];
+    const std::string at = "frontiers[" + std::to_string(i) + "]";
+    if (!point(f.point_norm)) return bad(at + ".point_norm");
+    if (!std::isfinite(f.size_m + f.distance_m + f.bearing_rad))
+      return bad(at + " size/distance/bearing");
+  }
+  for (size_t i = 0; i < v.doors.size(); ++i) {
+    const auto& d = v.doors[i];
+    const std::string at = "doors[" + std::to_string(i) + "]";
+    if (!point(d.point_norm)) return bad(at + ".point_norm");
+    if (!std::isfinite(d.distance_m + d.bearing_rad)) return bad(at + " distance/bearing");
+  }
+  for (size_t i = 0; i < v.remembered_objects.size(); ++i) {
+    const auto& o = v.remembered_objects[i];
+    if (!std::isfinite(o.distance_m + o.bearing_rad))
+      return bad("remembered_objects[" + std::to_string(i) + "] distance/bearing");
+  }
+  for (size_t i = 0; i < v.remembered_frontiers.size(); ++i) {
+    const auto& f = v.remembered_frontiers[i];
+    if (!std::isfinite(f.size_m + f.distance_m + f.bearing_rad))
+      return bad("remembered_frontiers[" + std::to_string(i) + "] size/distance/bearing");
+  }
+  for (size_t i = 0; i < v.visible_objects.size(); ++i) {
+    if (!point(v.visible_objects[i].second))
+      return bad("visible_objects[" + std::to_string(i) + "] point");
+  }
+  return Status::Ok();
+}
+
 bool JustLookedAround(const std::vector<std::string>& history) {
   if (history.empty()) return false;
   ParseOptions po;
@@ -446,6 +488,7 @@ Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
   if (view.target_object.empty()) {
     return InvalidArgumentError("heuristic navigation: NavigationView::target_object is empty");
   }
+  SPATIALCOT_RETURN_IF_ERROR(CheckFinite(view));
   const RoomPriors& priors =
       options.room_priors != nullptr ? *options.room_priors : RoomPriors::Embedded();
   Context c{view, priors, options.navigation, CanonicalTypeName(view.target_object), false,

@@ -178,7 +178,8 @@ struct HeuristicNavigationChoice {
 /// remembered target (turn to it); else the best promising frontier, door or navigable region
 /// in view; else turn towards the best remembered frontier; else look around (once: when the
 /// previous answer in `history` looked around, the best place in view, or a left turn when
-/// there is none). Deterministic. Errors: kInvalidArgument for an empty target.
+/// there is none). Deterministic. Errors: kInvalidArgument for an empty target or a non-finite
+/// number in the view (naming it).
 Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
                                                  const HeuristicOptions& options = {},
                                                  const std::vector<std::string>& history = {});
