@@ -165,8 +165,9 @@ struct HeuristicNavigationChoice {
   ActionKind action = ActionKind::kGoTo;
   Vector2 goal_norm = Vector2::Zero();
   std::optional<ViewAdjustment> adjustment;
-  /// What was chosen (the place, or the remembered frontier / object turned to).
-  NavigationCandidate chosen;
+  /// What was chosen: the place gone to, or the remembered frontier / target turned to; nullopt
+  /// for a look around, or a turn with nothing to turn to.
+  std::optional<NavigationCandidate> chosen;
   /// The rationale, from the view's facts.
   std::string thought;
   /// The places in view that were scored, best first.
@@ -177,7 +178,8 @@ struct HeuristicNavigationChoice {
 /// remembered target (turn to it); else the best promising frontier, door or navigable region
 /// in view; else turn towards the best remembered frontier; else look around (once: when the
 /// previous answer in `history` looked around, the best place in view, or a left turn when
-/// there is none). Deterministic. Errors: kInvalidArgument for an empty target.
+/// there is none). Deterministic. Errors: kInvalidArgument for an empty target or a non-finite
+/// number in the view (naming it).
 Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
                                                  const HeuristicOptions& options = {},
                                                  const std::vector<std::string>& history = {});
