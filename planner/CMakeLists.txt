@@ -24,3 +24,5 @@ spatialcot_add_module(planner SOURCES
 target_link_libraries(spatialcot_planner
   PUBLIC spatialcot::core spatialcot::vlm spatialcot::sim
   PRIVATE spatialcot::scenegraph spatialcot::solvers PkgConfig::CAIRO)
+# The loops' private parts include each other from src/ ("objectnav/acting.h").
+target_include_directories(spatialcot_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

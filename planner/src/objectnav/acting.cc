@@ -57,15 +57,13 @@ std::optional<sim::HouseAction> TurnTowards(const sim::HouseAgentPose& pose, con
   return error > 0.0 ? sim::HouseAction::kTurnLeft : sim::HouseAction::kTurnRight;
 }
 
-bool ForwardMoveIsSafe(const sim::HouseAgentPose& pose, const solvers::OccupancyGrid& map,
-                       const MotionOptions& options) {
-  const Vector2 a = pose.p_F;
-  const Vector2 b = a + options.forward_step_m * Heading(pose);
+bool SegmentKeepsClearance(const solvers::OccupancyGrid& map, const Vector2& a, const Vector2& b,
+                           const MotionOptions& options) {
   const double clearance = options.clearance_m();
   const double res = map.resolution_m;
   const solvers::GridCell ca = map.CellAt(a.cwiseMin(b) - Vector2::Constant(clearance + res));
   const solvers::GridCell cb = map.CellAt(a.cwiseMax(b) + Vector2::Constant(clearance + res));
-  const int samples = std::max(2, static_cast<int>(std::ceil(options.forward_step_m / 0.01)) + 1);
+  const int samples = std::max(2, static_cast<int>(std::ceil((b - a).norm() / 0.01)) + 1);
   for (int row = ca.row; row <= cb.row; ++row) {
     for (int col = ca.col; col <= cb.col; ++col) {
       const solvers::GridCell c{col, row};
@@ -78,11 +76,15 @@ bool ForwardMoveIsSafe(const sim::HouseAgentPose& pose, const solvers::Occupancy
         const Vector2 p = a + (b - a) * (static_cast<double>(s) / (samples - 1));
         if (DistanceToCell(map, c, p) < required) return false;
       }
-      // The robot itself must never be within its radius of a blocked cell at the end.
-      if (DistanceToCell(map, c, b) < options.robot_radius_m) return false;
     }
   }
   return true;
+}
+
+bool ForwardMoveIsSafe(const sim::HouseAgentPose& pose, const solvers::OccupancyGrid& map,
+                       const MotionOptions& options) {
+  return SegmentKeepsClearance(map, pose.p_F, pose.p_F + options.forward_step_m * Heading(pose),
+                               options);
 }
 
 std::optional<sim::HouseAction> NextActionAlong(const sim::HouseAgentPose& pose,

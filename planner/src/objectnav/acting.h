@@ -45,8 +45,14 @@ std::optional<sim::HouseAction> NextActionAlong(const sim::HouseAgentPose& pose,
                                                 const solvers::OccupancyGrid& map,
                                                 const MotionOptions& options, bool& blocked);
 
-/// True when moving forward one step from `pose` keeps the robot's clearance from every blocked
-/// cell of `map` (exact segment test).
+/// True when moving along a -> b keeps the robot's clearance (radius + margin) from every blocked
+/// cell of `map` (cells as closed squares, the segment sampled every centimetre); a cell that is
+/// already nearer than the clearance at `a` (seen late, or the map's squares reaching past the
+/// obstacle's edge) may not come any nearer.
+bool SegmentKeepsClearance(const solvers::OccupancyGrid& map, const Vector2& a, const Vector2& b,
+                           const MotionOptions& options);
+
+/// SegmentKeepsClearance for one forward step from `pose`.
 bool ForwardMoveIsSafe(const sim::HouseAgentPose& pose, const solvers::OccupancyGrid& map,
                        const MotionOptions& options);
 

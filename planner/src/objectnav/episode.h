@@ -72,8 +72,11 @@ class NavEpisode {
   vlm::NavigationView BuildNavigationView() const;
 
   // --- helpers ---
-  /// The map as a planning grid (occupied blocked; unknown as the options say).
-  solvers::OccupancyGrid MapGrid() const;
+  /// The map as a grid: occupied cells blocked, unknown ones when `unknown_blocks`.
+  solvers::OccupancyGrid MapGrid(bool unknown_blocks) const;
+  /// The grid paths are planned on (NavLoopOptions::unknown_blocks; the oracle's unknown is
+  /// free).
+  solvers::OccupancyGrid PlanningGrid() const;
   const sim::HouseAgentPose& estimate() const { return estimate_; }
   std::string TargetWords() const;
   void RecordDistanceGain(const Vector2& executed_F, NavStepRecord& step);

@@ -19,22 +19,25 @@ std::string Metres(double m) {
 
 }  // namespace
 
-solvers::OccupancyGrid NavEpisode::MapGrid() const {
+solvers::OccupancyGrid NavEpisode::MapGrid(bool unknown_blocks) const {
   solvers::OccupancyGrid grid = solvers::OccupancyGrid::Empty(
       map_.width(), map_.height(), map_.resolution_m(), map_.origin_W());
   const std::vector<uint8_t>& cells = map_.cells();
   for (size_t i = 0; i < cells.size(); ++i) {
     const auto state = static_cast<scenegraph::MapCell>(cells[i]);
     grid.occupied[i] = state == scenegraph::MapCell::kOccupied ||
-                       (options_.unknown_blocks && options_.policy != NavPolicy::kOracle &&
-                        state == scenegraph::MapCell::kUnknown);
+                       (unknown_blocks && state == scenegraph::MapCell::kUnknown);
   }
   return grid;
 }
 
+solvers::OccupancyGrid NavEpisode::PlanningGrid() const {
+  return MapGrid(options_.unknown_blocks && options_.policy != NavPolicy::kOracle);
+}
+
 std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how) {
   const auto t0 = std::chrono::steady_clock::now();
-  const solvers::OccupancyGrid grid = MapGrid();
+  const solvers::OccupancyGrid grid = PlanningGrid();
   solvers::PathOptions path;
   path.planner = "ompl";
   path.robot_radius_m = motion_.clearance_m();
@@ -45,7 +48,6 @@ std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how)
   if (!solvers::SegmentIsFree(grid, start, start, path.robot_radius_m)) {
     // The robot stands closer to something than the clearance (seen late): plan from the
     // nearest place that keeps it, reached first by a checked move.
-    const std::vector<Vector2> around = {start};
     std::optional<Vector2> escape;
     const double res = grid.resolution_m;
     double best = std::numeric_limits<double>::infinity();
@@ -53,7 +55,7 @@ std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how)
       for (int dc = -8; dc <= 8; ++dc) {
         const Vector2 q = start + res * Vector2(dc, dr);
         if ((q - start).norm() < best && solvers::SegmentIsFree(grid, q, q, path.robot_radius_m) &&
-            solvers::SegmentIsFree(grid, start, q, motion_.robot_radius_m)) {
+            SegmentKeepsClearance(grid, start, q, motion_)) {
           best = (q - start).norm();
           escape = q;
         }
@@ -85,7 +87,8 @@ FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, i
   size_t next = 1;
   while (actions < budget) {
     if (!BudgetLeft()) return FollowOutcome::kEpisodeOver;
-    const solvers::OccupancyGrid grid = MapGrid();
+    const solvers::OccupancyGrid grid = PlanningGrid();
+    const solvers::OccupancyGrid moves = MapGrid(options_.unknown_blocks_moves);
     // What the robot sees while it moves may block the rest of the path: replan then.
     for (size_t k = std::max<size_t>(next, 1); k < path.size(); ++k) {
       const Vector2 a = k == next ? estimate_.p_F : path[k - 1];
@@ -95,7 +98,7 @@ FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, i
     }
     bool blocked = false;
     const std::optional<sim::HouseAction> action =
-        NextActionAlong(estimate_, path, next, grid, motion_, blocked);
+        NextActionAlong(estimate_, path, next, moves, motion_, blocked);
     if (blocked) {
       ++record_.refused_moves;
       return FollowOutcome::kBlocked;
@@ -128,7 +131,7 @@ void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
   if (!subgoal.floor_F) return Turn(sim::HouseAction::kTurnLeft, 3, step);
   if (!options_.geometric_layer) return WalkStraight(*subgoal.floor_F, step);
   // Snap: the subgoal must be reachable floor seen in this view.
-  const solvers::OccupancyGrid grid = MapGrid();
+  const solvers::OccupancyGrid grid = PlanningGrid();
   Vector2 goal = *subgoal.floor_F;
   const bool free_here = solvers::SegmentIsFree(grid, goal, goal, motion_.clearance_m());
   std::vector<Vector2> path;
@@ -212,7 +215,7 @@ void NavEpisode::RecordDistanceGain(const Vector2& executed_F, NavStepRecord& st
 }
 
 bool NavEpisode::GoToTargetAndStop(const scenegraph::MapObject& target, NavStepRecord& step) {
-  const solvers::OccupancyGrid grid = MapGrid();
+  const solvers::OccupancyGrid grid = PlanningGrid();
   const solvers::OccupancyGrid clear = ClearanceGrid(grid, estimate_.p_F, motion_);
   const solvers::GridDistanceField from_robot(clear, {clear.CellAt(estimate_.p_F)});
   // The reachable free cell within the approach distance of the target's seen footprint that is

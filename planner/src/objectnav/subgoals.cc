@@ -123,7 +123,7 @@ Subgoal NavEpisode::RandomPoint() {
 }
 
 Subgoal NavEpisode::NearestFrontier() {
-  const solvers::OccupancyGrid clear = ClearanceGrid(MapGrid(), estimate_.p_F, motion_);
+  const solvers::OccupancyGrid clear = ClearanceGrid(PlanningGrid(), estimate_.p_F, motion_);
   const solvers::GridDistanceField field(clear, {clear.CellAt(estimate_.p_F)});
   std::optional<Vector2> best;
   double best_d = std::numeric_limits<double>::infinity();

@@ -65,8 +65,16 @@ struct NavLoopOptions {
   /// floor from 0.47 m ahead is in view (at a level tilt it starts 1.42 m ahead, and the robot
   /// could not check its next moves against what it saw). Before stopping it tilts towards the target when its view does not show it.
   int look_down_steps = 1;
-  /// Unknown map cells are blocked for path planning (false: free, an optimistic planner).
-  bool unknown_blocks = true;
+  /// Unknown map cells are blocked for path planning (false: free, the usual optimistic
+  /// exploration planner: a path may lead through space not seen yet; every move along it is
+  /// checked as it is taken). With the camera 0.88 m up, the floor within 0.47 m of the robot
+  /// and everything beside and behind it is unseen at first, so a blocking planner finds no
+  /// way out of where it starts.
+  bool unknown_blocks = false;
+  /// Forward moves are checked against unknown cells as well as occupied ones (the move's
+  /// swept disc must lie in floor the robot has seen or carved by its rays), with the rule
+  /// that a cell already closer than the clearance may not come nearer.
+  bool unknown_blocks_moves = true;
   /// The robot's disc and the margin kept beyond it on the robot's own map (cells are 5 cm: a
   /// cell seen free can hide an obstacle's edge up to a cell away; the house world counts a
   /// collision when the robot's centre enters a cell whose centre is within its radius of an
