@@ -183,13 +183,19 @@ NavEpisodeRecord NavEpisode::Run() {
         break;
       }
     }
-    const Subgoal subgoal = ChooseSubgoal(step);
+    Subgoal subgoal = ChooseSubgoal(step);
     if (options_.keep_images && record_.log.size() < kMaxKeptFrames) {
       step.frame = DrawStepFrame(observation_->rgb, camera_estimate_, subgoal.image_norm,
                                  subgoal.floor_F,
                                  "step " + std::to_string(step.step) + ": " + step.parsed_action);
     }
     ExecuteSubgoal(subgoal, step);
+    if (agent_.steps() == step.action_index && BudgetLeft()) {
+      // Every step must spend an action (a subgoal where the robot already stands, a target
+      // place it cannot get nearer to): turn to a new view, so the loop always ends.
+      Act(sim::HouseAction::kTurnLeft);
+      step.outcome += step.outcome.empty() ? "no progress: turned" : "; no progress: turned";
+    }
     step.actions = agent_.steps() - step.action_index;
     record_.log.push_back(std::move(step));
   }

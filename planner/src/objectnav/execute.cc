@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "objectnav/episode.h"
@@ -42,10 +43,21 @@ std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how)
   path.planner = "ompl";
   path.robot_radius_m = motion_.clearance_m();
   path.time_limit_s = options_.path_time_limit_s;
+  // The grid path shortened by OMPL's simplifier alone: deterministic (BIT*'s share depends on
+  // the wall clock) and within 1 % of it on indoor maps (docs/bench-solvers.md).
+  path.sampling_time_fraction = 0.0;
   path.seed = options_.seed + static_cast<uint64_t>(agent_.steps());
   Vector2 start = estimate_.p_F;
   std::vector<Vector2> prefix;
-  if (!solvers::SegmentIsFree(grid, start, start, path.robot_radius_m)) {
+  // PlanPath checks reachability on the grid inflated by the clearance (cells whose squares
+  // come that close to a blocked one), which is stricter than its point test: the start's
+  // cell must be free there.
+  const solvers::OccupancyGrid inflated = grid.Inflated(path.robot_radius_m);
+  auto clear_at = [&](const Vector2& q) {
+    return solvers::SegmentIsFree(grid, q, q, path.robot_radius_m) &&
+           inflated.IsFree(inflated.CellAt(q));
+  };
+  if (!clear_at(start)) {
     // The robot stands closer to something than the clearance (seen late): plan from the
     // nearest place that keeps it, reached first by a checked move.
     std::optional<Vector2> escape;
@@ -54,8 +66,7 @@ std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how)
     for (int dr = -8; dr <= 8; ++dr) {
       for (int dc = -8; dc <= 8; ++dc) {
         const Vector2 q = start + res * Vector2(dc, dr);
-        if ((q - start).norm() < best && solvers::SegmentIsFree(grid, q, q, path.robot_radius_m) &&
-            SegmentKeepsClearance(grid, start, q, motion_)) {
+        if ((q - start).norm() < best && clear_at(q) && SegmentKeepsClearance(grid, start, q, motion_)) {
           best = (q - start).norm();
           escape = q;
         }
@@ -85,6 +96,7 @@ std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how)
 
 FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, int& actions) {
   size_t next = 1;
+  bool peeked = false;
   while (actions < budget) {
     if (!BudgetLeft()) return FollowOutcome::kEpisodeOver;
     const solvers::OccupancyGrid grid = PlanningGrid();
@@ -100,11 +112,22 @@ FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, i
     const std::optional<sim::HouseAction> action =
         NextActionAlong(estimate_, path, next, moves, motion_, blocked);
     if (blocked) {
+      // Refused for floor not seen yet (just ahead and beside the robot, under the camera's
+      // view): look down at it once, then up again, and check again.
+      if (!peeked && ForwardMoveIsSafe(estimate_, MapGrid(false), motion_)) {
+        peeked = true;
+        if (!Act(sim::HouseAction::kLookDown) || !Act(sim::HouseAction::kLookUp)) {
+          return FollowOutcome::kEpisodeOver;
+        }
+        actions += 2;
+        continue;
+      }
       ++record_.refused_moves;
       return FollowOutcome::kBlocked;
     }
     if (!action) return FollowOutcome::kReached;
     if (!Act(*action)) return FollowOutcome::kEpisodeOver;
+    if (*action == sim::HouseAction::kMoveForward) peeked = false;
     ++actions;
   }
   return FollowOutcome::kBudget;
