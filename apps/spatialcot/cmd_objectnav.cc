@@ -36,6 +36,7 @@ struct NavFlags {
   bool no_progress = false;
   double odometry_sigma_m = 0.0;
   double odometry_sigma_deg = 0.0;
+  int max_steps = 0;
   ReasonerFlags reasoner;
 
   void AddCommon(CLI::App* cmd) {
@@ -45,6 +46,9 @@ struct NavFlags {
         ->check(CLI::IsMember({"labels", "geometric"}));
     cmd->add_option("--image", image, "What the reasoner sees: annotated (set of marks) or plain")
         ->check(CLI::IsMember({"annotated", "plain"}));
+    cmd->add_option("--max-steps", max_steps,
+                    "Step limit of every episode instead of its own (500); for quick runs")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--odometry-noise", odometry_sigma_m,
                     "Gaussian odometry noise per forward move, metres");
     cmd->add_option("--odometry-noise-deg", odometry_sigma_deg,
@@ -94,6 +98,7 @@ planner::ObjectNavEvalOptions EvalOptionsOf(const NavFlags& f) {
     }
   }
   o.loop = f.Loop();
+  o.max_steps = f.max_steps;
   o.progress = !f.no_progress;
   o.illustrated_episodes = f.report_out.empty() ? 0 : f.illustrate;
   try {
@@ -183,6 +188,7 @@ void RegisterRun(CLI::App& app) {
     m.noise_sigma = m.policy == planner::NavPolicy::kReasoner ? f->noise : 0.0;
     o.methods = {m};
     o.loop = f->Loop();
+    o.max_steps = f->max_steps;
     o.progress = false;
     o.illustrated_episodes = frames->empty() ? 0 : 1;
     o.only_episode = f->episodes_file.empty() ? -1 : *index;

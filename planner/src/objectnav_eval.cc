@@ -178,6 +178,7 @@ void ObjectNavEvalOptions::Validate() const {
   if (episodes_file.empty() && episodes < 1)
     throw std::invalid_argument("ObjectNavEvalOptions: episodes must be >= 1");
   if (methods.empty()) throw std::invalid_argument("ObjectNavEvalOptions: no method");
+  if (max_steps < 0) throw std::invalid_argument("ObjectNavEvalOptions: max_steps must be >= 0");
   if (illustrated_episodes < 0)
     throw std::invalid_argument("ObjectNavEvalOptions: illustrated_episodes must be >= 0");
   loop.Validate();
@@ -204,6 +205,9 @@ Result<ObjectNavEvalResult> RunObjectNavEval(const ObjectNavEvalOptions& options
                                   " episodes");
     }
     result.episodes = {result.episodes[options.only_episode]};
+  }
+  if (options.max_steps > 0) {
+    for (sim::ObjectNavEpisode& e : result.episodes) e.max_steps = options.max_steps;
   }
   Worlds worlds;
   SPATIALCOT_RETURN_IF_ERROR(worlds.Load(options, file.houses, result.episodes));

@@ -52,8 +52,8 @@ void NavLoopOptions::Validate() const {
     if (!ok) throw std::invalid_argument(std::string("NavLoopOptions: ") + what);
   };
   check(look_down_steps >= 0 && look_down_steps <= 2, "look_down_steps must be in [0, 2]");
-  check(robot_radius_m > 0.0 && safety_margin_m >= 0.0,
-        "robot_radius_m must be > 0 and safety_margin_m >= 0");
+  check(robot_radius_m > 0.0 && safety_margin_m >= 0.0 && planning_margin_m >= 0.0,
+        "robot_radius_m must be > 0, safety_margin_m and planning_margin_m >= 0");
   check(max_actions_per_subgoal >= 1, "max_actions_per_subgoal must be >= 1");
   check(max_replans >= 0, "max_replans must be >= 0");
   check(recognize_min_pixels >= 1, "recognize_min_pixels must be >= 1");
@@ -83,6 +83,7 @@ NavEpisode::NavEpisode(const sim::ObjectNavEpisode& episode, const NavWorld& wor
     throw std::invalid_argument("RunObjectNavEpisode: NavPolicy::kReasoner needs a reasoner");
   motion_.robot_radius_m = options_.robot_radius_m;
   motion_.safety_margin_m = options_.safety_margin_m;
+  motion_.planning_margin_m = options_.planning_margin_m;
   dg_grid_.cols = options_.dg_cols;
   dg_grid_.rows = options_.dg_rows;
   const sim::HouseSensorLabels labels = sim::HouseSensorLabelsOf(world_.scene);

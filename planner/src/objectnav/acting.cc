@@ -109,9 +109,35 @@ std::optional<sim::HouseAction> NextActionAlong(const sim::HouseAgentPose& pose,
   return sim::HouseAction::kMoveForward;
 }
 
+std::optional<Vector2> EscapePoint(const solvers::OccupancyGrid& map,
+                                   const solvers::OccupancyGrid& inflated, const Vector2& start_F,
+                                   const MotionOptions& options) {
+  auto clear_at = [&](const Vector2& q) {
+    return solvers::SegmentIsFree(map, q, q, options.planning_clearance_m()) &&
+           inflated.IsFree(inflated.CellAt(q));
+  };
+  if (clear_at(start_F)) return start_F;
+  const double res = map.resolution_m;
+  const int r = static_cast<int>(std::ceil(options.escape_radius_m / res));
+  std::optional<Vector2> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int dr = -r; dr <= r; ++dr) {
+    for (int dc = -r; dc <= r; ++dc) {
+      const Vector2 q = start_F + res * Vector2(dc, dr);
+      const double d = (q - start_F).norm();
+      if (d < best_d && d <= options.escape_radius_m && clear_at(q) &&
+          SegmentKeepsClearance(map, start_F, q, options)) {
+        best_d = d;
+        best = q;
+      }
+    }
+  }
+  return best;
+}
+
 solvers::OccupancyGrid ClearanceGrid(const solvers::OccupancyGrid& map, const Vector2& robot_F,
                                      const MotionOptions& options) {
-  solvers::OccupancyGrid grid = map.Inflated(options.clearance_m());
+  solvers::OccupancyGrid grid = map.Inflated(options.planning_clearance_m());
   const double r = options.robot_radius_m;
   const solvers::GridCell lo = grid.CellAt(robot_F - Vector2::Constant(r));
   const solvers::GridCell hi = grid.CellAt(robot_F + Vector2::Constant(r));
@@ -119,6 +145,17 @@ solvers::OccupancyGrid ClearanceGrid(const solvers::OccupancyGrid& map, const Ve
     for (int col = lo.col; col <= hi.col; ++col) {
       const solvers::GridCell c{col, row};
       if (grid.InBounds(c) && (grid.CellCenter(c) - robot_F).norm() <= r) grid.SetBlocked(c, false);
+    }
+  }
+  // A robot that stands closer to something than the planning clearance gets out along the
+  // straight way to its escape point.
+  if (const auto escape = EscapePoint(map, map.Inflated(options.planning_clearance_m()), robot_F,
+                                      options)) {
+    const double length = (*escape - robot_F).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(length / (0.5 * grid.resolution_m))));
+    for (int i = 0; i <= n; ++i) {
+      const solvers::GridCell c = grid.CellAt(robot_F + (*escape - robot_F) * (double(i) / n));
+      if (grid.InBounds(c)) grid.SetBlocked(c, false);
     }
   }
   return grid;

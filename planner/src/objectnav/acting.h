@@ -4,6 +4,7 @@
 // checked against the map before it is taken. Private to the planner.
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -25,10 +26,20 @@ struct MotionOptions {
   /// The robot's radius and the margin the map keeps beyond it: the map's cells are 5 cm and a
   /// cell seen free may hide the edge of an obstacle up to a cell away.
   double robot_radius_m = 0.18;
-  double safety_margin_m = 0.05;
+  double safety_margin_m = 0.04;
+  /// Paths keep this beyond the radius: more than a checked move needs, because a move goes
+  /// along the heading, which a 30 degree turn step leaves up to 15 degrees off the path (6.5
+  /// cm sideways over a 0.25 m step).
+  double planning_margin_m = 0.10;
   double forward_step_m = 0.25;
+  /// A robot nearer to something than the planning clearance plans from the nearest point
+  /// within this that keeps it, reached by a checked straight move.
+  double escape_radius_m = 0.5;
   void Validate() const;
+  /// What a checked move keeps from blocked cells.
   double clearance_m() const { return robot_radius_m + safety_margin_m; }
+  /// What planned paths and subgoals keep.
+  double planning_clearance_m() const { return robot_radius_m + std::max(planning_margin_m, safety_margin_m); }
 };
 
 /// Why following stopped.
@@ -71,9 +82,17 @@ std::optional<Vector2> NearestReachable(const solvers::OccupancyGrid& map, const
                                         const Vector2& p_F, const std::vector<Vector2>& candidates_F,
                                         const MotionOptions& options);
 
-/// `map` with the robot's clearance applied (cells whose centre the robot's centre may not
-/// occupy), with the cells under the robot's own disc freed: the robot stands there, so they
-/// are free whatever the map says (a wall seen a cell too close must not freeze it).
+/// Where the robot plans from: `start_F` when it keeps the planning clearance on `map` (and its
+/// cell is free on `inflated`, the map inflated by that clearance), else the nearest point
+/// within escape_radius_m that does and that a straight SegmentKeepsClearance move reaches;
+/// nullopt when there is none (hemmed in).
+std::optional<Vector2> EscapePoint(const solvers::OccupancyGrid& map,
+                                   const solvers::OccupancyGrid& inflated, const Vector2& start_F,
+                                   const MotionOptions& options);
+
+/// `map` with the robot's planning clearance applied (cells whose centre the robot's centre may not
+/// occupy), with the cells under the robot's own disc freed (the robot stands there, whatever
+/// the map says) and the straight way to its EscapePoint.
 solvers::OccupancyGrid ClearanceGrid(const solvers::OccupancyGrid& map, const Vector2& robot_F,
                                      const MotionOptions& options);
 

@@ -64,6 +64,7 @@ class NavEpisode {
   void WalkStraight(const Vector2& p_F, NavStepRecord& step);
   /// Plans on the map from the odometry pose to p_F; empty when no path.
   std::vector<Vector2> PlanOnMap(const Vector2& p_F, std::string& how);
+  std::vector<Vector2> PlanOnMap(const Vector2& p_F, std::string& how, const MotionOptions& motion);
   /// Follows `path` with checked moves; the outcome.
   FollowOutcome Follow(const std::vector<Vector2>& path, int budget, int& actions);
   void Turn(sim::HouseAction turn, int times, NavStepRecord& step);

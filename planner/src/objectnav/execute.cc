@@ -37,11 +37,25 @@ solvers::OccupancyGrid NavEpisode::PlanningGrid() const {
 }
 
 std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how) {
+  std::vector<Vector2> path = PlanOnMap(p_F, how, motion_);
+  if (!path.empty()) return path;
+  // Where the robot has walked with the checked moves' clearance but cannot plan with the
+  // wider planning one (between furniture), plan with the moves' clearance.
+  MotionOptions tight = motion_;
+  tight.planning_margin_m = tight.safety_margin_m;
+  std::string tight_how;
+  path = PlanOnMap(p_F, tight_how, tight);
+  if (!path.empty()) how = tight_how + " (tight)";
+  return path;
+}
+
+std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how,
+                                           const MotionOptions& motion) {
   const auto t0 = std::chrono::steady_clock::now();
   const solvers::OccupancyGrid grid = PlanningGrid();
   solvers::PathOptions path;
   path.planner = "ompl";
-  path.robot_radius_m = motion_.clearance_m();
+  path.robot_radius_m = motion.planning_clearance_m();
   path.time_limit_s = options_.path_time_limit_s;
   // The grid path shortened by OMPL's simplifier alone: deterministic (BIT*'s share depends on
   // the wall clock) and within 1 % of it on indoor maps (docs/bench-solvers.md).
@@ -50,34 +64,17 @@ std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how)
   Vector2 start = estimate_.p_F;
   std::vector<Vector2> prefix;
   // PlanPath checks reachability on the grid inflated by the clearance (cells whose squares
-  // come that close to a blocked one), which is stricter than its point test: the start's
-  // cell must be free there.
-  const solvers::OccupancyGrid inflated = grid.Inflated(path.robot_radius_m);
-  auto clear_at = [&](const Vector2& q) {
-    return solvers::SegmentIsFree(grid, q, q, path.robot_radius_m) &&
-           inflated.IsFree(inflated.CellAt(q));
-  };
-  if (!clear_at(start)) {
-    // The robot stands closer to something than the clearance (seen late): plan from the
-    // nearest place that keeps it, reached first by a checked move.
-    std::optional<Vector2> escape;
-    const double res = grid.resolution_m;
-    double best = std::numeric_limits<double>::infinity();
-    for (int dr = -8; dr <= 8; ++dr) {
-      for (int dc = -8; dc <= 8; ++dc) {
-        const Vector2 q = start + res * Vector2(dc, dr);
-        if ((q - start).norm() < best && clear_at(q) && SegmentKeepsClearance(grid, start, q, motion_)) {
-          best = (q - start).norm();
-          escape = q;
-        }
-      }
-    }
-    if (!escape) {
-      how = "unreachable: the robot is hemmed in on its map";
-      record_.time.planning_ms +=
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      return {};
-    }
+  // come that close to a blocked one), stricter than its point test: plan from the escape
+  // point when the robot stands too close to something.
+  const std::optional<Vector2> escape =
+      EscapePoint(grid, grid.Inflated(path.robot_radius_m), start, motion);
+  if (!escape) {
+    how = "unreachable: the robot is hemmed in on its map";
+    record_.time.planning_ms +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return {};
+  }
+  if (*escape != start) {
     prefix.push_back(start);
     start = *escape;
   }
@@ -156,13 +153,18 @@ void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
   // Snap: the subgoal must be reachable floor seen in this view.
   const solvers::OccupancyGrid grid = PlanningGrid();
   Vector2 goal = *subgoal.floor_F;
-  const bool free_here = solvers::SegmentIsFree(grid, goal, goal, motion_.clearance_m());
+  const bool free_here = solvers::SegmentIsFree(grid, goal, goal, motion_.planning_clearance_m());
   std::vector<Vector2> path;
   std::string how;
   if (free_here) path = PlanOnMap(goal, how);
   if (path.empty()) {
-    const std::optional<Vector2> snapped =
+    std::optional<Vector2> snapped =
         NearestReachable(grid, estimate_.p_F, goal, view_->floor_xy_W, motion_);
+    if (!snapped) {
+      MotionOptions tight = motion_;
+      tight.planning_margin_m = tight.safety_margin_m;
+      snapped = NearestReachable(grid, estimate_.p_F, goal, view_->floor_xy_W, tight);
+    }
     if (!snapped) {
       step.planning = free_here ? how : "unreachable: no reachable floor in view";
       return Turn(sim::HouseAction::kTurnLeft, 3, step);

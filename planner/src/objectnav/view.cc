@@ -1,6 +1,7 @@
 // What the reasoner is told of the current view (vlm::NavigationView): regions, frontiers and
 // doors in view, visible objects, and what the robot's map remembers out of view. All from the
 // robot's perception and map, never the house's ground truth.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -67,8 +68,28 @@ vlm::NavigationView NavEpisode::BuildNavigationView() const {
     region.room_type = r.room_type;
     region.point_norm = r.image_point_norm;
     region.navigable = true;
-    region.distance_m = distance(r.centroid_W.head<2>());
-    region.explored = visited_near(r.centroid_W.head<2>());
+    Vector2 p = r.centroid_W.head<2>();
+    // The region's place to go to is a far part of its floor in view (a person pointing at a
+    // room points into it, not at the floor just ahead): its floor sample at the
+    // region_point_quantile of their distances.
+    std::vector<std::pair<double, Vector2>> samples;
+    for (size_t i = 0; i < view_->floor_xy_W.size(); ++i) {
+      if (view_->floor_region[i] == r.label) {
+        samples.emplace_back(distance(view_->floor_xy_W[i]), view_->floor_xy_W[i]);
+      }
+    }
+    if (!samples.empty()) {
+      const size_t k = std::min(samples.size() - 1,
+                                static_cast<size_t>(options_.region_point_quantile * samples.size()));
+      std::nth_element(samples.begin(), samples.begin() + static_cast<long>(k), samples.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      if (const auto xy = in_view(samples[k].second)) {
+        region.point_norm = *xy;
+        p = samples[k].second;
+      }
+    }
+    region.distance_m = distance(p);
+    region.explored = visited_near(p);
     nav.regions.push_back(region);
   }
   for (const scenegraph::ViewObject& o : view_->objects) {

@@ -71,6 +71,9 @@ struct ObjectNavEvalOptions {
   /// `episodes`, `seed` and `levels`.
   std::filesystem::path episodes_file;
   int episodes = 8;
+  /// When > 0, each episode's step limit is this instead of its own (500 in the paper's
+  /// setting): for quick runs and tests.
+  int max_steps = 0;
   /// Run only the episode of this index (0-based) of the set; -1 = all.
   int only_episode = -1;
   uint64_t seed = 0;

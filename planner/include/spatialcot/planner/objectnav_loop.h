@@ -80,7 +80,10 @@ struct NavLoopOptions {
   /// collision when the robot's centre enters a cell whose centre is within its radius of an
   /// obstacle, i.e. up to half a cell diagonal earlier).
   double robot_radius_m = 0.18;
-  double safety_margin_m = 0.05;
+  double safety_margin_m = 0.04;
+  /// Planned paths and subgoals keep this beyond the radius (a move follows the heading, up to
+  /// 15 degrees off the path: 6.5 cm sideways per step).
+  double planning_margin_m = 0.10;
   /// Actions spent on one subgoal at most before the reasoner is asked again.
   int max_actions_per_subgoal = 40;
   /// Replans of one subgoal when a checked move is refused.
@@ -93,6 +96,9 @@ struct NavLoopOptions {
   /// The reasoner is told a room type is explored when the robot has stood in it and its
   /// frontiers on the map add up to less than this.
   double explored_room_max_frontier_m = 1.0;
+  /// A region in view is offered to the reasoner at its floor point at this quantile of the
+  /// distances of its floor in view (far into it, not the floor just ahead).
+  double region_point_quantile = 0.8;
   /// NavPolicy::kOracle: its subgoal is the point this far along the exact shortest path.
   double oracle_lookahead_m = 3.0;
   /// The wall-clock budget of one OMPL path.
