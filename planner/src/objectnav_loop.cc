@@ -91,6 +91,8 @@ NavEpisode::NavEpisode(const sim::ObjectNavEpisode& episode, const NavWorld& wor
   perception_.label_regions = labels.label_regions;
   perception_.segment_by_labels = options_.perception == Perception::kLabels;
   perception_.max_range_m = options_.render.max_range_m;
+  // Small targets (an apple, a mug across the room) show a few dozen pixels.
+  perception_.min_object_pixels = options_.recognize_min_pixels;
   record_.episode_id = episode.episode_id;
   record_.house = episode.house_file + "#" + std::to_string(episode.house_index);
   record_.target = episode.target_type;
@@ -168,6 +170,39 @@ std::optional<scenegraph::MapObject> NavEpisode::RecognizedTarget() const {
   return best;
 }
 
+bool NavEpisode::OracleStopsHere(NavStepRecord& step) {
+  // Ground truth: at a goal cell, face the nearest instance, tilt until it is in view, stop.
+  if (truth_field_.Distance(world_.map.CellAt(agent_.pose().p_F)) > 0.0) return false;
+  const std::vector<int> instances = world_.house.ObjectsOfType(episode_.target_type);
+  if (instances.empty()) return false;
+  Vector2 nearest = world_.house.objects[static_cast<size_t>(instances.front())].p_F;
+  for (const int i : instances) {
+    const Vector2& p = world_.house.objects[static_cast<size_t>(i)].p_F;
+    if ((p - agent_.pose().p_F).norm() < (nearest - agent_.pose().p_F).norm()) nearest = p;
+  }
+  step.parsed_action = "oracle: at the target";
+  for (int i = 0; i < 12; ++i) {
+    const auto turn = TurnTowards(agent_.pose(), nearest, motion_.heading_tolerance_rad);
+    if (!turn) break;
+    if (!Act(*turn)) return true;
+  }
+  auto visible = [&] {
+    for (const auto& [object, pixels] : sim::VisibleObjectPixels(world_.scene, *observation_)) {
+      if (world_.house.objects[static_cast<size_t>(object)].type == episode_.target_type) return true;
+    }
+    return false;
+  };
+  for (const sim::HouseAction tilt : {sim::HouseAction::kLookUp, sim::HouseAction::kLookUp,
+                                      sim::HouseAction::kLookDown, sim::HouseAction::kLookDown,
+                                      sim::HouseAction::kLookDown}) {
+    if (visible()) break;
+    if (!Act(tilt)) return true;
+  }
+  Act(sim::HouseAction::kStop);
+  step.outcome = "stopped at the target";
+  return true;
+}
+
 NavEpisodeRecord NavEpisode::Run() {
   const auto t_start = std::chrono::steady_clock::now();
   Observe();
@@ -177,6 +212,10 @@ NavEpisodeRecord NavEpisode::Run() {
     NavStepRecord step;
     step.step = step_index++;
     step.action_index = agent_.steps();
+    if (options_.policy == NavPolicy::kOracle && OracleStopsHere(step)) {
+      record_.log.push_back(std::move(step));
+      break;
+    }
     if (const auto target = RecognizedTarget()) {
       step.parsed_action = "target";
       if (GoToTargetAndStop(*target, step)) {

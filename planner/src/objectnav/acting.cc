@@ -64,14 +64,20 @@ bool SegmentKeepsClearance(const solvers::OccupancyGrid& map, const Vector2& a, 
   const solvers::GridCell ca = map.CellAt(a.cwiseMin(b) - Vector2::Constant(clearance + res));
   const solvers::GridCell cb = map.CellAt(a.cwiseMax(b) + Vector2::Constant(clearance + res));
   const int samples = std::max(2, static_cast<int>(std::ceil((b - a).norm() / 0.01)) + 1);
+  // A robot already within the clearance of something (a wall seen late, the map's squares
+  // reaching past an obstacle's edge) may move as long as it comes no nearer to anything than
+  // it is to the nearest blocked cell now: along a wall, or away from it.
+  double nearest_now = std::numeric_limits<double>::infinity();
+  for (int row = ca.row; row <= cb.row; ++row) {
+    for (int col = ca.col; col <= cb.col; ++col) {
+      if (map.IsBlocked({col, row})) nearest_now = std::min(nearest_now, DistanceToCell(map, {col, row}, a));
+    }
+  }
+  const double required = std::min(clearance, nearest_now - 1e-9);
   for (int row = ca.row; row <= cb.row; ++row) {
     for (int col = ca.col; col <= cb.col; ++col) {
       const solvers::GridCell c{col, row};
       if (!map.IsBlocked(c)) continue;
-      const double at_start = DistanceToCell(map, c, a);
-      // A cell already within the clearance (the robot stands close to a wall it saw late)
-      // may not come nearer; every other cell must keep the clearance all along.
-      const double required = std::min(clearance, at_start - 1e-9);
       for (int s = 1; s < samples; ++s) {
         const Vector2 p = a + (b - a) * (static_cast<double>(s) / (samples - 1));
         if (DistanceToCell(map, c, p) < required) return false;

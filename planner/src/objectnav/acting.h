@@ -57,9 +57,9 @@ std::optional<sim::HouseAction> NextActionAlong(const sim::HouseAgentPose& pose,
                                                 const MotionOptions& options, bool& blocked);
 
 /// True when moving along a -> b keeps the robot's clearance (radius + margin) from every blocked
-/// cell of `map` (cells as closed squares, the segment sampled every centimetre); a cell that is
-/// already nearer than the clearance at `a` (seen late, or the map's squares reaching past the
-/// obstacle's edge) may not come any nearer.
+/// cell of `map` (cells as closed squares, the segment sampled every centimetre). A robot that
+/// is already nearer than the clearance to something at `a` may move as long as it comes no
+/// nearer to any blocked cell than it is to the nearest one at `a`.
 bool SegmentKeepsClearance(const solvers::OccupancyGrid& map, const Vector2& a, const Vector2& b,
                            const MotionOptions& options);
 

@@ -46,6 +46,10 @@ class NavEpisode {
   /// False when no such place is reachable on the map (exploration continues).
   bool GoToTargetAndStop(const scenegraph::MapObject& target, NavStepRecord& step);
 
+  /// NavPolicy::kOracle at a goal cell: faces the nearest instance, tilts until it shows,
+  /// stops (true). False elsewhere.
+  bool OracleStopsHere(NavStepRecord& step);
+
   // --- subgoals (subgoals.cc) ---
   Subgoal ChooseSubgoal(NavStepRecord& step);
   Subgoal AskReasoner(NavStepRecord& step);

@@ -89,7 +89,7 @@ struct NavLoopOptions {
   /// Replans of one subgoal when a checked move is refused.
   int max_replans = 3;
   /// The target counts as recognized when one of its instances shows this many pixels.
-  int recognize_min_pixels = 60;
+  int recognize_min_pixels = 40;
   /// The robot stops this close to the recognized target's seen footprint: inside the 1.0 m
   /// success radius with room for what the view did not show of it.
   double approach_distance_m = 0.75;
