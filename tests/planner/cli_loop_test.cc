@@ -1,6 +1,8 @@
 // The closed loop through the command line, as a user runs it: `spatialcot eval tabletop` and
 // `spatialcot run tabletop` with the embedded heuristic, checked on the files they write.
 #include <gtest/gtest.h>
+
+#include "../cli_helpers.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,22 +21,12 @@
 namespace spatialcot::planner {
 namespace {
 
+using ::spatialcot::test::RunCli;
+using ::spatialcot::test::Bytes;
+
 namespace fs = std::filesystem;
 
 const std::string kBin = SPATIALCOT_BIN_DIR "/spatialcot";
-
-int RunCli(const std::string& args) {
-  const std::string cmd = kBin + " " + args + " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 Json Read(const fs::path& p) { return Json::parse(Bytes(p)); }
 

@@ -2,6 +2,8 @@
 // whole episodes in tiny-val houses (the oracle succeeds, no method of ours collides, the same
 // episode twice is the same record), and `eval objectnav` / `run objectnav` through the CLI.
 #include <gtest/gtest.h>
+
+#include "../cli_helpers.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,23 +26,12 @@
 namespace spatialcot::planner {
 namespace {
 
+using ::spatialcot::test::RunCli;
+using ::spatialcot::test::Bytes;
+
 namespace fs = std::filesystem;
 using objectnav::MotionOptions;
 
-const std::string kBin = SPATIALCOT_BIN_DIR "/spatialcot";
-
-int RunCli(const std::string& args) {
-  const std::string cmd = kBin + " " + args + " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 solvers::OccupancyGrid WallAhead() {
   // 4 m x 4 m at 5 cm, a wall along x = 2.0 m.
@@ -222,7 +213,9 @@ TEST(ObjectNavLoopTest, WithoutTheGeometricLayerTheWorldCountsWhatTheRobotRunsIn
   const NavEpisodeRecord r = RunOne(houses, episodes.front(), NavPolicy::kReasoner, false);
   EXPECT_GE(r.collisions, 0);
   for (const NavStepRecord& s : r.log) {
-    if (s.subgoal_F) EXPECT_EQ(s.planning, "straight line");
+    if (s.subgoal_F) {
+      EXPECT_EQ(s.planning, "straight line");
+    }
     EXPECT_FALSE(s.snapped);
   }
 }

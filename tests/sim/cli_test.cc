@@ -1,5 +1,7 @@
 // The `spatialcot tabletop` commands, run as a user would.
 #include <gtest/gtest.h>
+
+#include "../cli_helpers.h"
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -11,22 +13,12 @@
 
 namespace {
 
+using ::spatialcot::test::RunCli;
+using ::spatialcot::test::Bytes;
+
 namespace fs = std::filesystem;
 
 const std::string kBin = SPATIALCOT_BIN_DIR "/spatialcot";
-
-int RunCli(const std::string& args) {
-  const std::string cmd = kBin + " " + args + " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 class CliTest : public ::testing::Test {
  protected:

@@ -4,6 +4,8 @@
 #include "spatialcot/sim/house_episodes.h"
 
 #include <gtest/gtest.h>
+
+#include "../cli_helpers.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,6 +24,8 @@
 
 namespace spatialcot::sim {
 namespace {
+
+using ::spatialcot::test::RunCli;
 
 namespace fs = std::filesystem;
 using solvers::GridCell;
@@ -380,13 +384,6 @@ TEST(ObjectNavEpisodes, HandMadeCorridorLevelsAreKnownByHand) {
     }
     CheckEpisode(corridor, e);
   }
-}
-
-int RunCli(const std::string& args) {
-  const std::string cmd =
-      std::string(SPATIALCOT_BIN_DIR) + "/spatialcot " + args + " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 TEST(ObjectNavEpisodes, CommandLineWritesEpisodesAndKeepsEarlierOutputOnError) {

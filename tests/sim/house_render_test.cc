@@ -5,6 +5,8 @@
 #include "spatialcot/sim/house_render.h"
 
 #include <gtest/gtest.h>
+
+#include "../cli_helpers.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,6 +26,8 @@
 
 namespace spatialcot::sim {
 namespace {
+
+using ::spatialcot::test::RunCli;
 
 namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
@@ -584,12 +588,6 @@ TEST(HouseRenderTinyVal, EveryRoomFloorIsCoveredExactlyOnce) {
 
 // `spatialcot house render`, run as a user would.
 const std::string kBin = SPATIALCOT_BIN_DIR "/spatialcot";
-
-int RunCli(const std::string& args, const fs::path& out) {
-  const std::string cmd = kBin + " " + args + " >" + out.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 std::string FileBytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

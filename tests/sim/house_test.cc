@@ -3,6 +3,8 @@
 #include "spatialcot/sim/house.h"
 
 #include <gtest/gtest.h>
+
+#include "../cli_helpers.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,6 +29,9 @@
 
 namespace spatialcot::sim {
 namespace {
+
+using ::spatialcot::test::RunCli;
+using ::spatialcot::test::Bytes;
 
 namespace fs = std::filesystem;
 using solvers::GridCell;
@@ -600,19 +605,6 @@ TEST(HouseMapImage, SameMapGivesTheSameBytes) {
 
 // The `spatialcot house` commands, run as a user would.
 const std::string kBin = SPATIALCOT_BIN_DIR "/spatialcot";
-
-int RunCli(const std::string& args, const fs::path& out) {
-  const std::string cmd = kBin + " " + args + " >" + out.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 TEST(HouseCli, InfoAndMap) {
   SKIP_WITHOUT_TINY_VAL();
