@@ -204,7 +204,6 @@ bool NavEpisode::OracleStopsHere(NavStepRecord& step) {
 }
 
 NavEpisodeRecord NavEpisode::Run() {
-  const auto t_start = std::chrono::steady_clock::now();
   Observe();
   for (int i = 0; i < options_.look_down_steps; ++i) Act(sim::HouseAction::kLookDown);
   int step_index = 0;
@@ -279,7 +278,6 @@ NavEpisodeRecord NavEpisode::Run() {
     image.regions = true;
     record_.robot_map_picture = scenegraph::DrawNavigationMap(map_, image);
   }
-  (void)t_start;
   return std::move(record_);
 }
 
