@@ -13,6 +13,7 @@ spatialcot_add_module(planner SOURCES
   src/objectnav_report.cc
   src/perception.cc
   src/reasoner_call.cc
+  src/report_util.cc
   src/tabletop/grounding.cc
   src/tabletop/revalidation.cc
   src/tabletop/stacking.cc

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "spatialcot/core/random.h"
+#include "report_util.h"
 #include "spatialcot/planner/charts.h"
 #include "spatialcot/sim/generator.h"
 #include "spatialcot/vlm/instruction.h"
@@ -52,28 +53,6 @@ Json ModeSummaryJson(const ModeResult& m) {
   j["seconds"] = m.seconds;
   j["episodes_per_second"] = m.seconds > 0 ? m.overall.episodes / m.seconds : 0.0;
   return j;
-}
-
-// Stacks images vertically (or a grid of up to `columns` across), padding with white.
-ImageRgb8 Tile(const std::vector<ImageRgb8>& images, int columns) {
-  if (images.empty()) return ImageRgb8(1, 1, 255);
-  const int w = images[0].width, h = images[0].height;
-  const int cols = std::min<int>(columns, images.size());
-  const int rows = (static_cast<int>(images.size()) + cols - 1) / cols;
-  ImageRgb8 out(cols * w, rows * h, 255);
-  for (size_t i = 0; i < images.size(); ++i) {
-    const int ox = static_cast<int>(i % cols) * w, oy = static_cast<int>(i / cols) * h;
-    for (int v = 0; v < std::min(h, images[i].height); ++v) {
-      for (int u = 0; u < std::min(w, images[i].width); ++u) {
-        const uint8_t* s = images[i].at(u, v);
-        uint8_t* d = out.at(ox + u, oy + v);
-        d[0] = s[0];
-        d[1] = s[1];
-        d[2] = s[2];
-      }
-    }
-  }
-  return out;
 }
 
 }  // namespace
@@ -170,13 +149,7 @@ Result<EvalResult> RunTabletopEval(const EvalOptions& options, const ReasonerFac
       mr.by_level[task.level].Add(e);
       mr.episodes.push_back(std::move(e));
       ++done;
-      if (options.progress) {
-        const int width = 30;
-        const int filled = static_cast<int>(width * done / std::max<size_t>(total, 1));
-        std::fprintf(stderr, "\r[%s%s] %zu/%zu episodes  %-28s", std::string(filled, '#').c_str(),
-                     std::string(width - filled, ' ').c_str(), done, total, mode.Label().c_str());
-        std::fflush(stderr);
-      }
+      if (options.progress) PrintProgress(done, total, mode.Label());
     }
     mr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
     result.modes.push_back(std::move(mr));
@@ -319,7 +292,7 @@ Status WriteReport(const EvalResult& result, const EvalOptions& options,
       if (frames.empty()) continue;
       if (frames.size() > 8) frames.resize(8);
       const std::string file = stem + "_episode_" + std::to_string(drawn) + ".png";
-      SPATIALCOT_RETURN_IF_ERROR(WritePng(dir / file, Tile(frames, 4)));
+      SPATIALCOT_RETURN_IF_ERROR(WritePng(dir / file, TileImages(frames, 4)));
       md << "**" << m.mode.Label() << ", level " << e.level << " (" << e.family << "): \""
          << e.instruction << "\"** — "
          << (e.success ? "success" : (e.collided ? "collision" : "failure")) << ", " << e.moves

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "objectnav/pictures.h"
+#include "report_util.h"
 #include "spatialcot/sim/house.h"
 #include "spatialcot/sim/house_episodes.h"
 
@@ -83,14 +84,6 @@ void AddTimes(NavTimings& sum, const NavTimings& t) {
   sum.perception_ms += t.perception_ms;
   sum.reasoning_ms += t.reasoning_ms;
   sum.planning_ms += t.planning_ms;
-}
-
-void Progress(size_t done, size_t total, const std::string& label) {
-  const int width = 30;
-  const int filled = static_cast<int>(width * done / std::max<size_t>(total, 1));
-  std::fprintf(stderr, "\r[%s%s] %zu/%zu episodes  %-28s", std::string(filled, '#').c_str(),
-               std::string(width - filled, ' ').c_str(), done, total, label.c_str());
-  std::fflush(stderr);
 }
 
 Result<std::vector<sim::ObjectNavEpisode>> EvalEpisodes(const ObjectNavEvalOptions& options,
@@ -245,7 +238,7 @@ Result<ObjectNavEvalResult> RunObjectNavEval(const ObjectNavEvalOptions& options
       AddTimes(mr.time, e.time);
       mr.episodes.push_back(std::move(e));
       ++done;
-      if (options.progress) Progress(done, total, method.Label());
+      if (options.progress) PrintProgress(done, total, method.Label());
     }
     mr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
     result.methods.push_back(std::move(mr));

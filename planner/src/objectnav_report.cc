@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "report_util.h"
 #include "spatialcot/planner/charts.h"
 #include "spatialcot/planner/objectnav_eval.h"
 
@@ -23,32 +24,6 @@ std::string Pct(double rate) { return Fixed(100.0 * rate, "%.1f"); }
 NavRates LevelRates(const ObjectNavMethodResult& m, int level) {
   const auto it = m.by_level.find(level);
   return it == m.by_level.end() ? NavRates{} : it->second;
-}
-
-// Images side by side (same height assumed; padded with white), at most `columns` across.
-ImageRgb8 Strip(const std::vector<ImageRgb8>& images, int columns) {
-  if (images.empty()) return ImageRgb8(1, 1, 255);
-  int w = 0, h = 0;
-  for (const auto& im : images) {
-    w = std::max(w, im.width);
-    h = std::max(h, im.height);
-  }
-  const int cols = std::min<int>(columns, static_cast<int>(images.size()));
-  const int rows = (static_cast<int>(images.size()) + cols - 1) / cols;
-  ImageRgb8 out(cols * w, rows * h, 255);
-  for (size_t i = 0; i < images.size(); ++i) {
-    const int ox = static_cast<int>(i % cols) * w, oy = static_cast<int>(i / cols) * h;
-    for (int v = 0; v < images[i].height; ++v) {
-      for (int u = 0; u < images[i].width; ++u) {
-        const uint8_t* s = images[i].at(u, v);
-        uint8_t* d = out.at(ox + u, oy + v);
-        d[0] = s[0];
-        d[1] = s[1];
-        d[2] = s[2];
-      }
-    }
-  }
-  return out;
 }
 
 void WriteTable(std::ostringstream& md, const ObjectNavEvalResult& result,
@@ -192,7 +167,7 @@ Status WriteObjectNavReport(const ObjectNavEvalResult& result, const ObjectNavEv
       if (!frames.empty()) {
         const std::string frames_file =
             stem + "_episode_" + std::to_string(drawn) + "_frames.png";
-        SPATIALCOT_RETURN_IF_ERROR(WritePng(dir / frames_file, Strip(frames, 3)));
+        SPATIALCOT_RETURN_IF_ERROR(WritePng(dir / frames_file, TileImages(frames, 3)));
         md << "![" << frames_file << "](" << frames_file << ")\n\n";
       }
       ++drawn;

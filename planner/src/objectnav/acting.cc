@@ -9,12 +9,6 @@
 namespace spatialcot::planner::objectnav {
 namespace {
 
-double Wrap(double a) {
-  while (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
-  while (a < -std::numbers::pi) a += 2.0 * std::numbers::pi;
-  return a;
-}
-
 Vector2 Heading(const sim::HouseAgentPose& pose) {
   return Vector2(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad));
 }
@@ -52,7 +46,7 @@ std::optional<sim::HouseAction> TurnTowards(const sim::HouseAgentPose& pose, con
                                             double tolerance_rad) {
   const Vector2 d = p_F - pose.p_F;
   if (d.norm() < 1e-9) return std::nullopt;
-  const double error = Wrap(std::atan2(d.y(), d.x()) - pose.yaw_rad);
+  const double error = WrapAngle(std::atan2(d.y(), d.x()) - pose.yaw_rad);
   if (std::abs(error) <= tolerance_rad) return std::nullopt;
   return error > 0.0 ? sim::HouseAction::kTurnLeft : sim::HouseAction::kTurnRight;
 }

@@ -11,12 +11,6 @@
 namespace spatialcot::planner::objectnav {
 namespace {
 
-double Wrap(double a) {
-  while (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
-  while (a < -std::numbers::pi) a += 2.0 * std::numbers::pi;
-  return a;
-}
-
 }  // namespace
 
 std::optional<Vector2> NavEpisode::BackProject(const Vector2& xy_norm) const {
@@ -45,7 +39,7 @@ vlm::NavigationView NavEpisode::BuildNavigationView() const {
   auto distance = [&](const Vector2& p) { return (p - robot).norm(); };
   auto bearing = [&](const Vector2& p) {
     const Vector2 d = p - robot;
-    return Wrap(std::atan2(d.y(), d.x()) - estimate_.yaw_rad);
+    return WrapAngle(std::atan2(d.y(), d.x()) - estimate_.yaw_rad);
   };
   // Where an image point of a floor place is, when the view shows that floor there.
   auto in_view = [&](const Vector2& p_W) -> std::optional<Vector2> {
