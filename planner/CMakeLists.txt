@@ -15,6 +15,7 @@ spatialcot_add_module(planner SOURCES
   src/reasoner_call.cc
   src/report_util.cc
   src/tabletop/grounding.cc
+  src/tabletop/hidden_zones.cc
   src/tabletop/revalidation.cc
   src/tabletop/stacking.cc
   src/tabletop/target_layout.cc

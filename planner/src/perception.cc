@@ -8,6 +8,7 @@
 #include "spatialcot/scenegraph/builder.h"
 #include "spatialcot/sim/categories.h"
 #include "spatialcot/sim/render.h"
+#include "tabletop/hidden_zones.h"
 
 namespace spatialcot::planner {
 
@@ -60,9 +61,7 @@ Polygon2 ErodeConvex(const Polygon2& polygon, double d) {
 
 namespace {
 
-// An object whose lowest points (the graph's 2nd percentile) stand this high stands on
-// something: on the table they lie within 0-9 mm.
-constexpr double kRaisedBottom_m = 0.015;
+using tabletop::kRaisedBottom_m;
 // The least bottom of an object standing on a partly hidden thin support (a notebook on an
 // 11 mm notebook): twice the builder's least object height.
 constexpr double kThinSupportBottom_m = 0.006;
@@ -377,8 +376,9 @@ Result<SceneGraph> Perceive(const sim::Observation& obs, Perception perception,
   if (!graph.ok()) return graph;
   if (perception == Perception::kGeometric) MergeFragments(*graph);
   RecallHidden(*graph, *memory, cloud_T, obs.camera);
+  const std::vector<SceneObject> seen = graph->objects;
   CompleteStacking(*graph);
-  std::vector<bool> whole = RecallCoveredFootprints(*graph, *memory);
+  std::vector<bool> whole = RecallCoveredFootprints(*graph, seen, *memory);
   memory->views = FuseFootprints(*graph, whole, *memory);
   memory->whole = std::move(whole);
   memory->objects = graph->objects;
@@ -523,7 +523,44 @@ bool SeenWhole(const PerceptionMemory& memory, size_t j) {
 
 }  // namespace
 
-std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMemory& previous) {
+namespace {
+
+// How far a vertex of a hull of noisy points may stand out of the true outline (as FitRim
+// allows): a seen outline that reaches farther out than this shows more of the object.
+constexpr double kOutlineNoise_m = 0.008;
+
+// Whatever each of two views shows of one top is a lower bound of it: a view with nothing
+// standing on the object may still have been cut by what stood in front of it (box_1 at seed
+// 7155, sigma 0.1: remembered 2.6 cm short on its near side, then seen to its near edge under
+// a box, it was planned 3 mm into a box put beside it). `o` (a remembered whole view) grows to
+// what `seen`, the object as this view shows it, adds: the outline to the hull of both, each
+// side of the box and the disc's rim out to the seen outline's vertices less kOutlineNoise_m.
+// (The box fitted to a part, a plate's crescent, is no bound, so only outline vertices count.)
+void UniteWithSeen(SceneObject& o, const SceneObject& seen) {
+  if (seen.footprint_S.size() < 3) return;
+  std::vector<Vector2> points = o.footprint_S;
+  points.insert(points.end(), seen.footprint_S.begin(), seen.footprint_S.end());
+  o.footprint_S = ConvexHull(std::move(points));
+  const Pose2& box = o.footprint_pose_S;
+  const Vector2 u(std::cos(box.yaw_rad), std::sin(box.yaw_rad)), v(-u.y(), u.x());
+  Vector2 lo = -0.5 * o.footprint_size_m, hi = 0.5 * o.footprint_size_m;
+  for (const Vector2& q : seen.footprint_S) {
+    const Vector2 local((q - box.p()).dot(u), (q - box.p()).dot(v));
+    lo = lo.cwiseMin(local + Vector2::Constant(kOutlineNoise_m));
+    hi = hi.cwiseMax(local - Vector2::Constant(kOutlineNoise_m));
+    o.disc_radius_m =
+        std::max(o.disc_radius_m, (q - o.disc_centre_S).norm() - kOutlineNoise_m);
+  }
+  const Vector2 mid = 0.5 * (lo + hi);
+  const Vector2 centre = box.p() + mid.x() * u + mid.y() * v;
+  o.footprint_pose_S = Pose2{centre.x(), centre.y(), box.yaw_rad};
+  o.footprint_size_m = hi - lo;
+}
+
+}  // namespace
+
+std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const std::vector<SceneObject>& seen,
+                                          const PerceptionMemory& previous) {
   const size_t n = graph.objects.size();
   const std::vector<bool> covered = Covered(graph);
   // A remembered whole view belongs to the object now seen that explains it best (same
@@ -569,6 +606,7 @@ std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMem
     o.footprint_size_m = p.footprint_size_m;
     o.disc_centre_S = p.disc_centre_S;
     o.disc_radius_m = p.disc_radius_m;
+    if (i < seen.size() && seen[i].id == o.id) UniteWithSeen(o, seen[i]);
   }
   return whole;
 }
@@ -664,57 +702,11 @@ Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera
     if (major < lo_major - 0.005) major = hi_major;
     if (minor < lo_minor - 0.005) minor = hi_minor;
   }
-  const Vector3 eye = camera.X_WC().translation();
-  std::vector<TableObject> zones;
-  for (const TableObject& c : scene.objects) {
-    if (!c.on) continue;
-    const TableObject& support = scene.Get(*c.on);
-    if (support.on) continue;  // a support on the table only
-    const double z_s = scene.BaseHeight(support.id) + support.height_m(),
-                 top = scene.BaseHeight(c.id) + c.height_m();
-    if (!(eye.z() > top) || top <= z_s) continue;
-    // Each outline point at the cover's top, carried along its ray from the eye down to the
-    // support's top.
-    const double t = (eye.z() - z_s) / (eye.z() - top);
-    std::vector<Vector2> points = FootprintOutline(c.footprint(), c.pose, 16);
-    const size_t n = points.size();
-    for (size_t k = 0; k < n; ++k) {
-      const Vector3 v(points[k].x(), points[k].y(), top);
-      points.push_back((eye + t * (v - eye)).head<2>());
-    }
-    const OrientedRectangle box = MinAreaRectangle(ConvexHull(std::move(points)));
-    TableObject zone;
-    zone.id = "hidden_" + c.id;
-    zone.category = kHiddenZoneCategory;
-    zone.shape = ShapeType::kBox;
-    zone.size_m = Vector3(box.size_m.x(), box.size_m.y(), std::max(z_s, 0.002));
-    zone.pose = box.pose;
-    zones.push_back(std::move(zone));
-  }
-  // An object clearly raised off the table with nothing seen under it stands on something the
-  // view does not show (a plate under a larger plate, hidden whole from the first view; a stack
-  // whose top was taken off showed only the next plate): under it, and as far back as its
-  // shadow from its bottom reaches on the table, is occupied up to its bottom.
-  for (const SceneObject& g : graph.objects) {
-    if (g.on || g.bottom_m < kRaisedBottom_m || !(eye.z() > g.bottom_m)) continue;
-    const TableObject* c = scene.Find(PerceivedId(g.id));
-    if (c == nullptr || c->on) continue;
-    const double t = eye.z() / (eye.z() - g.bottom_m);
-    std::vector<Vector2> points = FootprintOutline(c->footprint(), c->pose, 16);
-    const size_t n = points.size();
-    for (size_t k = 0; k < n; ++k) {
-      const Vector3 v(points[k].x(), points[k].y(), g.bottom_m);
-      points.push_back((eye + t * (v - eye)).head<2>());
-    }
-    const OrientedRectangle box = MinAreaRectangle(ConvexHull(std::move(points)));
-    TableObject zone;
-    zone.id = "under_" + c->id;
-    zone.category = kHiddenZoneCategory;
-    zone.shape = ShapeType::kBox;
-    zone.size_m = Vector3(box.size_m.x(), box.size_m.y(), g.bottom_m);
-    zone.pose = box.pose;
-    zones.push_back(std::move(zone));
-  }
+  std::vector<TableObject> zones = tabletop::CoverShadowZones(scene, camera);
+  std::vector<TableObject> under = tabletop::UnderZones(graph, scene, camera);
+  std::vector<TableObject> unseen = tabletop::UnseenExtentZones(graph, scene, camera);
+  zones.insert(zones.end(), under.begin(), under.end());
+  zones.insert(zones.end(), unseen.begin(), unseen.end());
   scene.objects.insert(scene.objects.end(), zones.begin(), zones.end());
   return scene;
 }

@@ -396,6 +396,54 @@ TEST(PerceptionTest, WhatARaisedObjectStandsOnIsOccupiedUnseen) {
   EXPECT_GE(half.y(), 0.12);
 }
 
+// Whether the planning scene holds `p` (T) in an object of `category` or in a zone.
+bool PlannedOccupied(const TabletopScene& scene, const std::string& category, const Vector2& p) {
+  for (const TableObject& o : scene.objects) {
+    if (o.category != category && o.category != kHiddenZoneCategory) continue;
+    if (FootprintContainsPoint(o.footprint(), o.pose, p)) return true;
+  }
+  return false;
+}
+
+TEST(PerceptionTest, WhatAnObjectSeenInPartMayHideIsOccupied) {
+  // A phone behind a bottle shows only its right part, whose box has neither the phone's
+  // centre nor its yaw (seed 7108 at sigma 0.1 put a notebook 5 cm over the hidden part).
+  TableObject phone = Object("p", "phone", ShapeType::kBox, {0.074, 0.145, 0.008}, {0.414, 0.194});
+  phone.pose.yaw_rad = 0.283;
+  const TableObject bottle =
+      Object("b", "bottle", ShapeType::kCylinder, {0.079, 0.079, 0.235}, {0.347, 0.079});
+  for (const uint64_t seed : {0u, 3u}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    sim::TabletopWorld world = World({phone, bottle}, seed);
+    PerceptionMemory memory;
+    const Result<SceneGraph> g = Perceive(world.Observe(), Perception::kLabels, &memory);
+    ASSERT_TRUE(g.ok()) << g.status();
+    ASSERT_EQ(CountCategory(*g, "phone"), 1);
+    const Result<TabletopScene> scene = PlanningScene(*g, world.camera());
+    ASSERT_TRUE(scene.ok()) << scene.status();
+    // Every point of the phone (5 mm in from its sides) is planned as occupied.
+    int missed = 0;
+    for (double u = -0.032; u <= 0.032; u += 0.008) {
+      for (double v = -0.067; v <= 0.067; v += 0.008) {
+        const Vector2 p = phone.pose.Transform(Vector2(u, v));
+        if (!PlannedOccupied(*scene, "phone", p)) ++missed;
+      }
+    }
+    EXPECT_EQ(missed, 0);
+    // The zone stays near the phone: the table beside the bottle's other side is free.
+    EXPECT_FALSE(PlannedOccupied(*scene, "phone", Vector2(0.2, 0.05)));
+    EXPECT_FALSE(PlannedOccupied(*scene, "phone", Vector2(0.6, 0.2)));
+  }
+  // Seen whole (no bottle in front): no zone.
+  sim::TabletopWorld alone = World({phone});
+  PerceptionMemory memory;
+  const Result<SceneGraph> g = Perceive(alone.Observe(), Perception::kLabels, &memory);
+  ASSERT_TRUE(g.ok()) << g.status();
+  const Result<TabletopScene> scene = PlanningScene(*g, alone.camera());
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  for (const TableObject& o : scene->objects) EXPECT_NE(o.category, kHiddenZoneCategory) << o.id;
+}
+
 TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   // Seen whole: two books on the table. Now a long pen lies across the first, overhanging on
   // both sides, so stacking completion grows that book to cover the pen.
@@ -408,26 +456,29 @@ TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   pen.footprint_S = {{-0.09, -0.008}, {0.09, -0.008}, {0.09, 0.008}, {-0.09, 0.008}};
   pen.footprint_size_m = Vector2(0.18, 0.016);
   g.objects = {now, pen, Named("book", Square(7, {0.3, 0.0}, 0.16, 0.0, 0.03))};
+  const std::vector<SceneObject> seen = g.objects;
   CompleteStacking(g);
   ASSERT_EQ(g.objects[1].on, std::optional<int>(5));
   ASSERT_GT(g.objects[0].footprint_size_m.maxCoeff(), 0.17);  // grown under the pen
-  const std::vector<bool> whole = RecallCoveredFootprints(g, previous);
+  const std::vector<bool> whole = RecallCoveredFootprints(g, seen, previous);
   ASSERT_EQ(whole.size(), 3u);
   EXPECT_TRUE(whole[0] && whole[1] && whole[2]);
+  // This view shows the book 4 mm farther right: within the outline's noise, nothing added.
   EXPECT_NEAR(g.objects[0].footprint_size_m.x(), 0.14, 1e-9);
   EXPECT_NEAR(g.objects[0].footprint_size_m.y(), 0.14, 1e-9);
-  EXPECT_EQ(g.objects[0].footprint_S, book.footprint_S);
+  EXPECT_NEAR(g.objects[0].footprint_pose_S.x, 0.0, 1e-9);
 
   // Not seen whole before (or taller now: another object): the grown footprint stays.
   SceneGraph h = g;
   h.objects[0] = now;
+  const std::vector<SceneObject> seen_h = h.objects;
   CompleteStacking(h);
   const Vector2 grown = h.objects[0].footprint_size_m;
-  EXPECT_FALSE(RecallCoveredFootprints(h, Memory({book, other}, {false, true}))[0]);
+  EXPECT_FALSE(RecallCoveredFootprints(h, seen_h, Memory({book, other}, {false, true}))[0]);
   EXPECT_EQ(h.objects[0].footprint_size_m, grown);
   SceneObject tall = book;
   tall.height_m = 0.05;
-  EXPECT_FALSE(RecallCoveredFootprints(h, Memory({tall, other}, {true, true}))[0]);
+  EXPECT_FALSE(RecallCoveredFootprints(h, seen_h, Memory({tall, other}, {true, true}))[0]);
   EXPECT_EQ(h.objects[0].footprint_size_m, grown);
 
   // A smaller notebook seen whole on a larger one is, in the next view, the cover again, not the
@@ -438,11 +489,40 @@ TEST(PerceptionTest, CoveredObjectsKeepTheFootprintSeenWhole) {
   SceneObject cover = Named("notebook", Square(1, {0.5, 0.0}, 0.15, 0.012, 0.024));
   cover.on = 0;
   k.objects = {under, cover};
+  const std::vector<SceneObject> seen_k = k.objects;
   CompleteStacking(k);
   const Vector2 under_size = k.objects[0].footprint_size_m;
-  const std::vector<bool> kept = RecallCoveredFootprints(k, Memory({cover_seen}, {true}));
+  const std::vector<bool> kept = RecallCoveredFootprints(k, seen_k, Memory({cover_seen}, {true}));
   EXPECT_FALSE(kept[0]);
   EXPECT_EQ(k.objects[0].footprint_size_m, under_size);
+}
+
+TEST(PerceptionTest, ACoveredObjectTakesTheUnionOfItsViews) {
+  // Seen whole but cut on its near side by what stood in front (a 24 x 17 cm box seen 22 cm
+  // long), then covered by a box that leaves its near edge in view: neither view alone is the
+  // box, both are parts of it (seed 7155 at sigma 0.1 put a box 3 mm into the remembered one).
+  SceneObject remembered = Named("box", Square(0, {0.0, 0.011}, 0.17, 0.0, 0.084));
+  remembered.footprint_S = {{-0.085, -0.1}, {0.085, -0.1}, {0.085, 0.122}, {-0.085, 0.122}};
+  remembered.footprint_size_m = Vector2(0.17, 0.222);
+  SceneGraph g = Table();
+  SceneObject now = Named("box", Square(0, {0.0, 0.0}, 0.17, 0.0, 0.084));
+  now.footprint_S = {{-0.085, -0.122}, {0.085, -0.122}, {0.085, 0.05}, {-0.085, 0.05}};
+  now.footprint_pose_S = Pose2{0.0, -0.036, 0.0};
+  now.footprint_size_m = Vector2(0.17, 0.172);
+  SceneObject cover = Named("box", Square(1, {0.0, 0.0}, 0.16, 0.084, 0.22));
+  cover.on = 0;
+  g.objects = {now, cover};
+  const std::vector<SceneObject> seen = g.objects;
+  CompleteStacking(g);
+  const std::vector<bool> whole = RecallCoveredFootprints(g, seen, Memory({remembered}, {true}));
+  ASSERT_TRUE(whole[0]);
+  const SceneObject& box = g.objects[0];
+  // The near side out to the seen edge, less the outline's noise (8 mm); the rest remembered.
+  EXPECT_NEAR(box.footprint_size_m.x(), 0.17, 1e-9);
+  EXPECT_NEAR(box.footprint_size_m.y(), 0.236, 1e-9);
+  EXPECT_NEAR(box.footprint_pose_S.y, 0.004, 1e-9);
+  EXPECT_TRUE(PolygonContains(box.footprint_S, Vector2(0.0, -0.12), 1e-9));
+  EXPECT_TRUE(PolygonContains(box.footprint_S, Vector2(0.0, 0.12), 1e-9));
 }
 
 TEST(PerceptionTest, FootprintsOfObjectsThatStayAreAveragedOverViews) {

@@ -9,10 +9,6 @@ namespace spatialcot::vlm {
 
 namespace {
 
-std::string Plural(const std::string& category) {
-  const HeuristicCategory* c = FindHeuristicCategory(category);
-  return c ? c->plural : category + "s";
-}
 
 std::string Article(const std::string& word) {
   return std::string("aeiou").find(word.empty() ? 'x' : word[0]) != std::string::npos ? "an" : "a";
@@ -79,11 +75,11 @@ std::string NameOf(const std::string& category, bool plural, Chooser& c) {
   std::vector<std::string> names;
   for (const auto& w : words::CategoryWords()) {
     if (w.category == category && w.plural == plural && w.words != category &&
-        w.words != Plural(category)) {
+        w.words != CategoryPlural(category)) {
       names.push_back(w.words);
     }
   }
-  const std::string own = plural ? Plural(category) : category;
+  const std::string own = plural ? CategoryPlural(category) : category;
   if (names.empty() || c.Pick({"own", "own", "synonym"}) == "own") return own;
   return c.Pick(names);
 }
@@ -164,18 +160,18 @@ std::string TabletopInstructionText(const TabletopInstruction& in) {
       return "Set up a dining table for " + NumberName(in.people) +
              (in.people == 1 ? " person." : " people.");
     case TabletopFamily::kTidyDesk:
-      return "Tidy the desk: stack the " + Plural(a) + " and move everything else to the back.";
+      return "Tidy the desk: stack the " + CategoryPlural(a) + " and move everything else to the back.";
     case TabletopFamily::kSort:
       if (a.empty()) {
         return "Sort the objects by group: " + in.group_left + " things on the left, " +
                in.group_right + " things on the right.";
       }
-      return "Sort the objects: put the " + Plural(a) + " on the left and the " + Plural(b) +
+      return "Sort the objects: put the " + CategoryPlural(a) + " on the left and the " + CategoryPlural(b) +
              " on the right.";
     case TabletopFamily::kLineUp:
       return "Line up the objects in a row from smallest to largest, left to right.";
     case TabletopFamily::kStack:
-      return "Stack the " + Plural(a) + " with the largest at the bottom.";
+      return "Stack the " + CategoryPlural(a) + " with the largest at the bottom.";
     case TabletopFamily::kUnstack:
       return "Unstack everything and put all objects on the table.";
     case TabletopFamily::kPutOn:

@@ -501,4 +501,10 @@ const std::vector<std::string>& LargeWords() {
 }
 
 }  // namespace words
+
+std::string CategoryPlural(std::string_view category) {
+  const HeuristicCategory* c = FindHeuristicCategory(category);
+  return c ? c->plural : words::PluralOf(std::string(category));
+}
+
 }  // namespace spatialcot::vlm

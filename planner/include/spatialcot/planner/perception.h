@@ -161,9 +161,14 @@ void NoteMove(PerceptionMemory& memory, int object_id, const Pose2& from_T, cons
 /// footprint; nearest first, each remembered object used once) takes the footprint seen then,
 /// when no other object of `graph` explains that view better (nearer top, then centre): a cover
 /// seen whole before is the cover again, not what is under it.
+/// A view is a lower bound of the object's top (what stood in front may have cut the whole view
+/// remembered), so the footprint taken is the union of that view with `seen[i]`, the object as
+/// the view shows it now: `graph`'s objects before CompleteStacking grew them, in `graph`'s
+/// order (an object whose id differs keeps the remembered footprint alone).
 /// Call after CompleteStacking. Returns, per object of `graph`, whether its footprint is now a
 /// whole view.
-std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const PerceptionMemory& previous);
+std::vector<bool> RecallCoveredFootprints(SceneGraph& graph, const std::vector<SceneObject>& seen,
+                                          const PerceptionMemory& previous);
 
 /// Footprint averaging: depth noise is drawn anew in each view, so an object that stays where it
 /// is gets steadier sizes from several views. Each object of `graph` seen whole (`whole[i]`, and
@@ -202,7 +207,10 @@ inline constexpr const char* kHiddenZoneCategory = "hidden";
 /// becomes the disc that covers the category's largest at any yaw. An object on the table whose
 /// bottom is clearly raised (15 mm or more) with nothing seen under it stands on something
 /// unseen: a zone "under_<id>" covers its footprint and its shadow from its bottom on the table,
-/// as high as its bottom. Errors as PerceivedScene.
+/// as high as its bottom. An object on the table seen in part (behind a taller one, at the
+/// image's edge) may extend wherever the view shows nothing within its category's largest
+/// extent of what is seen: a zone "unseen_<id>" covers that (tabletop::UnseenExtentZones).
+/// Errors as PerceivedScene.
 Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera& camera);
 
 }  // namespace spatialcot::planner

@@ -94,6 +94,9 @@ struct HeuristicCategory {
 };
 /// nullptr when unknown; accepts spaces or underscores and the plural.
 const HeuristicCategory* FindHeuristicCategory(std::string_view name);
+/// The plural of a category ("box" -> "boxes", "knife" -> "knives"): the known category's own,
+/// else by the English rules.
+std::string CategoryPlural(std::string_view category);
 /// Every category the heuristic knows, in a fixed order.
 const std::vector<HeuristicCategory>& HeuristicCategories();
 
