@@ -200,8 +200,14 @@ Status CheckPcdPointCount(const std::filesystem::path& path) {
   std::vector<uint64_t> sizes, counts;
   while (std::getline(in, line)) {
     std::istringstream words(line);
-    std::string key, w;
-    words >> key;
+    std::string word, w;
+    words >> word;
+    // PCL takes a keyword by its first letters ("POINTSE 3333333333" declared 3.3 billion
+    // points, found by fuzzing): so do we.
+    std::string key;
+    for (const char* k : {"SIZE", "COUNT", "WIDTH", "HEIGHT", "POINTS", "DATA"}) {
+      if (word.rfind(k, 0) == 0) key = k;
+    }
     if (key == "SIZE" || key == "COUNT") {
       while (words >> w) {
         uint64_t v = 0;

@@ -380,6 +380,14 @@ TEST(LoadPointCloud, AFieldPastTheEndOfThePointIsAMalformedHeader) {
   ASSERT_FALSE(many.ok());
   EXPECT_NE(many.status().message().find("more than a file of"), std::string::npos)
       << many.status();
+  // PCL takes a keyword by its first letters: "POINTSE" declares points too
+  // (found-points-keyword-prefix: 3.3 billion points, a 33 GB allocation).
+  const Result<PointCloud> prefixed = LoadPointCloud(
+      write("prefixed.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                            "WIDTHS 3\nHEIGHT 1\nPOINTSE 333333333\nDATA ascii\n1 2 3\n"));
+  ASSERT_FALSE(prefixed.ok());
+  EXPECT_NE(prefixed.status().message().find("333333333 points"), std::string::npos)
+      << prefixed.status();
   // The same file with consistent sizes loads (millimetres, converted by the auto rule).
   const Result<PointCloud> good = LoadPointCloud(write("good.pcd", fields + "SIZE 8 8 8\n" + head));
   ASSERT_TRUE(good.ok()) << good.status();
