@@ -123,6 +123,12 @@ Status CheckPlyHeader(const std::filesystem::path& path) {
   }
   std::string element;
   std::vector<std::string> vertex_colours;
+  // PCL allocates the vertices an element line declares at end_header ("element vertex
+  // 2555555555": a 30 GB allocation, found by fuzzing). Each takes at least a byte per property
+  // in the file.
+  std::error_code size_error;
+  const uint64_t file_bytes = std::filesystem::file_size(path, size_error);
+  uint64_t vertices = 0, vertex_properties = 0;
   for (int line_no = 2; std::getline(in, line); ++line_no) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
@@ -146,11 +152,21 @@ Status CheckPlyHeader(const std::filesystem::path& path) {
         return InvalidArgumentError(path.string() +
                                     ": PLY vertex colour needs red, green and blue, in that order");
       }
+      if (!size_error && vertices > file_bytes / std::max<uint64_t>(1, vertex_properties)) {
+        return InvalidArgumentError(path.string() + ": the PLY header declares " +
+                                    std::to_string(vertices) + " vertices, more than a file of " +
+                                    std::to_string(file_bytes) + " bytes holds");
+      }
       return Status::Ok();
     }
     if (keyword == "format" || keyword == "comment" || keyword == "obj_info") continue;
     if (keyword == "element") {
       if (!(words >> element >> a) || (words >> extra)) return bad("expected 'element NAME COUNT'");
+      if (element == "vertex") {
+        if (a.empty() || a.size() > 12 || a.find_first_not_of("0123456789") != std::string::npos)
+          return bad("the vertex count '" + a + "' is not a count");
+        vertices = std::stoull(a);
+      }
       continue;
     }
     if (keyword == "property") {
@@ -166,6 +182,7 @@ Status CheckPlyHeader(const std::filesystem::path& path) {
       } else if (element == "vertex" && IsPlyColour(b)) {
         vertex_colours.push_back(b);
       }
+      if (element == "vertex") ++vertex_properties;
       continue;
     }
     return bad("unknown keyword '" + keyword + "'");

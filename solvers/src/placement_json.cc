@@ -85,6 +85,9 @@ Result<PlacementProblem> PlacementProblemFromJson(const Json& j) {
     if (!jo.contains("id") || !jo["id"].is_string())
       return InvalidArgumentError(where + ".id: expected a string");
     o.id = jo["id"].get<std::string>();
+    // Json::value throws when the member has another type (found by fuzzing): test it first.
+    if (jo.contains("shape") && !jo["shape"].is_string())
+      return InvalidArgumentError(where + ".shape: expected 'box' or 'cylinder'");
     const std::string shape = jo.value("shape", std::string("box"));
     if (shape != "box" && shape != "cylinder") {
       return InvalidArgumentError(where + ".shape: expected 'box' or 'cylinder'");

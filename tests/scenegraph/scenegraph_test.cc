@@ -421,6 +421,15 @@ TEST(LoadPointCloud, AMalformedPlyHeaderIsRefusedBeforePcl) {
       load("element face 0\nproperty list uchar int vertex_indices\n", "0 0 1\n1 0 1\n");
   ASSERT_TRUE(good.ok()) << good.status();
   EXPECT_EQ(good->points.size(), 2u);
+  // PCL allocates the declared vertices at end_header (found-huge-vertex-count: 2.6 billion,
+  // 30 GB): more vertices than the file has bytes are refused first.
+  std::ofstream(dir / "many.ply") << "ply\nformat ascii 1.0\nelement vertex 255555555\n"
+                                     "property float x\nproperty float y\nproperty float z\n"
+                                     "end_header\n0 0 1\n";
+  const Result<PointCloud> many = LoadPointCloud(dir / "many.ply");
+  ASSERT_FALSE(many.ok());
+  EXPECT_NE(many.status().message().find("255555555 vertices"), std::string::npos)
+      << many.status();
   fs::remove_all(dir);
 }
 

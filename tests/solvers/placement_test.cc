@@ -157,6 +157,13 @@ TEST(Refine, JsonRoundTrip) {
   bad = ToJson(p);
   bad["constraints"][0]["reference"] = "nobody";
   EXPECT_FALSE(PlacementProblemFromJson(bad).ok());
+  // A shape that is no string is an error, not nlohmann's type_error (found by fuzzing:
+  // fuzz/corpus/placement_json/found-shape-not-a-string).
+  bad = ToJson(p);
+  bad["objects"][0]["shape"] = Json::object({{"x", 0.1}});
+  const auto shape = PlacementProblemFromJson(bad);
+  ASSERT_FALSE(shape.ok());
+  EXPECT_NE(shape.status().message().find("shape"), std::string::npos) << shape.status();
 }
 
 // Generated problems (normal and hard, some infeasible by construction): every feasible answer

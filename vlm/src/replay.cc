@@ -176,6 +176,11 @@ class ReplayReasoner : public Reasoner {
                                         : "";
       if (j.contains("error") && j["error"].is_object()) {
         const Json& e = j["error"];
+        // Json::value throws when the member has another type: test it first.
+        for (const char* key : {"code", "message"}) {
+          if (e.contains(key) && !e[key].is_string())
+            return InvalidArgumentError(where + ": 'error." + key + "' must be a string");
+        }
         const std::string code = e.value("code", std::string("internal"));
         r.error = Status(CodeFromName(code), e.value("message", std::string("recorded error")));
       } else if (j.contains("answer") && j["answer"].is_string()) {
