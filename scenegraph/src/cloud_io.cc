@@ -258,6 +258,26 @@ Status CheckPcdPointCount(const std::filesystem::path& path) {
     return bad("the header declares " + std::to_string(declared) + " points, more than a file of " +
                std::to_string(file_bytes) + " bytes holds");
   }
+  if (data_kind == "binary_compressed") {
+    // The body starts with its compressed and uncompressed sizes. PCL's reader unpacks the
+    // uncompressed bytes as the header's points without comparing the two, and reads and writes
+    // past its buffers when they differ (heap corruption found by fuzzing; valgrind shows the
+    // invalid accesses in PCDReader::readBodyBinary): they must agree, and the compressed bytes
+    // must be in the file.
+    const std::streamoff body = in.tellg();
+    uint32_t compressed = 0, uncompressed = 0;
+    in.read(reinterpret_cast<char*>(&compressed), sizeof(compressed));
+    in.read(reinterpret_cast<char*>(&uncompressed), sizeof(uncompressed));
+    if (!in || body < 0) return bad("binary_compressed data without its sizes");
+    if (uint64_t{uncompressed} != declared * point_bytes) {
+      return bad("binary_compressed data of " + std::to_string(uncompressed) + " bytes for " +
+                 std::to_string(declared) + " points of " + std::to_string(point_bytes) + " bytes");
+    }
+    if (uint64_t{compressed} + 8 > file_bytes - static_cast<uint64_t>(body)) {
+      return bad("binary_compressed data of " + std::to_string(compressed) +
+                 " bytes past the end of the file");
+    }
+  }
   return Status::Ok();
 }
 

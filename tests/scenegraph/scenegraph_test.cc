@@ -388,6 +388,18 @@ TEST(LoadPointCloud, AFieldPastTheEndOfThePointIsAMalformedHeader) {
   ASSERT_FALSE(prefixed.ok());
   EXPECT_NE(prefixed.status().message().find("333333333 points"), std::string::npos)
       << prefixed.status();
+  // binary_compressed data whose uncompressed size is not the header's points: PCL read and
+  // wrote past its buffers (found-compressed-size-mismatch; heap corruption while fuzzing).
+  std::string compressed = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                           "WIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary_compressed\n";
+  const uint32_t sizes[2] = {17, 16};  // an LZF literal run of 16 zero bytes
+  compressed.append(reinterpret_cast<const char*>(sizes), sizeof(sizes));
+  compressed += std::string(1, '\x0f') + std::string(16 + 64, '\0');
+  const Result<PointCloud> mismatch = LoadPointCloud(write("mismatch.pcd", compressed));
+  ASSERT_FALSE(mismatch.ok());
+  EXPECT_NE(mismatch.status().message().find("binary_compressed data of 16 bytes"),
+            std::string::npos)
+      << mismatch.status();
   // The same file with consistent sizes loads (millimetres, converted by the auto rule).
   const Result<PointCloud> good = LoadPointCloud(write("good.pcd", fields + "SIZE 8 8 8\n" + head));
   ASSERT_TRUE(good.ok()) << good.status();
