@@ -215,15 +215,41 @@ Status CheckPcdPointCount(const std::filesystem::path& path) {
   std::string line, data_kind;
   uint64_t width = 1, height = 1, points = 0;
   std::vector<uint64_t> sizes, counts;
+  // PCL's readHeader corrupts the heap on some malformed headers that no check of single
+  // values catches (found by fuzzing; ASan sees the damage only later, in an unrelated free).
+  // So PCL is handed only headers in the layout PCD v0.7 files have: comments, then each
+  // keyword once, whole, in the order VERSION, FIELDS (or COLUMNS), SIZE, TYPE, COUNT, WIDTH,
+  // HEIGHT, VIEWPOINT, POINTS, DATA (those after FIELDS may be left out), SIZE / TYPE / COUNT
+  // with one value per field.
+  static const std::vector<std::string> kOrder = {"VERSION", "FIELDS", "SIZE",      "TYPE",
+                                                  "COUNT",   "WIDTH",  "HEIGHT",    "VIEWPOINT",
+                                                  "POINTS",  "DATA"};
+  size_t next = 0;
+  int fields = -1;
   while (std::getline(in, line)) {
     std::istringstream words(line);
     std::string word, w;
     words >> word;
-    // PCL takes a keyword by its first letters ("POINTSE 3333333333" declared 3.3 billion
-    // points, found by fuzzing): so do we.
-    std::string key;
-    for (const char* k : {"SIZE", "COUNT", "WIDTH", "HEIGHT", "POINTS", "DATA"}) {
-      if (word.rfind(k, 0) == 0) key = k;
+    if (word.empty() || word[0] == '#') continue;
+    if (word == "COLUMNS") word = "FIELDS";
+    const auto at = std::find(kOrder.begin(), kOrder.end(), word);
+    if (at == kOrder.end()) return bad("unknown header line '" + word.substr(0, 20) + "'");
+    const size_t index = static_cast<size_t>(at - kOrder.begin());
+    if (index < next) return bad(word + " out of order or twice");
+    next = index + 1;
+    const std::string& key = word;
+    if (key == "FIELDS" || key == "SIZE" || key == "TYPE" || key == "COUNT") {
+      std::istringstream values(line);
+      values >> w;
+      int n = 0;
+      while (values >> w) ++n;
+      if (key == "FIELDS") {
+        if (n == 0) return bad("FIELDS names no field");
+        fields = n;
+      } else if (n != fields) {
+        return bad(key + " has " + std::to_string(n) + " values for " + std::to_string(fields) +
+                   " fields");
+      }
     }
     if (key == "SIZE" || key == "COUNT") {
       while (words >> w) {
@@ -240,11 +266,13 @@ Status CheckPcdPointCount(const std::filesystem::path& path) {
       if (!(words >> w) || !number(w, &v)) return bad(key + " is not a small integer");
       (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = v;
     } else if (key == "DATA") {
-      // PCL reads on past a DATA line of an unknown kind (found by fuzzing): so do we.
       words >> data_kind;
-      if (data_kind == "ascii" || data_kind == "binary" || data_kind == "binary_compressed") break;
+      if (data_kind != "ascii" && data_kind != "binary" && data_kind != "binary_compressed")
+        return bad("DATA '" + data_kind.substr(0, 20) + "' is not ascii, binary or binary_compressed");
+      break;
     }
   }
+  if (data_kind.empty()) return bad("no DATA line");
   uint64_t values = 0, point_bytes = 0;
   for (size_t i = 0; i < sizes.size(); ++i) {
     const uint64_t count = i < counts.size() ? counts[i] : 1;

@@ -386,8 +386,18 @@ TEST(LoadPointCloud, AFieldPastTheEndOfThePointIsAMalformedHeader) {
       write("prefixed.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
                             "WIDTHS 3\nHEIGHT 1\nPOINTSE 333333333\nDATA ascii\n1 2 3\n"));
   ASSERT_FALSE(prefixed.ok());
-  EXPECT_NE(prefixed.status().message().find("333333333 points"), std::string::npos)
+  EXPECT_NE(prefixed.status().message().find("unknown header line 'WIDTHS'"), std::string::npos)
       << prefixed.status();
+  // Only the PCD v0.7 layout reaches PCL (its readHeader corrupted the heap on others): COUNT
+  // before SIZE, or SIZE with another number of values than FIELDS, is refused.
+  for (const std::string header :
+       {"FIELDS x y z\nCOUNT 1 1 1\nSIZE 4 4 4\nTYPE F F F\n", "FIELDS x y z\nSIZE 4 4\n"}) {
+    const Result<PointCloud> layout = LoadPointCloud(
+        write("layout.pcd", "VERSION 0.7\n" + header + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"));
+    ASSERT_FALSE(layout.ok()) << header;
+    EXPECT_NE(layout.status().message().find("malformed header"), std::string::npos)
+        << layout.status();
+  }
   // binary_compressed data whose uncompressed size is not the header's points: PCL read and
   // wrote past its buffers (found-compressed-size-mismatch; heap corruption while fuzzing).
   std::string compressed = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
