@@ -548,8 +548,7 @@ void UniteWithSeen(SceneObject& o, const SceneObject& seen) {
     const Vector2 local((q - box.p()).dot(u), (q - box.p()).dot(v));
     lo = lo.cwiseMin(local + Vector2::Constant(kOutlineNoise_m));
     hi = hi.cwiseMax(local - Vector2::Constant(kOutlineNoise_m));
-    o.disc_radius_m =
-        std::max(o.disc_radius_m, (q - o.disc_centre_S).norm() - kOutlineNoise_m);
+    o.disc_radius_m = std::max(o.disc_radius_m, (q - o.disc_centre_S).norm() - kOutlineNoise_m);
   }
   const Vector2 mid = 0.5 * (lo + hi);
   const Vector2 centre = box.p() + mid.x() * u + mid.y() * v;
@@ -676,8 +675,7 @@ Result<TabletopScene> PlanningScene(const SceneGraph& graph, const PinholeCamera
       // fork, cut off by what lies across it, may be turned any way): only a part shows, in an
       // orientation the view does not tell. Plan it as the disc that covers its kind's largest
       // at any yaw, about the seen centre, unless what is seen is larger still.
-      const Vector2 largest = info->max_size_m.head<2>();
-      const double d = info->shape == ShapeType::kCylinder ? largest.maxCoeff() : largest.norm();
+      const double d = tabletop::LargestDiameter_m(*info);
       const double seen_d =
           o.shape == ShapeType::kCylinder ? o.size_m.x() : o.size_m.head<2>().norm();
       o.shape = ShapeType::kCylinder;

@@ -190,12 +190,14 @@ Status CheckPlyHeader(const std::filesystem::path& path) {
   return InvalidArgumentError(path.string() + ": PLY header without end_header");
 }
 
-// PCL's readHeader allocates WIDTH x HEIGHT (or POINTS) points of the SIZE x COUNT bytes it reads
-// before reading any data: 250-byte headers asked for 8 GB (found by fuzzing). So: SIZE is 1, 2,
-// 4 or 8, COUNT a small positive integer, and the declared points must fit the file (every value
-// takes at least one byte of an ASCII body, a point its bytes of a binary one; LZF,
-// binary_compressed, expands at most about 100 times).
-Status CheckPcdPointCount(const std::filesystem::path& path) {
+// What PCL's PCD reader is handed (docs/scenegraph.md; each rule found by fuzzing): the header's
+// layout (below), and points that fit the file. PCL's readHeader allocates WIDTH x HEIGHT (or
+// POINTS) points of the SIZE x COUNT bytes it reads before reading any data (250-byte headers
+// asked for 8 GB). So: SIZE is 1, 2, 4 or 8, COUNT a small positive integer, and the declared
+// points must fit the file (every value takes at least one byte of an ASCII body, a point its
+// bytes of a binary one; LZF, binary_compressed, expands at most about 100 times), and a
+// binary_compressed body's sizes must agree with them.
+Status CheckPcdHeader(const std::filesystem::path& path) {
   std::error_code ec;
   const uint64_t file_bytes = std::filesystem::file_size(path, ec);
   if (ec) return IoError("cannot read " + path.string() + ": " + ec.message());
@@ -221,8 +223,8 @@ Status CheckPcdPointCount(const std::filesystem::path& path) {
   // keyword once, whole, in the order VERSION, FIELDS (or COLUMNS), SIZE, TYPE, COUNT, WIDTH,
   // HEIGHT, VIEWPOINT, POINTS, DATA (those after FIELDS may be left out), SIZE / TYPE / COUNT
   // with one value per field.
-  static const std::vector<std::string> kOrder = {"VERSION", "FIELDS", "SIZE",      "TYPE",
-                                                  "COUNT",   "WIDTH",  "HEIGHT",    "VIEWPOINT",
+  static const std::vector<std::string> kOrder = {"VERSION", "FIELDS", "SIZE",   "TYPE",
+                                                  "COUNT",   "WIDTH",  "HEIGHT", "VIEWPOINT",
                                                   "POINTS",  "DATA"};
   size_t next = 0;
   int fields = -1;
@@ -268,7 +270,8 @@ Status CheckPcdPointCount(const std::filesystem::path& path) {
     } else if (key == "DATA") {
       words >> data_kind;
       if (data_kind != "ascii" && data_kind != "binary" && data_kind != "binary_compressed")
-        return bad("DATA '" + data_kind.substr(0, 20) + "' is not ascii, binary or binary_compressed");
+        return bad("DATA '" + data_kind.substr(0, 20) +
+                   "' is not ascii, binary or binary_compressed");
       break;
     }
   }
@@ -374,7 +377,7 @@ Result<PointCloud> LoadPointCloud(const std::filesystem::path& path, const LoadO
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   try {
     if (ext == ".pcd") {
-      SPATIALCOT_RETURN_IF_ERROR(CheckPcdPointCount(path));
+      SPATIALCOT_RETURN_IF_ERROR(CheckPcdHeader(path));
       pcl::PCDReader reader;
       // PCL's read() crashes on some malformed headers (no points): check the header first.
       pcl::PCLPointCloud2 header;

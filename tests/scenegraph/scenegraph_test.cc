@@ -380,11 +380,13 @@ TEST(LoadPointCloud, AFieldPastTheEndOfThePointIsAMalformedHeader) {
   ASSERT_FALSE(many.ok());
   EXPECT_NE(many.status().message().find("more than a file of"), std::string::npos)
       << many.status();
-  // PCL takes a keyword by its first letters: "POINTSE" declares points too
-  // (found-points-keyword-prefix: 3.3 billion points, a 33 GB allocation).
-  const Result<PointCloud> prefixed = LoadPointCloud(
-      write("prefixed.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                            "WIDTHS 3\nHEIGHT 1\nPOINTSE 333333333\nDATA ascii\n1 2 3\n"));
+  // PCL takes a keyword by its first letters, so "POINTSE" declared points to it
+  // (found-points-keyword-prefix: 3.3 billion points, a 33 GB allocation): a keyword that is not
+  // whole is refused.
+  const Result<PointCloud> prefixed =
+      LoadPointCloud(write("prefixed.pcd",
+                           "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                           "WIDTHS 3\nHEIGHT 1\nPOINTSE 333333333\nDATA ascii\n1 2 3\n"));
   ASSERT_FALSE(prefixed.ok());
   EXPECT_NE(prefixed.status().message().find("unknown header line 'WIDTHS'"), std::string::npos)
       << prefixed.status();
@@ -392,16 +394,18 @@ TEST(LoadPointCloud, AFieldPastTheEndOfThePointIsAMalformedHeader) {
   // before SIZE, or SIZE with another number of values than FIELDS, is refused.
   for (const std::string header :
        {"FIELDS x y z\nCOUNT 1 1 1\nSIZE 4 4 4\nTYPE F F F\n", "FIELDS x y z\nSIZE 4 4\n"}) {
-    const Result<PointCloud> layout = LoadPointCloud(
-        write("layout.pcd", "VERSION 0.7\n" + header + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"));
+    const Result<PointCloud> layout =
+        LoadPointCloud(write("layout.pcd", "VERSION 0.7\n" + header +
+                                               "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"));
     ASSERT_FALSE(layout.ok()) << header;
     EXPECT_NE(layout.status().message().find("malformed header"), std::string::npos)
         << layout.status();
   }
   // binary_compressed data whose uncompressed size is not the header's points: PCL read and
   // wrote past its buffers (found-compressed-size-mismatch; heap corruption while fuzzing).
-  std::string compressed = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                           "WIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary_compressed\n";
+  std::string compressed =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+      "WIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary_compressed\n";
   const uint32_t sizes[2] = {17, 16};  // an LZF literal run of 16 zero bytes
   compressed.append(reinterpret_cast<const char*>(sizes), sizeof(sizes));
   compressed += std::string(1, '\x0f') + std::string(16 + 64, '\0');
@@ -450,8 +454,7 @@ TEST(LoadPointCloud, AMalformedPlyHeaderIsRefusedBeforePcl) {
                                      "end_header\n0 0 1\n";
   const Result<PointCloud> many = LoadPointCloud(dir / "many.ply");
   ASSERT_FALSE(many.ok());
-  EXPECT_NE(many.status().message().find("255555555 vertices"), std::string::npos)
-      << many.status();
+  EXPECT_NE(many.status().message().find("255555555 vertices"), std::string::npos) << many.status();
   fs::remove_all(dir);
 }
 

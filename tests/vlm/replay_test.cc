@@ -180,8 +180,7 @@ TEST_F(ReplayTest, ParseReplayFileCountsEachOutcome) {
         "{\"episode_id\": \"a\", \"step\": 0, \"kind\": \"x\", \"answer\": \"done\"}\n");
   EXPECT_FALSE(ParseReplayFile(dir_ / "badkind.jsonl").ok());
   // An error code that is no string is a bad record, not nlohmann's type_error.
-  Write("badcode.jsonl",
-        "{\"episode_id\": \"a\", \"step\": 0, \"error\": {\"code\": 7}}\n");
+  Write("badcode.jsonl", "{\"episode_id\": \"a\", \"step\": 0, \"error\": {\"code\": 7}}\n");
   const auto badcode = ParseReplayFile(dir_ / "badcode.jsonl");
   ASSERT_FALSE(badcode.ok());
   EXPECT_NE(badcode.status().message().find("error.code"), std::string::npos) << badcode.status();

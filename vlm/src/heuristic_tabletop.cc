@@ -1087,9 +1087,10 @@ Status StackLayout(const std::string& cat, Layout& L, Plan& plan, const std::str
 
 Status TidyLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
   const World& w = L.world();
-  plan.intent = "Tidying the desk means one neat stack of the " + in.category_a +
-                "s with the largest at the bottom and everything else in the back half.";
-  SPATIALCOT_RETURN_IF_ERROR(StackLayout(in.category_a, L, plan, "of " + CategoryPlural(in.category_a)));
+  plan.intent = "Tidying the desk means one neat stack of the " + CategoryPlural(in.category_a) +
+                " with the largest at the bottom and everything else in the back half.";
+  SPATIALCOT_RETURN_IF_ERROR(
+      StackLayout(in.category_a, L, plan, "of " + CategoryPlural(in.category_a)));
   const Polygon2 back = BackZone(w);
   // Others: the larger first (they are the hardest to fit).
   std::vector<const Item*> others;
@@ -1116,8 +1117,10 @@ Status TidyLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
 Status SortLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
   const World& w = L.world();
   const bool by_group = in.category_a.empty();
-  const std::string left_name = by_group ? in.group_left + " things" : CategoryPlural(in.category_a);
-  const std::string right_name = by_group ? in.group_right + " things" : CategoryPlural(in.category_b);
+  const std::string left_name =
+      by_group ? in.group_left + " things" : CategoryPlural(in.category_a);
+  const std::string right_name =
+      by_group ? in.group_right + " things" : CategoryPlural(in.category_b);
   plan.intent = "Sorting means the " + left_name + " in the left half of the table and the " +
                 right_name + " in the right half.";
   const Polygon2 left = LeftZone(w), right = RightZone(w);
@@ -1570,7 +1573,8 @@ Result<HeuristicPlan> PlanTabletop(std::string_view instruction, const SceneGrap
       s = LineUpLayout(layout, plan);
       break;
     case TabletopFamily::kStack:
-      plan.intent = "The " + CategoryPlural(in.category_a) + " go in one stack with the largest at the bottom.";
+      plan.intent = "The " + CategoryPlural(in.category_a) +
+                    " go in one stack with the largest at the bottom.";
       s = StackLayout(in.category_a, layout, plan, "");
       break;
     case TabletopFamily::kUnstack:

@@ -9,7 +9,6 @@ namespace spatialcot::vlm {
 
 namespace {
 
-
 std::string Article(const std::string& word) {
   return std::string("aeiou").find(word.empty() ? 'x' : word[0]) != std::string::npos ? "an" : "a";
 }
@@ -160,14 +159,15 @@ std::string TabletopInstructionText(const TabletopInstruction& in) {
       return "Set up a dining table for " + NumberName(in.people) +
              (in.people == 1 ? " person." : " people.");
     case TabletopFamily::kTidyDesk:
-      return "Tidy the desk: stack the " + CategoryPlural(a) + " and move everything else to the back.";
+      return "Tidy the desk: stack the " + CategoryPlural(a) +
+             " and move everything else to the back.";
     case TabletopFamily::kSort:
       if (a.empty()) {
         return "Sort the objects by group: " + in.group_left + " things on the left, " +
                in.group_right + " things on the right.";
       }
-      return "Sort the objects: put the " + CategoryPlural(a) + " on the left and the " + CategoryPlural(b) +
-             " on the right.";
+      return "Sort the objects: put the " + CategoryPlural(a) + " on the left and the " +
+             CategoryPlural(b) + " on the right.";
     case TabletopFamily::kLineUp:
       return "Line up the objects in a row from smallest to largest, left to right.";
     case TabletopFamily::kStack:

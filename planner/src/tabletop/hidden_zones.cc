@@ -7,7 +7,6 @@
 #include "spatialcot/core/footprint.h"
 #include "spatialcot/core/geometry.h"
 #include "spatialcot/planner/perception.h"
-#include "spatialcot/sim/categories.h"
 #include "spatialcot/sim/render.h"
 
 namespace spatialcot::planner::tabletop {
@@ -42,6 +41,11 @@ TableObject Zone(std::string id, const Polygon2& outline, double height_m) {
 
 }  // namespace
 
+double LargestDiameter_m(const sim::CategoryInfo& info) {
+  const Vector2 largest = info.max_size_m.head<2>();
+  return info.shape == ShapeType::kCylinder ? largest.maxCoeff() : largest.norm();
+}
+
 std::vector<TableObject> CoverShadowZones(const TabletopScene& scene, const PinholeCamera& camera) {
   const Vector3 eye = camera.X_WC().translation();
   std::vector<TableObject> zones;
@@ -69,8 +73,8 @@ std::vector<TableObject> UnderZones(const SceneGraph& graph, const TabletopScene
     if (g.on || g.bottom_m < kRaisedBottom_m || !(eye.z() > g.bottom_m)) continue;
     const TableObject* c = scene.Find(PerceivedId(g.id));
     if (c == nullptr || c->on) continue;
-    zones.push_back(Zone("under_" + c->id, ShadowHull(c->footprint(), c->pose, eye, g.bottom_m, 0.0),
-                         g.bottom_m));
+    zones.push_back(Zone("under_" + c->id,
+                         ShadowHull(c->footprint(), c->pose, eye, g.bottom_m, 0.0), g.bottom_m));
   }
   return zones;
 }
@@ -109,8 +113,7 @@ std::vector<TableObject> UnseenExtentZones(const SceneGraph& graph, const Tablet
     const sim::CategoryInfo* info = sim::FindCategory(g.category);
     const TableObject* o = scene.Find(PerceivedId(g.id));
     if (info == nullptr || o == nullptr || o->on) continue;
-    const Vector2 largest = info->max_size_m.head<2>();
-    const double reach = info->shape == ShapeType::kCylinder ? largest.maxCoeff() : largest.norm();
+    const double reach = LargestDiameter_m(*info);
     int ignore = -1;
     for (size_t i = 0; i < scene.objects.size(); ++i)
       if (scene.objects[i].id == o->id) ignore = static_cast<int>(i);
@@ -122,7 +125,9 @@ std::vector<TableObject> UnseenExtentZones(const SceneGraph& graph, const Tablet
     if (!(from.x() <= to.x() && from.y() <= to.y())) continue;
     const int nx = 1 + static_cast<int>(std::floor((to.x() - from.x()) / kUnseenSpacing_m));
     const int ny = 1 + static_cast<int>(std::floor((to.y() - from.y()) / kUnseenSpacing_m));
-    const auto point = [&](int i, int j) -> Vector2 { return from + kUnseenSpacing_m * Vector2(i, j); };
+    const auto point = [&](int i, int j) -> Vector2 {
+      return from + kUnseenSpacing_m * Vector2(i, j);
+    };
     // Per grid point: 2 seen (inside the outline), 1 may be the object (within reach of every
     // seen vertex, on the table, hidden from the view), 0 not.
     std::vector<uint8_t> cell(static_cast<size_t>(nx * ny), 0);

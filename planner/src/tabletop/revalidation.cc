@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "grounding.h"
+#include "hidden_zones.h"
 #include "spatialcot/planner/perception.h"
 #include "spatialcot/scenegraph/queries.h"
 #include "spatialcot/sim/categories.h"
@@ -137,8 +138,7 @@ Footprint CloudCheckFootprint(const TableObject& o, double clearance_m) {
   if (const sim::CategoryInfo* info = sim::FindCategory(o.category)) {
     const Vector2 largest = info->max_size_m.head<2>();
     if (target.shape == ShapeType::kCylinder || info->shape == ShapeType::kCylinder) {
-      const double d = info->shape == ShapeType::kCylinder ? largest.maxCoeff() : largest.norm();
-      target = Footprint::Disc(std::max(target.size_m.maxCoeff(), d));
+      target = Footprint::Disc(std::max(target.size_m.maxCoeff(), LargestDiameter_m(*info)));
     } else {
       const bool x_major = target.size_m.x() >= target.size_m.y();
       const Vector2 sorted = x_major ? Vector2(largest.maxCoeff(), largest.minCoeff())
