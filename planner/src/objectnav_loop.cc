@@ -56,9 +56,16 @@ void NavLoopOptions::Validate() const {
         "robot_radius_m must be > 0, safety_margin_m and planning_margin_m >= 0");
   check(max_actions_per_subgoal >= 1, "max_actions_per_subgoal must be >= 1");
   check(max_replans >= 0, "max_replans must be >= 0");
+  check(snap_map_radius_m >= 0.0, "snap_map_radius_m must be >= 0");
+  check(frontier_reach_m >= 0.0, "frontier_reach_m must be >= 0");
+  check(look_around_near_m >= 0.0, "look_around_near_m must be >= 0");
   check(recognize_min_pixels >= 1, "recognize_min_pixels must be >= 1");
   check(approach_distance_m > 0.0 && approach_distance_m < 1.0,
         "approach_distance_m must be in (0, 1) (the success radius is 1 m)");
+  check(approach_stop_slack_m >= 0.0 && approach_stop_slack_m < approach_distance_m,
+        "approach_stop_slack_m must be in [0, approach_distance_m)");
+  check(oracle_goal_depth_m >= 0.0 && oracle_closer_depth_m >= oracle_goal_depth_m,
+        "oracle_goal_depth_m must be >= 0 and oracle_closer_depth_m >= it");
   check(path_time_limit_s > 0.0, "path_time_limit_s must be > 0");
   check(odometry_sigma_m >= 0.0 && odometry_sigma_rad >= 0.0, "odometry sigmas must be >= 0");
   check(dg_cols >= 1 && dg_rows >= 1, "dg_cols and dg_rows must be >= 1");
@@ -77,6 +84,9 @@ NavEpisode::NavEpisode(const sim::ObjectNavEpisode& episode, const NavWorld& wor
       estimate_(episode.start),
       camera_estimate_(sim::HouseAgentCamera(episode.start, options.render.camera)),
       truth_field_(world.map.ObjectTypeField(episode.target_type)),
+      oracle_field_(options.policy == NavPolicy::kOracle
+                        ? DeepGoalField(world.map, episode.target_type, options.oracle_goal_depth_m)
+                        : truth_field_),
       rng_(options.seed ^ std::hash<std::string>{}(episode.episode_id)) {
   options_.Validate();
   if (options_.policy == NavPolicy::kReasoner && reasoner_ == nullptr)
@@ -171,8 +181,11 @@ std::optional<scenegraph::MapObject> NavEpisode::RecognizedTarget() const {
 }
 
 bool NavEpisode::OracleStopsHere(NavStepRecord& step) {
-  // Ground truth: at a goal cell, face the nearest instance, tilt until it is in view, stop.
-  if (truth_field_.Distance(world_.map.CellAt(agent_.pose().p_F)) > 0.0) return false;
+  // Ground truth: at a goal cell, face the nearest instance, tilt until it is in view, stop;
+  // where it is not in view, walk on nearer to it once and stop there.
+  const solvers::GridCell at = world_.map.CellAt(agent_.pose().p_F);
+  if (truth_field_.Distance(at) > 0.0) return false;
+  if (oracle_closer_ && oracle_field_.Distance(at) > options_.oracle_goal_depth_m) return false;
   const std::vector<int> instances = world_.house.ObjectsOfType(episode_.target_type);
   if (instances.empty()) return false;
   Vector2 nearest = world_.house.objects[static_cast<size_t>(instances.front())].p_F;
@@ -198,6 +211,16 @@ bool NavEpisode::OracleStopsHere(NavStepRecord& step) {
     if (visible()) break;
     if (!Act(tilt)) return true;
   }
+  if (!visible() && !oracle_closer_) {
+    oracle_closer_ = true;
+    oracle_field_ = DeepGoalField(world_.map, episode_.target_type, options_.oracle_closer_depth_m);
+    // Back to the navigation tilt (at most the tilts taken above).
+    for (int i = 0; i < 5 && std::abs(agent_.pose().tilt_rad - camera_tilt_rad_) > 1e-9; ++i) {
+      const bool up = agent_.pose().tilt_rad < camera_tilt_rad_;
+      if (!Act(up ? sim::HouseAction::kLookUp : sim::HouseAction::kLookDown)) return true;
+    }
+    return false;
+  }
   Act(sim::HouseAction::kStop);
   step.outcome = "stopped at the target";
   return true;
@@ -206,6 +229,7 @@ bool NavEpisode::OracleStopsHere(NavStepRecord& step) {
 NavEpisodeRecord NavEpisode::Run() {
   Observe();
   for (int i = 0; i < options_.look_down_steps; ++i) Act(sim::HouseAction::kLookDown);
+  camera_tilt_rad_ = agent_.pose().tilt_rad;
   int step_index = 0;
   while (BudgetLeft()) {
     NavStepRecord step;

@@ -508,6 +508,27 @@ void FillOutputs(const Samples& s, const LabelTable& labels, const EgocentricOpt
   }
 }
 
+// Rays without a return that meet the floor plane within range (missing_floor_margin_m): no
+// floor is there.
+void AddMissingFloor(const PointCloud& cloud, const PinholeCamera& camera,
+                     const SupportSurface& floor, const EgocentricOptions& o, EgocentricView& view) {
+  if (o.missing_floor_margin_m < 0.0) return;
+  const double within = o.max_range_m - o.missing_floor_margin_m;
+  if (within <= 0.0) return;
+  const Plane plane{floor.normal, floor.offset};
+  const Vector3 cam = camera.X_WC().translation();
+  for (int v = 0; v < int(cloud.height); v += o.pixel_stride) {
+    for (int u = 0; u < int(cloud.width); u += o.pixel_stride) {
+      const CloudPoint& q = cloud.points[size_t(v) * cloud.width + u];
+      if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) continue;
+      const Vector2 xy = camera.PixelToNormalized(Vector2(u + 0.5, v + 0.5));
+      const Result<Vector3> p = camera.NormalizedToPlane(xy, plane);
+      if (!p.ok() || (*p - cam).norm() > within) continue;
+      view.obstacle_xy_W.push_back(p->head<2>());
+    }
+  }
+}
+
 }  // namespace
 
 void EgocentricOptions::Validate() const {
@@ -516,6 +537,7 @@ void EgocentricOptions::Validate() const {
   };
   require(pixel_stride >= 1 && pixel_stride <= 16, "pixel_stride must be in [1, 16]");
   require(max_range_m > 0 && std::isfinite(max_range_m), "max_range_m must be finite and > 0");
+  require(std::isfinite(missing_floor_margin_m), "missing_floor_margin_m must be finite");
   require(camera_height_m > 0 && std::isfinite(camera_height_m),
           "camera_height_m must be finite and > 0");
   require(camera_height_tolerance_m >= 0 && camera_height_tolerance_m < camera_height_m,
@@ -619,6 +641,7 @@ Result<EgocentricView> PerceiveEgocentric(const PointCloud& cloud_C, const Pinho
   }
   RegionsAndDoors(s, labels, o, cloud_C.width, cloud_C.height, view);
   FillOutputs(s, labels, o, cloud_C.width, cloud_C.height, view);
+  AddMissingFloor(cloud_C, camera, view.floor, o, view);
   return view;
 }
 

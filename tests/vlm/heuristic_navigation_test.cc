@@ -54,6 +54,7 @@ NavigationView KitchenView() {
   far_bedroom.bearing_rad = -0.3;
   v.frontiers = {near_kitchen, far_bedroom};
   v.visible_objects = {{"Fridge", {0.1, 0.4}}};
+  v.looked_around_here = true;
   return v;
 }
 
@@ -136,6 +137,7 @@ TEST(HeuristicNavigationPlan, NoCandidateTurnsTowardsTheRememberedFrontier) {
   v.current_room_type = "Bathroom";
   v.rooms_visited = {"Bathroom"};
   v.regions = {{"Bathroom", {0.5, 0.5}, false}};  // a wall: nothing navigable
+  v.looked_around_here = true;
   NavigationView::RememberedFrontier left, right_kitchen;
   left.bearing_rad = 2.0;
   left.distance_m = 3.0;
@@ -224,6 +226,80 @@ TEST(HeuristicNavigationPlan, DirectModeGivesTheSameChoiceWithoutAThought) {
   }
 }
 
+TEST(HeuristicNavigationPlan, LooksAroundOnceInARoomNotLookedAroundYet) {
+  NavigationView v = KitchenView();
+  v.looked_around_here = false;
+  auto first = Ask(v);
+  ASSERT_TRUE(first.ok()) << first.status();
+  EXPECT_EQ(first->adjustment, ViewAdjustment::kLookAround) << first->raw_text;
+  EXPECT_TRUE(Has(first->thought, "I have not looked around the kitchen yet")) << first->thought;
+  // Right after it (the planner may not know the room yet), and once it is known: go on.
+  auto after = Ask(v, true, {first->raw_text});
+  ASSERT_TRUE(after.ok());
+  EXPECT_EQ(after->action, ActionKind::kGoTo) << after->raw_text;
+  v.looked_around_here = true;
+  auto known = PlanNavigation(v);
+  ASSERT_TRUE(known.ok() && known->chosen.has_value());
+  EXPECT_EQ(known->chosen->kind, NavigationPlaceKind::kFrontier);
+  // Off by option.
+  HeuristicOptions off;
+  off.navigation.look_around_new_rooms = false;
+  v.looked_around_here = false;
+  auto no_look = Ask(v, true, {}, off);
+  ASSERT_TRUE(no_look.ok());
+  EXPECT_EQ(no_look->action, ActionKind::kGoTo);
+}
+
+// A sofa is rarely in a bedroom, but the bedroom's frontier may open onto another room: it is
+// still worth going to, where the room's floor is not.
+TEST(HeuristicNavigationPlan, AFrontierInAnUnlikelyRoomStillLeadsOn) {
+  NavigationView v;
+  v.target_object = "sofa";
+  v.current_room_type = "Bedroom";
+  v.looked_around_here = true;
+  v.regions = {{"Bedroom", {0.5, 0.9}, true, 1.0, false}};
+  NavigationView::Frontier f;
+  f.point_norm = {0.7, 0.5};
+  f.room_type = "Bedroom";
+  f.size_m = 1.2;
+  f.distance_m = 2.5;
+  f.bearing_rad = -0.3;
+  v.frontiers = {f};
+  auto plan = PlanNavigation(v);
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  ASSERT_TRUE(plan->chosen.has_value()) << plan->thought;
+  EXPECT_EQ(plan->chosen->kind, NavigationPlaceKind::kFrontier) << plan->thought;
+  // The room's own prior alone (share 0): nothing is promising, so it looks around.
+  HeuristicOptions only_room;
+  only_room.navigation.frontier_beyond_share = 0.0;
+  auto alone = Ask(v, true, {}, only_room);
+  ASSERT_TRUE(alone.ok());
+  EXPECT_EQ(alone->adjustment, ViewAdjustment::kLookAround) << alone->raw_text;
+}
+
+// A much better frontier behind the robot is turned to even with a place in view.
+TEST(HeuristicNavigationPlan, AMuchBetterRememberedFrontierIsTurnedTo) {
+  NavigationView v = KitchenView();
+  v.frontiers.resize(1);  // the near kitchen frontier only
+  NavigationView::RememberedFrontier behind;
+  behind.bearing_rad = 2.8;
+  behind.distance_m = 2.0;
+  behind.size_m = 2.0;
+  behind.room_type = "Bedroom";
+  v.remembered_frontiers = {behind};
+  auto out = Ask(v);
+  ASSERT_TRUE(out.ok()) << out.status();
+  EXPECT_EQ(out->adjustment, ViewAdjustment::kTurnLeft) << out->raw_text;
+  EXPECT_TRUE(Has(out->thought, "the frontier I remember 2.0 m away behind me on the left leads "
+                                "to the bedroom"))
+      << out->thought;
+  // Never turned to: one hidden ahead.
+  v.remembered_frontiers[0].bearing_rad = 0.3;
+  auto ahead = Ask(v);
+  ASSERT_TRUE(ahead.ok());
+  EXPECT_EQ(ahead->action, ActionKind::kGoTo);
+}
+
 TEST(HeuristicNavigationPlan, ATargetWithoutPriorExploresByDistanceAndSize) {
   NavigationView v = KitchenView();
   v.target_object = "dishwasher";  // not in the ProcTHOR training houses
@@ -261,6 +337,7 @@ NavigationView RandomView(RandomGenerator& rng) {
     v.remembered_frontiers.push_back({bearing(), distance(), room(), rng.Uniform(0.0, 3.0)});
   if (rng.Bernoulli(0.15)) v.remembered_objects.push_back({v.target_object, distance(), bearing()});
   if (rng.Bernoulli(0.15)) v.visible_objects.push_back({v.target_object, point()});
+  v.looked_around_here = rng.Bernoulli(0.7);
   return v;
 }
 

@@ -190,6 +190,7 @@ TEST(HeuristicNavigation, GoesToTheMostLikelyRoomWhenTheTargetIsNotVisible) {
                   {"Kitchen", {0.9, 0.3}, false},
                   {"Bathroom", {0.5, 0.9}, true}};
   view.visible_objects = {{"Bed", {0.2, 0.5}}};
+  view.looked_around_here = true;
   auto out = Navigate(view);
   ASSERT_TRUE(out.ok()) << out.status();
   EXPECT_EQ(out->action, ActionKind::kGoTo);

@@ -135,6 +135,12 @@ NavigationCandidate Scored(const Context& c, NavigationPlaceKind kind, int index
   n.prior = PriorOf(c, leads_to);
   n.effective_prior = n.prior * (IsExplored(c, leads_to) ? c.o.explored_room_factor : 1.0) *
                       (explored_place ? c.o.explored_place_factor : 1.0);
+  const bool frontier = kind == NavigationPlaceKind::kFrontier ||
+                        kind == NavigationPlaceKind::kRememberedFrontier;
+  if (frontier && !leads_to.empty()) {
+    const double share = c.o.frontier_beyond_share;
+    n.effective_prior = (1.0 - share) * n.effective_prior + share * c.unknown_prior;
+  }
   n.score = n.effective_prior * kind_factor * DistanceFactor(c.o, distance_m) * size_factor;
   return n;
 }
@@ -467,6 +473,8 @@ void NavigationHeuristicOptions::Validate() const {
   unit(door_factor, true, "door_factor");
   unit(region_factor, true, "region_factor");
   unit(min_promising_prior, false, "min_promising_prior");
+  unit(frontier_beyond_share, false, "frontier_beyond_share");
+  unit(remembered_turn_factor, false, "remembered_turn_factor");
   auto positive = [](double v, const char* name) {
     if (!std::isfinite(v) || v <= 0.0) {
       throw std::invalid_argument(std::string("NavigationHeuristicOptions::") + name +
@@ -536,7 +544,30 @@ Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
   }
   const std::vector<NavigationCandidate> in_view = ScoreInView(c);
   HeuristicNavigationChoice out;
-  if (!in_view.empty() && in_view[0].effective_prior >= c.o.min_promising_prior) {
+  // A room not looked around yet: the full circle shows what the single view misses (a turn
+  // costs no path length).
+  if (c.o.look_around_new_rooms && !view.looked_around_here && !JustLookedAround(history)) {
+    out = Adjust(c, ViewAdjustment::kLookAround,
+                 "I have not looked around " +
+                     (view.current_room_type.empty()
+                          ? std::string("here")
+                          : "the " + RoomWords(view.current_room_type)) +
+                     " yet");
+    out.in_view = in_view;
+    return out;
+  }
+  const auto remembered = BestRememberedFrontier(c);
+  if (!in_view.empty() && in_view[0].effective_prior >= c.o.min_promising_prior &&
+      remembered && remembered->effective_prior >= c.o.min_promising_prior &&
+      remembered->score * c.o.remembered_turn_factor > in_view[0].score) {
+    const auto& f = c.view.remembered_frontiers[static_cast<size_t>(remembered->index)];
+    std::string where = "the frontier I remember " +
+                        (f.distance_m >= 0 ? Metres(f.distance_m) + " away " : std::string()) +
+                        BearingSide(f.bearing_rad) + " leads to " + RoomPhrase(c, f.room_type) +
+                        " and promises more than " + ShortPlace(c, in_view[0]);
+    out = Adjust(c, TurnTowards(f.bearing_rad), where);
+    out.chosen = *remembered;
+  } else if (!in_view.empty() && in_view[0].effective_prior >= c.o.min_promising_prior) {
     out = GoTo(c, in_view[0], "");
     if (in_view.size() > 1) out.thought += RunnerUpClause(c, in_view[0], in_view[1]);
   } else {

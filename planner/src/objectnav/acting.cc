@@ -34,6 +34,10 @@ void MotionOptions::Validate() const {
   if (!(robot_radius_m >= 0.0) || !(safety_margin_m >= 0.0))
     throw std::invalid_argument("MotionOptions: robot_radius_m and safety_margin_m must be >= 0");
   if (!(forward_step_m > 0.0)) throw std::invalid_argument("MotionOptions: forward_step_m must be > 0");
+  if (!(turn_step_rad > 0.0) || turn_step_rad > std::numbers::pi)
+    throw std::invalid_argument("MotionOptions: turn_step_rad must be in (0, pi]");
+  if (detour_turns < 0 || !(detour_min_progress_m > 0.0))
+    throw std::invalid_argument("MotionOptions: detour_turns must be >= 0 and detour_min_progress_m > 0");
 }
 
 double PolylineLength(const std::vector<Vector2>& points) {
@@ -85,6 +89,26 @@ bool ForwardMoveIsSafe(const sim::HouseAgentPose& pose, const solvers::Occupancy
                        const MotionOptions& options) {
   return SegmentKeepsClearance(map, pose.p_F, pose.p_F + options.forward_step_m * Heading(pose),
                                options);
+}
+
+std::optional<int> DetourTurns(const sim::HouseAgentPose& pose, const Vector2& target_F,
+                               const solvers::OccupancyGrid& map, const MotionOptions& options) {
+  const double now = (target_F - pose.p_F).norm();
+  std::optional<int> best;
+  double best_left = now - options.detour_min_progress_m;
+  for (int turns = 1; turns <= options.detour_turns; ++turns) {
+    for (const int k : {turns, -turns}) {
+      sim::HouseAgentPose turned = pose;
+      turned.yaw_rad += k * options.turn_step_rad;
+      const Vector2 end = turned.p_F + options.forward_step_m * Heading(turned);
+      const double left = (target_F - end).norm();
+      if (left < best_left - 1e-9 && ForwardMoveIsSafe(turned, map, options)) {
+        best_left = left;
+        best = k;
+      }
+    }
+  }
+  return best;
 }
 
 std::optional<sim::HouseAction> NextActionAlong(const sim::HouseAgentPose& pose,

@@ -32,6 +32,14 @@ struct MotionOptions {
   /// cm sideways over a 0.25 m step).
   double planning_margin_m = 0.10;
   double forward_step_m = 0.25;
+  double turn_step_rad = 30.0 * 3.14159265358979323846 / 180.0;
+  /// Where the forward move along the heading is refused (a door jamb, unseen floor beside the
+  /// robot that the move would come nearer to), a heading up to this many turn steps either side
+  /// whose checked move brings the robot at least detour_min_progress_m nearer the waypoint is
+  /// taken for one move instead: the heading the turn step leaves is up to 15 degrees off the
+  /// path, and the path keeps its clearance only along its own line.
+  int detour_turns = 2;
+  double detour_min_progress_m = 0.05;
   /// A robot nearer to something than the planning clearance plans from the nearest point
   /// within this that keeps it, reached by a checked straight move.
   double escape_radius_m = 0.5;
@@ -62,6 +70,13 @@ std::optional<sim::HouseAction> NextActionAlong(const sim::HouseAgentPose& pose,
 /// nearer to any blocked cell than it is to the nearest one at `a`.
 bool SegmentKeepsClearance(const solvers::OccupancyGrid& map, const Vector2& a, const Vector2& b,
                            const MotionOptions& options);
+
+/// Where the forward move along `pose`'s heading is refused: the number of turn steps (positive
+/// left, |k| <= detour_turns, k != 0) to the heading whose checked forward move on `map` ends
+/// nearest `target_F`, when that is at least detour_min_progress_m nearer than the robot is
+/// now; fewer turns break ties. nullopt when no heading does.
+std::optional<int> DetourTurns(const sim::HouseAgentPose& pose, const Vector2& target_F,
+                               const solvers::OccupancyGrid& map, const MotionOptions& options);
 
 /// SegmentKeepsClearance for one forward step from `pose`.
 bool ForwardMoveIsSafe(const sim::HouseAgentPose& pose, const solvers::OccupancyGrid& map,

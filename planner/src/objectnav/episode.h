@@ -44,6 +44,10 @@ class NavEpisode {
   std::optional<scenegraph::MapObject> RecognizedTarget() const;
   /// Plans to a place within approach distance of the target, goes there, faces it, stops.
   /// False when no such place is reachable on the map (exploration continues).
+  /// Where to stop for a recognized target: a reachable cell seen free within the approach
+  /// distance of its seen footprint, nearest by path (preferring one from which nothing occupied
+  /// hides it, and one the stop slack nearer).
+  std::optional<Vector2> ApproachCell(const scenegraph::MapObject& target);
   bool GoToTargetAndStop(const scenegraph::MapObject& target, NavStepRecord& step);
 
   /// NavPolicy::kOracle at a goal cell: faces the nearest instance, tilts until it shows,
@@ -71,6 +75,7 @@ class NavEpisode {
   std::vector<Vector2> PlanOnMap(const Vector2& p_F, std::string& how, const MotionOptions& motion);
   /// Follows `path` with checked moves; the outcome.
   FollowOutcome Follow(const std::vector<Vector2>& path, int budget, int& actions);
+  void LookAround(NavStepRecord& step);
   void Turn(sim::HouseAction turn, int times, NavStepRecord& step);
 
   // --- the reasoner's view (view.cc) ---
@@ -101,12 +106,26 @@ class NavEpisode {
   std::optional<scenegraph::EgocentricView> view_;
   PinholeCamera camera_estimate_;
   solvers::GridDistanceField truth_field_;
+  /// NavPolicy::kOracle's field: to the goal cells oracle_goal_depth_m inside the goal region.
+  solvers::GridDistanceField oracle_field_;
+  /// The oracle did not see the target from its first goal cell and walks nearer.
+  bool oracle_closer_ = false;
+  /// The navigation tilt (after the first look down).
+  double camera_tilt_rad_ = 0.0;
   std::mt19937_64 rng_;
   std::vector<std::string> history_;
   std::vector<Vector2> visited_subgoals_F_;
+  /// Where the robot looked around: its map's region label there (0 none) and position.
+  std::vector<std::pair<uint32_t, Vector2>> look_arounds_;
   /// Room types the robot has stood in (by its map), in order.
   std::vector<std::string> rooms_stood_in_;
   NavEpisodeRecord record_;
 };
+
+/// The distance field to the goal cells of `type` at least depth_m from every cell that is not
+/// one, in each connected part of the goal region that has such cells; in a narrower part, to
+/// its deepest cells.
+solvers::GridDistanceField DeepGoalField(const sim::HouseMap& map, const std::string& type,
+                                         double depth_m);
 
 }  // namespace spatialcot::planner::objectnav

@@ -109,9 +109,10 @@ FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, i
     const std::optional<sim::HouseAction> action =
         NextActionAlong(estimate_, path, next, moves, motion_, blocked);
     if (blocked) {
-      // Refused for floor not seen yet (just ahead and beside the robot, under the camera's
-      // view): look down at it once, then up again, and check again.
-      if (!peeked && ForwardMoveIsSafe(estimate_, MapGrid(false), motion_)) {
+      // Refused, perhaps for floor not seen yet (just ahead and beside the robot, under the
+      // camera's view; the floor of a doorway while its frame is near too): look down at it
+      // once, then up again, and check again.
+      if (!peeked) {
         peeked = true;
         if (!Act(sim::HouseAction::kLookDown) || !Act(sim::HouseAction::kLookUp)) {
           return FollowOutcome::kEpisodeOver;
@@ -119,7 +120,36 @@ FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, i
         actions += 2;
         continue;
       }
+      // Another heading near the path whose move is safe and makes progress: one move along it.
+      if (const std::optional<int> k = DetourTurns(estimate_, path[next], moves, motion_)) {
+        const sim::HouseAction turn = *k > 0 ? sim::HouseAction::kTurnLeft : sim::HouseAction::kTurnRight;
+        bool over = false;
+        for (int i = 0; i < std::abs(*k) && !over; ++i) over = !Act(turn);
+        actions += std::abs(*k);
+        if (over) return FollowOutcome::kEpisodeOver;
+        // The turn showed more of the map: check the move again on it.
+        if (ForwardMoveIsSafe(estimate_, MapGrid(options_.unknown_blocks_moves), motion_)) {
+          if (!Act(sim::HouseAction::kMoveForward)) return FollowOutcome::kEpisodeOver;
+          ++actions;
+          peeked = false;
+          ++record_.detour_moves;
+          continue;
+        }
+      }
       ++record_.refused_moves;
+      if (std::getenv("NAVDBG")) {
+        const Vector2 a = estimate_.p_F;
+        std::fprintf(stderr, "REFUSED at (%.3f,%.3f) yaw %.0f tilt %.0f:", a.x(), a.y(), estimate_.yaw_rad*57.3, estimate_.tilt_rad*57.3);
+        const auto& cells = map_.cells();
+        for (int r = -8; r <= 8; ++r) for (int c = -8; c <= 8; ++c) {
+          const Vector2 q = a + map_.resolution_m() * Vector2(c, r);
+          const solvers::GridCell g = moves.CellAt(q);
+          if (!moves.InBounds(g) || !moves.IsBlocked(g)) continue;
+          if ((moves.CellCenter(g) - (a + 0.125 * Vector2(std::cos(estimate_.yaw_rad), std::sin(estimate_.yaw_rad)))).norm() > 0.4) continue;
+          std::fprintf(stderr, " [%d,%d %s]", c, r, cells[g.row * moves.width + g.col] == (uint8_t)scenegraph::MapCell::kUnknown ? "U" : "O");
+        }
+        std::fprintf(stderr, "\n");
+      }
       return FollowOutcome::kBlocked;
     }
     if (!action) return FollowOutcome::kReached;
@@ -140,11 +170,29 @@ void NavEpisode::Turn(sim::HouseAction turn, int times, NavStepRecord& step) {
   step.outcome = "turned";
 }
 
+void NavEpisode::LookAround(NavStepRecord& step) {
+  // Level during the turn: at the walking tilt the image's top is 1.7 degrees above the
+  // horizon, so what stands at the camera's height or above (on counters and tables, a
+  // television) is out of it.
+  const int up = options_.look_around_level ? options_.look_down_steps : 0;
+  for (int i = 0; i < up; ++i) {
+    if (!Act(sim::HouseAction::kLookUp)) {
+      step.outcome = "episode over";
+      return;
+    }
+  }
+  Turn(sim::HouseAction::kTurnLeft, 12, step);
+  look_arounds_.emplace_back(map_.RegionLabelAt(estimate_.p_F), estimate_.p_F);
+  for (int i = 0; i < up && step.outcome != "episode over"; ++i) {
+    if (!Act(sim::HouseAction::kLookDown)) step.outcome = "episode over";
+  }
+}
+
 void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
   switch (subgoal.kind) {
     case Subgoal::Kind::kTurnLeft: return Turn(sim::HouseAction::kTurnLeft, 3, step);
     case Subgoal::Kind::kTurnRight: return Turn(sim::HouseAction::kTurnRight, 3, step);
-    case Subgoal::Kind::kLookAround: return Turn(sim::HouseAction::kTurnLeft, 12, step);
+    case Subgoal::Kind::kLookAround: return LookAround(step);
     case Subgoal::Kind::kNone: return Turn(sim::HouseAction::kTurnLeft, 3, step);
     case Subgoal::Kind::kPoint: break;
   }
@@ -166,7 +214,24 @@ void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
       snapped = NearestReachable(grid, estimate_.p_F, goal, view_->floor_xy_W, tight);
     }
     if (!snapped) {
-      step.planning = free_here ? how : "unreachable: no reachable floor in view";
+      // No floor in view is reachable (a strip between a bed and a wall): the floor the map
+      // has seen near the point.
+      std::vector<Vector2> seen_floor;
+      const double r = options_.snap_map_radius_m;
+      const solvers::GridCell lo = grid.CellAt(goal - Vector2::Constant(r));
+      const solvers::GridCell hi = grid.CellAt(goal + Vector2::Constant(r));
+      for (int row = lo.row; row <= hi.row; ++row) {
+        for (int col = lo.col; col <= hi.col; ++col) {
+          const solvers::GridCell c{col, row};
+          const Vector2 p = grid.CellCenter(c);
+          if (!grid.InBounds(c) || (p - goal).norm() > r) continue;
+          if (map_.At(p) == scenegraph::MapCell::kFree) seen_floor.push_back(p);
+        }
+      }
+      snapped = NearestReachable(grid, estimate_.p_F, goal, seen_floor, motion_);
+    }
+    if (!snapped) {
+      step.planning = free_here ? how : "unreachable: no reachable floor in view or near it";
       return Turn(sim::HouseAction::kTurnLeft, 3, step);
     }
     goal = *snapped;
@@ -239,31 +304,69 @@ void NavEpisode::RecordDistanceGain(const Vector2& executed_F, NavStepRecord& st
   step.dg_candidates = dg->candidates;
 }
 
-bool NavEpisode::GoToTargetAndStop(const scenegraph::MapObject& target, NavStepRecord& step) {
+std::optional<Vector2> NavEpisode::ApproachCell(const scenegraph::MapObject& target) {
   const solvers::OccupancyGrid grid = PlanningGrid();
   const solvers::OccupancyGrid clear = ClearanceGrid(grid, estimate_.p_F, motion_);
   const solvers::GridDistanceField from_robot(clear, {clear.CellAt(estimate_.p_F)});
-  // The reachable free cell within the approach distance of the target's seen footprint that is
-  // nearest the robot by path.
+  // The reachable cell seen free within the approach distance of the target's seen footprint
+  // that is nearest the robot by path; one the stop slack nearer first, so that stopping short of it
+  // stays within the approach distance.
   const Vector2 lo = target.bbox_min_W.head<2>(), hi = target.bbox_max_W.head<2>();
   const double reach = options_.approach_distance_m;
   const solvers::GridCell c0 = clear.CellAt(lo - Vector2::Constant(reach));
   const solvers::GridCell c1 = clear.CellAt(hi + Vector2::Constant(reach));
-  std::optional<Vector2> best;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (int row = c0.row; row <= c1.row; ++row) {
-    for (int col = c0.col; col <= c1.col; ++col) {
-      const solvers::GridCell c{col, row};
-      if (!clear.InBounds(c) || !from_robot.Reachable(c)) continue;
-      const Vector2 p = clear.CellCenter(c);
-      const Vector2 nearest = p.cwiseMax(lo).cwiseMin(hi);
-      if ((p - nearest).norm() > reach) continue;
-      if (from_robot.Distance(c) < best_d) {
-        best_d = from_robot.Distance(c);
-        best = p;
+  // The target must be in view from where the robot stops: nothing the map holds as occupied
+  // between the cell and the nearest point of the footprint (the footprint's own cells aside).
+  const solvers::OccupancyGrid occupied = MapGrid(false);
+  auto sees_target = [&](const Vector2& p, const Vector2& on_target) {
+    const double step_m = 0.5 * occupied.resolution_m;
+    const int n = std::max(1, static_cast<int>(std::ceil((on_target - p).norm() / step_m)));
+    for (int i = 1; i < n; ++i) {
+      const Vector2 q = p + (on_target - p) * (static_cast<double>(i) / n);
+      if ((q.array() >= lo.array() - occupied.resolution_m).all() &&
+          (q.array() <= hi.array() + occupied.resolution_m).all()) {
+        break;  // inside the target's own footprint
+      }
+      if (occupied.IsBlocked(occupied.CellAt(q))) return false;
+    }
+    return true;
+  };
+  auto nearest_within = [&](double within_m, bool line_of_sight, bool seen_free) {
+    std::optional<Vector2> best;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int row = c0.row; row <= c1.row; ++row) {
+      for (int col = c0.col; col <= c1.col; ++col) {
+        const solvers::GridCell c{col, row};
+        if (!clear.InBounds(c) || !from_robot.Reachable(c)) continue;
+        const Vector2 p = clear.CellCenter(c);
+        const Vector2 nearest = p.cwiseMax(lo).cwiseMin(hi);
+        if ((p - nearest).norm() > within_m) continue;
+        // Floor the robot has seen: a cell it only planned through (unknown is free for
+        // planning) may lie outside the house, beyond a window the target was seen through.
+        if (seen_free && map_.At(p) != scenegraph::MapCell::kFree) continue;
+        if (line_of_sight && !sees_target(p, nearest)) continue;
+        if (from_robot.Distance(c) < best_d) {
+          best_d = from_robot.Distance(c);
+          best = p;
+        }
       }
     }
-  }
+    return best;
+  };
+  // Preferred: seen free, seeing the target, and the stop slack nearer; then fewer of these;
+  // last a cell not seen yet (in front of a counter seen from afar), where the moves' checks
+  // see the floor on the way.
+  std::optional<Vector2> best = nearest_within(reach - options_.approach_stop_slack_m, true, true);
+  if (!best) best = nearest_within(reach, true, true);
+  if (!best) best = nearest_within(reach - options_.approach_stop_slack_m, false, true);
+  if (!best) best = nearest_within(reach, false, true);
+  if (!best) best = nearest_within(reach, false, false);
+  return best;
+}
+
+bool NavEpisode::GoToTargetAndStop(const scenegraph::MapObject& target, NavStepRecord& step) {
+  const std::optional<Vector2> best = ApproachCell(target);
+  const double reach = options_.approach_distance_m;
   if (!best) {
     step.planning = "unreachable: no free place within " + Metres(reach) + " of the " +
                     TargetWords() + " on the map";

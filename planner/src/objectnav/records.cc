@@ -52,6 +52,7 @@ Json ToJson(const NavEpisodeRecord& e, bool with_log) {
          {"collisions", e.collisions},
          {"snapped_subgoals", e.snapped_subgoals},
          {"refused_moves", e.refused_moves},
+         {"detour_moves", e.detour_moves},
          {"reasoner_calls", e.reasoner_calls},
          {"reasoner_errors", e.reasoner_errors},
          {"message", e.message},

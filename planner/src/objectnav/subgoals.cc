@@ -2,6 +2,7 @@
 // adjustment), or a baseline's (a random floor point in view, the nearest frontier, the
 // geodesic oracle).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 
@@ -141,11 +142,69 @@ Subgoal NavEpisode::NearestFrontier() {
   return PointSubgoal(std::nullopt, best);
 }
 
+solvers::GridDistanceField DeepGoalField(const sim::HouseMap& map, const std::string& type,
+                                         double depth_m) {
+  const std::vector<solvers::GridCell> goal = map.GoalCells(type);
+  const int W = map.width();
+  std::vector<int> index(static_cast<size_t>(W) * map.height(), -1);
+  for (size_t k = 0; k < goal.size(); ++k) {
+    index[static_cast<size_t>(goal[k].row) * W + goal[k].col] = static_cast<int>(k);
+  }
+  const double res = map.grid().resolution_m;
+  const int r = static_cast<int>(std::ceil(depth_m / res));
+  // Each goal cell's depth: its distance to the nearest cell that is not a goal cell, capped
+  // at depth_m.
+  std::vector<double> depth(goal.size(), depth_m);
+  for (size_t k = 0; k < goal.size(); ++k) {
+    for (int dr = -r; dr <= r; ++dr) {
+      for (int dc = -r; dc <= r; ++dc) {
+        const double d = std::hypot(dc, dr) * res;
+        if (d >= depth[k]) continue;
+        const solvers::GridCell n{goal[k].col + dc, goal[k].row + dr};
+        if (!map.grid().InBounds(n) || index[static_cast<size_t>(n.row) * W + n.col] < 0) {
+          depth[k] = d;
+        }
+      }
+    }
+  }
+  // Per connected part of the goal region (one instance's surroundings, mostly), its deepest
+  // cells up to depth_m: a part narrower than twice depth_m keeps its middle.
+  std::vector<int> part(goal.size(), -1);
+  std::vector<double> part_depth;
+  for (size_t seed = 0; seed < goal.size(); ++seed) {
+    if (part[seed] >= 0) continue;
+    const int id = static_cast<int>(part_depth.size());
+    part_depth.push_back(0.0);
+    std::vector<size_t> stack{seed};
+    part[seed] = id;
+    while (!stack.empty()) {
+      const size_t k = stack.back();
+      stack.pop_back();
+      part_depth[id] = std::max(part_depth[id], depth[k]);
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          const solvers::GridCell n{goal[k].col + dc, goal[k].row + dr};
+          if (!map.grid().InBounds(n)) continue;
+          const int m = index[static_cast<size_t>(n.row) * W + n.col];
+          if (m < 0 || part[m] >= 0) continue;
+          part[m] = id;
+          stack.push_back(static_cast<size_t>(m));
+        }
+      }
+    }
+  }
+  std::vector<solvers::GridCell> deep;
+  for (size_t k = 0; k < goal.size(); ++k) {
+    if (depth[k] >= part_depth[part[k]] - 1e-9) deep.push_back(goal[k]);
+  }
+  return map.DistanceFrom(deep);
+}
+
 Subgoal NavEpisode::OracleSubgoal() {
   // Ground truth: the exact shortest path from the true pose; the subgoal is the point on it
   // oracle_lookahead_m ahead (or the goal).
   const solvers::GridCell at = world_.map.CellAt(agent_.pose().p_F);
-  const std::vector<solvers::GridCell> cells = truth_field_.PathToSource(at);
+  const std::vector<solvers::GridCell> cells = oracle_field_.PathToSource(at);
   if (cells.empty()) return AdjustSubgoal(Subgoal::Kind::kLookAround);
   Vector2 p = world_.map.CellCentre(cells.back());
   double along = 0.0;

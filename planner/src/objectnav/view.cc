@@ -96,16 +96,55 @@ vlm::NavigationView NavEpisode::BuildNavigationView() const {
     if (o.category.empty() || (o.label != 0 && labels_in_view.count(o.label))) continue;
     nav.remembered_objects.push_back({o.category, distance(o.p_W.head<2>()), bearing(o.p_W.head<2>())});
   }
+  // A frontier is in view where its floor point projects into the image, also when something
+  // in front hides that floor (a bed, a wall it lies behind): turning would not show it better,
+  // and going to its image point reaches it (BackProject meets the floor plane there when the
+  // pixel is not floor). Only frontiers out of the image are remembered ones to turn to.
+  auto in_image = [&](const Vector2& p_W) -> std::optional<Vector2> {
+    const Result<Vector2> xy = camera_estimate_.ProjectToNormalized(Vector3(p_W.x(), p_W.y(), 0.0));
+    if (!xy.ok() || !PinholeCamera::InImage(*xy)) return std::nullopt;
+    return *xy;
+  };
+  // Frontiers are offered where the robot can get to them (a reachable cell with its planning
+  // clearance within frontier_reach_m of the frontier's free point), at their path distance:
+  // one behind a bed or across a gap narrower than the robot is no place to go.
+  const solvers::OccupancyGrid clear = ClearanceGrid(PlanningGrid(), robot, motion_);
+  const solvers::GridDistanceField from_robot(clear, {clear.CellAt(robot)});
+  auto path_distance = [&](const Vector2& p) -> std::optional<double> {
+    const double r = options_.frontier_reach_m;
+    const solvers::GridCell lo = clear.CellAt(p - Vector2::Constant(r));
+    const solvers::GridCell hi = clear.CellAt(p + Vector2::Constant(r));
+    std::optional<double> best;
+    for (int row = lo.row; row <= hi.row; ++row) {
+      for (int col = lo.col; col <= hi.col; ++col) {
+        const solvers::GridCell c{col, row};
+        if (!clear.InBounds(c) || !from_robot.Reachable(c)) continue;
+        const double gap = (clear.CellCenter(c) - p).norm();
+        if (gap > r) continue;
+        const double d = from_robot.Distance(c) + gap;
+        if (!best || d < *best) best = d;
+      }
+    }
+    return best;
+  };
   const std::vector<SceneFrontier> frontiers = map_.Frontiers();
   for (const SceneFrontier& f : frontiers) {
     const Vector2 p = f.free_point_F.head<2>();
-    if (const auto xy = in_view(p)) {
-      nav.frontiers.push_back({*xy, f.region_label, f.size_m, distance(p), bearing(p)});
+    const std::optional<double> d = path_distance(p);
+    if (!d) continue;
+    if (const auto xy = in_image(p)) {
+      nav.frontiers.push_back({*xy, f.region_label, f.size_m, *d, bearing(p)});
     } else {
-      nav.remembered_frontiers.push_back({bearing(p), distance(p), f.region_label, f.size_m});
+      nav.remembered_frontiers.push_back({bearing(p), *d, f.region_label, f.size_m});
     }
   }
   nav.current_room_type = map_.RegionAt(robot);
+  const uint32_t here = map_.RegionLabelAt(robot);
+  for (const auto& [label, p] : look_arounds_) {
+    if ((here != 0 && label == here) || (p - robot).norm() <= options_.look_around_near_m) {
+      nav.looked_around_here = true;
+    }
+  }
   for (const scenegraph::ViewDoor& d : view_->doors) {
     const Vector2 p = d.floor_point_W.head<2>();
     vlm::NavigationView::Door door;

@@ -65,6 +65,15 @@ struct NavLoopOptions {
   /// floor from 0.47 m ahead is in view (at a level tilt it starts 1.42 m ahead, and the robot
   /// could not check its next moves against what it saw). Before stopping it tilts towards the target when its view does not show it.
   int look_down_steps = 1;
+  /// A look around (12 turns) is made with the camera level, then tilted down again: at the
+  /// walking tilt the image's top edge is 1.7 degrees above the horizon (63 degree vertical
+  /// field of view), so objects on counters and tables, at about the camera's 0.88 m, are cut
+  /// off or out of view.
+  bool look_around_level = true;
+  /// The reasoner is told it has looked around where it stands (NavigationView::
+  /// looked_around_here) in a room of its map where it looked around, and, where its map names
+  /// no room, within this of such a place.
+  double look_around_near_m = 1.5;
   /// Unknown map cells are blocked for path planning (false: free, the usual optimistic
   /// exploration planner: a path may lead through space not seen yet; every move along it is
   /// checked as it is taken). With the camera 0.88 m up, the floor within 0.47 m of the robot
@@ -84,6 +93,13 @@ struct NavLoopOptions {
   /// Planned paths and subgoals keep this beyond the radius (a move follows the heading, up to
   /// 15 degrees off the path: 6.5 cm sideways per step).
   double planning_margin_m = 0.10;
+  /// A frontier is offered to the reasoner when a cell the robot can reach with its planning
+  /// clearance lies within this of the frontier's free point (which is next to unknown space,
+  /// often closer than the clearance to something).
+  double frontier_reach_m = 0.5;
+  /// A subgoal with no reachable floor in view (the view shows only a strip between furniture
+  /// and a wall) is snapped to the reachable floor the map has seen within this of it.
+  double snap_map_radius_m = 1.0;
   /// Actions spent on one subgoal at most before the reasoner is asked again.
   int max_actions_per_subgoal = 40;
   /// Replans of one subgoal when a checked move is refused.
@@ -93,6 +109,11 @@ struct NavLoopOptions {
   /// The robot stops this close to the recognized target's seen footprint: inside the 1.0 m
   /// success radius with room for what the view did not show of it.
   double approach_distance_m = 0.75;
+  /// The place it walks to is chosen this much nearer than approach_distance_m when there is
+  /// one (a subgoal counts as reached within 0.2 m, and the world judges the cell the robot
+  /// stands in, up to half a 5 cm cell diagonal from it): where a place that far in exists,
+  /// stopping at it lands within approach_distance_m.
+  double approach_stop_slack_m = 0.25;
   /// The reasoner is told a room type is explored when the robot has stood in it and its
   /// frontiers on the map add up to less than this.
   double explored_room_max_frontier_m = 1.0;
@@ -101,6 +122,15 @@ struct NavLoopOptions {
   double region_point_quantile = 0.8;
   /// NavPolicy::kOracle: its subgoal is the point this far along the exact shortest path.
   double oracle_lookahead_m = 3.0;
+  /// NavPolicy::kOracle walks to goal cells at least this deep inside the goal region (every
+  /// cell within it a goal cell too) where the region has any: a subgoal counts as reached
+  /// 0.2 m before it, and a path ending on the region's first cell left the robot one step
+  /// short of it.
+  double oracle_goal_depth_m = 0.3;
+  /// Where the target is not in view from the first goal cell the oracle stops at (a mug on a
+  /// counter seen from 1 m below its edge), it walks on to cells this deep inside the region
+  /// (nearer the object) and stops there.
+  double oracle_closer_depth_m = 0.6;
   /// The wall-clock budget of one OMPL path.
   double path_time_limit_s = 0.5;
   /// Odometry noise: Gaussian per forward move on position (m) and per turn on heading (rad)
@@ -170,6 +200,8 @@ struct NavEpisodeRecord {
   int collisions = 0;
   int snapped_subgoals = 0;
   int refused_moves = 0;
+  /// Forward moves taken along a neighbouring heading because the one along the path was refused.
+  int detour_moves = 0;
   int reasoner_calls = 0;
   int reasoner_errors = 0;
   std::string message;

@@ -93,6 +93,12 @@ struct EgocentricOptions {
   /// Obstacle band: what the robot (Habitat's 0.88 m cylinder) would hit.
   double obstacle_min_height_m = 0.04;
   double robot_height_m = 0.88;
+  /// A pixel without a return whose ray meets the floor plane nearer than max_range_m minus
+  /// this looks where floor would have answered: there is none (the open outside beyond an
+  /// exterior door, a drop). Its floor-plane point joins the obstacle samples, so the map
+  /// closes it instead of keeping an unknown frontier that no view can resolve. Negative:
+  /// off.
+  double missing_floor_margin_m = 0.5;
 
   // --- segmentation ---
   /// Objects by instance labels (simulated clouds with exact labels), else by geometry.
@@ -189,7 +195,7 @@ struct EgocentricView {
   /// the obstacle band that is not floor: walls, doors, objects and the rest; in labels mode never a
   /// floor- or ceiling-labelled one), W, metres.
   /// floor_region is parallel to floor_xy_W: the floor instance label of each floor sample (0
-  /// none).
+  /// none). obstacle_xy_W also holds the missing-floor points (missing_floor_margin_m).
   std::vector<Vector2> floor_xy_W;
   std::vector<uint32_t> floor_region;
   std::vector<Vector2> obstacle_xy_W;

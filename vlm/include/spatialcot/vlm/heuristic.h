@@ -59,10 +59,24 @@ struct NavigationHeuristicOptions {
   /// below it (an explored room, a room type that rarely holds the target) the heuristic turns
   /// towards the best remembered frontier, or looks around, rather than walk there.
   double min_promising_prior = 0.05;
+  /// A frontier's unseen side may be more of the room it is in or another room (a door not yet
+  /// seen as one, the rest of an open-plan floor): this share of its prior is an unexplored
+  /// room's, the rest its room's. 0 = the room's alone (a bedroom frontier is as unlikely to
+  /// lead to the sofa as the bedroom is to hold it).
+  double frontier_beyond_share = 0.5;
+  /// A remembered frontier out of view is turned to, even when a promising place is in view,
+  /// when its score times this beats the best in view (the turn costs actions and shows it
+  /// only then).
+  double remembered_turn_factor = 0.5;
+  /// Look around once in every room (NavigationView::looked_around_here false) before going
+  /// on: a full circle shows what one view misses, and turning costs no path length.
+  bool look_around_new_rooms = true;
   /// A remembered target or frontier within this bearing of the heading is in front of the robot
   /// but hidden (behind furniture, around a corner): turning would not show it, so it is not
-  /// turned to (and turning to it and back would loop). About half a 70-degree field of view.
-  double min_turn_bearing_rad = 0.6;
+  /// turned to. At least half the 90-degree turn of a turn answer (pi / 4): a place turned to
+  /// from a bearing b ends at b - pi / 2, and from b below pi / 4 that would be beyond this on
+  /// the other side, turned back to, and so on (0.6 looped so).
+  double min_turn_bearing_rad = 0.8;
   /// Throws std::invalid_argument naming the field for a factor outside [0, 1] (kind factors:
   /// (0, 1]), a scale <= 0, a promising prior outside [0, 1] or a turn bearing outside [0, pi].
   void Validate() const;

@@ -94,6 +94,9 @@ struct NavigationView {
   std::vector<std::string> rooms_visited;
   /// The room type the robot stands in; "" unknown.
   std::string current_room_type;
+  /// The robot has already looked around (turned a full circle) in the room it stands in (or,
+  /// where its map names no room there, near where it stands).
+  bool looked_around_here = false;
 };
 
 /// Everything a backend may see. Pointers are non-owning and may be null where a backend does not
