@@ -511,7 +511,8 @@ void FillOutputs(const Samples& s, const LabelTable& labels, const EgocentricOpt
 // Rays without a return that meet the floor plane within range (missing_floor_margin_m): no
 // floor is there.
 void AddMissingFloor(const PointCloud& cloud, const PinholeCamera& camera,
-                     const SupportSurface& floor, const EgocentricOptions& o, EgocentricView& view) {
+                     const SupportSurface& floor, const EgocentricOptions& o,
+                     EgocentricView& view) {
   if (o.missing_floor_margin_m < 0.0) return;
   const double within = o.max_range_m - o.missing_floor_margin_m;
   if (within <= 0.0) return;

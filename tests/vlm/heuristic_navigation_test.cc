@@ -290,8 +290,9 @@ TEST(HeuristicNavigationPlan, AMuchBetterRememberedFrontierIsTurnedTo) {
   auto out = Ask(v);
   ASSERT_TRUE(out.ok()) << out.status();
   EXPECT_EQ(out->adjustment, ViewAdjustment::kTurnLeft) << out->raw_text;
-  EXPECT_TRUE(Has(out->thought, "the frontier I remember 2.0 m away behind me on the left leads "
-                                "to the bedroom"))
+  EXPECT_TRUE(Has(out->thought,
+                  "the frontier I remember 2.0 m away behind me on the left leads "
+                  "to the bedroom"))
       << out->thought;
   // Never turned to: one hidden ahead.
   v.remembered_frontiers[0].bearing_rad = 0.3;

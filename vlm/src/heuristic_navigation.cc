@@ -135,8 +135,8 @@ NavigationCandidate Scored(const Context& c, NavigationPlaceKind kind, int index
   n.prior = PriorOf(c, leads_to);
   n.effective_prior = n.prior * (IsExplored(c, leads_to) ? c.o.explored_room_factor : 1.0) *
                       (explored_place ? c.o.explored_place_factor : 1.0);
-  const bool frontier = kind == NavigationPlaceKind::kFrontier ||
-                        kind == NavigationPlaceKind::kRememberedFrontier;
+  const bool frontier =
+      kind == NavigationPlaceKind::kFrontier || kind == NavigationPlaceKind::kRememberedFrontier;
   if (frontier && !leads_to.empty()) {
     const double share = c.o.frontier_beyond_share;
     n.effective_prior = (1.0 - share) * n.effective_prior + share * c.unknown_prior;
@@ -549,16 +549,15 @@ Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
   if (c.o.look_around_new_rooms && !view.looked_around_here && !JustLookedAround(history)) {
     out = Adjust(c, ViewAdjustment::kLookAround,
                  "I have not looked around " +
-                     (view.current_room_type.empty()
-                          ? std::string("here")
-                          : "the " + RoomWords(view.current_room_type)) +
+                     (view.current_room_type.empty() ? std::string("here")
+                                                     : "the " + RoomWords(view.current_room_type)) +
                      " yet");
     out.in_view = in_view;
     return out;
   }
   const auto remembered = BestRememberedFrontier(c);
-  if (!in_view.empty() && in_view[0].effective_prior >= c.o.min_promising_prior &&
-      remembered && remembered->effective_prior >= c.o.min_promising_prior &&
+  if (!in_view.empty() && in_view[0].effective_prior >= c.o.min_promising_prior && remembered &&
+      remembered->effective_prior >= c.o.min_promising_prior &&
       remembered->score * c.o.remembered_turn_factor > in_view[0].score) {
     const auto& f = c.view.remembered_frontiers[static_cast<size_t>(remembered->index)];
     std::string where = "the frontier I remember " +

@@ -37,7 +37,8 @@ void MotionOptions::Validate() const {
   if (!(turn_step_rad > 0.0) || turn_step_rad > std::numbers::pi)
     throw std::invalid_argument("MotionOptions: turn_step_rad must be in (0, pi]");
   if (detour_turns < 0 || !(detour_min_progress_m > 0.0))
-    throw std::invalid_argument("MotionOptions: detour_turns must be >= 0 and detour_min_progress_m > 0");
+    throw std::invalid_argument(
+        "MotionOptions: detour_turns must be >= 0 and detour_min_progress_m > 0");
 }
 
 double PolylineLength(const std::vector<Vector2>& points) {

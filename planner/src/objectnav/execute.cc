@@ -122,7 +122,8 @@ FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, i
       }
       // Another heading near the path whose move is safe and makes progress: one move along it.
       if (const std::optional<int> k = DetourTurns(estimate_, path[next], moves, motion_)) {
-        const sim::HouseAction turn = *k > 0 ? sim::HouseAction::kTurnLeft : sim::HouseAction::kTurnRight;
+        const sim::HouseAction turn =
+            *k > 0 ? sim::HouseAction::kTurnLeft : sim::HouseAction::kTurnRight;
         bool over = false;
         for (int i = 0; i < std::abs(*k) && !over; ++i) over = !Act(turn);
         actions += std::abs(*k);
@@ -139,15 +140,23 @@ FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, i
       ++record_.refused_moves;
       if (std::getenv("NAVDBG")) {
         const Vector2 a = estimate_.p_F;
-        std::fprintf(stderr, "REFUSED at (%.3f,%.3f) yaw %.0f tilt %.0f:", a.x(), a.y(), estimate_.yaw_rad*57.3, estimate_.tilt_rad*57.3);
+        std::fprintf(stderr, "REFUSED at (%.3f,%.3f) yaw %.0f tilt %.0f:", a.x(), a.y(),
+                     estimate_.yaw_rad * 57.3, estimate_.tilt_rad * 57.3);
         const auto& cells = map_.cells();
-        for (int r = -8; r <= 8; ++r) for (int c = -8; c <= 8; ++c) {
-          const Vector2 q = a + map_.resolution_m() * Vector2(c, r);
-          const solvers::GridCell g = moves.CellAt(q);
-          if (!moves.InBounds(g) || !moves.IsBlocked(g)) continue;
-          if ((moves.CellCenter(g) - (a + 0.125 * Vector2(std::cos(estimate_.yaw_rad), std::sin(estimate_.yaw_rad)))).norm() > 0.4) continue;
-          std::fprintf(stderr, " [%d,%d %s]", c, r, cells[g.row * moves.width + g.col] == (uint8_t)scenegraph::MapCell::kUnknown ? "U" : "O");
-        }
+        for (int r = -8; r <= 8; ++r)
+          for (int c = -8; c <= 8; ++c) {
+            const Vector2 q = a + map_.resolution_m() * Vector2(c, r);
+            const solvers::GridCell g = moves.CellAt(q);
+            if (!moves.InBounds(g) || !moves.IsBlocked(g)) continue;
+            if ((moves.CellCenter(g) -
+                 (a + 0.125 * Vector2(std::cos(estimate_.yaw_rad), std::sin(estimate_.yaw_rad))))
+                    .norm() > 0.4)
+              continue;
+            std::fprintf(
+                stderr, " [%d,%d %s]", c, r,
+                cells[g.row * moves.width + g.col] == (uint8_t)scenegraph::MapCell::kUnknown ? "U"
+                                                                                             : "O");
+          }
         std::fprintf(stderr, "\n");
       }
       return FollowOutcome::kBlocked;
@@ -192,7 +201,8 @@ void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
   switch (subgoal.kind) {
     case Subgoal::Kind::kTurnLeft: return Turn(sim::HouseAction::kTurnLeft, 3, step);
     case Subgoal::Kind::kTurnRight: return Turn(sim::HouseAction::kTurnRight, 3, step);
-    case Subgoal::Kind::kLookAround: return LookAround(step);
+    case Subgoal::Kind::kLookAround:
+      return LookAround(step);
     case Subgoal::Kind::kNone: return Turn(sim::HouseAction::kTurnLeft, 3, step);
     case Subgoal::Kind::kPoint: break;
   }
@@ -309,8 +319,8 @@ std::optional<Vector2> NavEpisode::ApproachCell(const scenegraph::MapObject& tar
   const solvers::OccupancyGrid clear = ClearanceGrid(grid, estimate_.p_F, motion_);
   const solvers::GridDistanceField from_robot(clear, {clear.CellAt(estimate_.p_F)});
   // The reachable cell seen free within the approach distance of the target's seen footprint
-  // that is nearest the robot by path; one the stop slack nearer first, so that stopping short of it
-  // stays within the approach distance.
+  // that is nearest the robot by path; one the stop slack nearer first, so that stopping short of
+  // it stays within the approach distance.
   const Vector2 lo = target.bbox_min_W.head<2>(), hi = target.bbox_max_W.head<2>();
   const double reach = options_.approach_distance_m;
   const solvers::GridCell c0 = clear.CellAt(lo - Vector2::Constant(reach));

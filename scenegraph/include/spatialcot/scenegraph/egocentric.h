@@ -192,10 +192,10 @@ struct EgocentricView {
   /// The camera centre, W.
   Vector3 p_WC = Vector3::Zero();
   /// Floor-plane points (x, y) of the floor samples and of the obstacle samples (every sample in
-  /// the obstacle band that is not floor: walls, doors, objects and the rest; in labels mode never a
-  /// floor- or ceiling-labelled one), W, metres.
-  /// floor_region is parallel to floor_xy_W: the floor instance label of each floor sample (0
-  /// none). obstacle_xy_W also holds the missing-floor points (missing_floor_margin_m).
+  /// the obstacle band that is not floor: walls, doors, objects and the rest; in labels mode never
+  /// a floor- or ceiling-labelled one), W, metres. floor_region is parallel to floor_xy_W: the
+  /// floor instance label of each floor sample (0 none). obstacle_xy_W also holds the missing-floor
+  /// points (missing_floor_margin_m).
   std::vector<Vector2> floor_xy_W;
   std::vector<uint32_t> floor_region;
   std::vector<Vector2> obstacle_xy_W;
