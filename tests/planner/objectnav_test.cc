@@ -2,8 +2,6 @@
 // whole episodes in tiny-val houses (the oracle succeeds, no method of ours collides, the same
 // episode twice is the same record), and `eval objectnav` / `run objectnav` through the CLI.
 #include <gtest/gtest.h>
-
-#include "../cli_helpers.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,8 +12,10 @@
 #include <numbers>
 #include <sstream>
 
+#include "../cli_helpers.h"
 #include "../data_files.h"
 #include "objectnav/acting.h"
+#include "objectnav/episode.h"
 #include "objectnav/metrics.h"
 #include "spatialcot/planner/objectnav_eval.h"
 #include "spatialcot/planner/objectnav_loop.h"
@@ -83,6 +83,24 @@ TEST(ObjectNavActingTest, FollowingAPathTurnsThenMovesThenArrives) {
   pose.p_F = {1.9, 1.0};
   EXPECT_EQ(objectnav::NextActionAlong(pose, path, next, g, m, blocked), std::nullopt);
   EXPECT_FALSE(blocked);
+}
+
+// A wall 0.3 m to the left: the heading the turn step left, 30 degrees towards the wall, is
+// refused; straight on is safe and nearer the waypoint, so the detour is one turn right.
+TEST(ObjectNavActingTest, ARefusedMoveDetoursAlongASafeHeadingThatMakesProgress) {
+  solvers::OccupancyGrid g = solvers::OccupancyGrid::Empty(80, 80, 0.05);
+  for (int col = 0; col < 80; ++col) g.SetBlocked({col, 46});  // y in [2.30, 2.35]
+  MotionOptions m;
+  sim::HouseAgentPose pose;
+  pose.p_F = {1.0, 2.0};
+  pose.yaw_rad = std::numbers::pi / 6;
+  ASSERT_FALSE(objectnav::ForwardMoveIsSafe(pose, g, m));
+  EXPECT_EQ(objectnav::DetourTurns(pose, {3.0, 2.05}, g, m), std::optional<int>(-1));
+  // Nothing within two turn steps gets nearer a waypoint behind the robot.
+  EXPECT_EQ(objectnav::DetourTurns(pose, {0.0, 2.0}, g, m), std::nullopt);
+  // Without detour turns there is none.
+  m.detour_turns = 0;
+  EXPECT_EQ(objectnav::DetourTurns(pose, {3.0, 2.05}, g, m), std::nullopt);
 }
 
 TEST(ObjectNavMetricsTest, SplIsTheShortestOverTheLongerOfTheTwoOnSuccessOnly) {
@@ -170,6 +188,34 @@ NavEpisodeRecord RunOne(const std::vector<sim::House>& houses, const sim::Object
   o.geometric_layer = layer;
   auto reasoner = vlm::MakeHeuristicReasoner();
   return RunObjectNavEpisode(e, world, reasoner.get(), o);
+}
+
+// The oracle's goal: cells 0.3 m inside the goal region, or a narrow part's deepest cells; every
+// part of the region keeps some.
+TEST(ObjectNavMetricsTest, TheOraclesDeepGoalLiesInsideEveryPartOfTheGoalRegion) {
+  TINY_VAL_OR_SKIP();
+  const sim::HouseMap map = sim::HouseMap::Build(houses.front());
+  const std::string type = houses.front().objects.front().type;
+  const std::vector<solvers::GridCell> goal = map.GoalCells(type);
+  ASSERT_FALSE(goal.empty());
+  const solvers::GridDistanceField deep = objectnav::DeepGoalField(map, type, 0.3);
+  const solvers::GridDistanceField all = map.ObjectTypeField(type);
+  int sources = 0, boundary = 0;
+  for (const solvers::GridCell& c : goal) {
+    EXPECT_EQ(all.Distance(c), 0.0);
+    if (deep.Distance(c) == 0.0) ++sources;
+    // A goal cell next to a cell that is not one is never deep.
+    bool edge = false;
+    for (int dr = -1; dr <= 1; ++dr)
+      for (int dc = -1; dc <= 1; ++dc) edge = edge || all.Distance({c.col + dc, c.row + dr}) > 0.0;
+    if (edge) {
+      ++boundary;
+      EXPECT_GT(deep.Distance(c), 0.0);
+    }
+  }
+  EXPECT_GT(sources, 0);
+  EXPECT_LT(sources, static_cast<int>(goal.size()));
+  EXPECT_GT(boundary, 0);
 }
 
 TEST(ObjectNavLoopTest, TheOracleReachesANearTargetWithoutCollision) {

@@ -369,6 +369,34 @@ TEST(Egocentric, GeometricModeFindsTheLargeObjects) {
   std::printf("geometric mode: %d large objects, %d detected, %d named\n", large, detected, named);
 }
 
+// tiny-val house 1 has an exterior door at y = 8 m with nothing beyond it (no floor, no wall):
+// looking down through it, the sensor has no return where floor would be, and that is an
+// obstacle for the map, not unknown space forever.
+TEST(Egocentric, NoReturnWhereTheFloorWouldBeIsAnObstacle) {
+  TINY_VAL_OR_SKIP(houses);
+  const World w(houses[1]);
+  const sim::HouseAgentPose pose{{2.933, 7.629}, 81.0 * kPi / 180, -kPi / 3};
+  auto beyond = [](const std::vector<Vector2>& xy) {
+    return std::count_if(xy.begin(), xy.end(), [](const Vector2& p) {
+      return p.y() > 8.1 && p.y() < 9.0 && p.x() > 2.7 && p.x() < 3.2;
+    });
+  };
+  const World::Frame f = w.See(pose, w.Options(), 0);
+  EXPECT_EQ(beyond(f.view.floor_xy_W), 0);
+  EXPECT_GT(beyond(f.view.obstacle_xy_W), 1000) << beyond(f.view.obstacle_xy_W);
+  EgocentricOptions off = w.Options();
+  off.missing_floor_margin_m = -1.0;
+  const World::Frame g = w.See(pose, off, 0);
+  EXPECT_EQ(beyond(g.view.obstacle_xy_W), 0) << beyond(f.view.obstacle_xy_W);
+  // On the map the doorway's far side is occupied, not a frontier.
+  NavigationMap map;
+  map.Integrate(f.view, f.obs.camera);
+  EXPECT_EQ(map.At(Vector2(2.95, 8.6)), MapCell::kOccupied);
+  NavigationMap open;
+  open.Integrate(g.view, g.obs.camera);
+  EXPECT_EQ(open.At(Vector2(2.95, 8.6)), MapCell::kUnknown);
+}
+
 TEST(Egocentric, BadInputIsAnError) {
   const PinholeCamera cam(CameraIntrinsics::FromFieldOfView(8, 6, 1.2), Isometry3::Identity());
   EgocentricOptions o;
