@@ -64,6 +64,8 @@ void NavLoopOptions::Validate() const {
         "approach_distance_m must be in (0, 1) (the success radius is 1 m)");
   check(approach_stop_slack_m >= 0.0 && approach_stop_slack_m < approach_distance_m,
         "approach_stop_slack_m must be in [0, approach_distance_m)");
+  check(approach_retry_exclusion_m >= 0.0, "approach_retry_exclusion_m must be >= 0");
+  check(unreachable_target_steps >= 0, "unreachable_target_steps must be >= 0");
   check(oracle_goal_depth_m >= 0.0 && oracle_closer_depth_m >= oracle_goal_depth_m,
         "oracle_goal_depth_m must be >= 0 and oracle_closer_depth_m >= it");
   check(path_time_limit_s > 0.0, "path_time_limit_s must be > 0");
@@ -169,11 +171,23 @@ bool NavEpisode::Act(sim::HouseAction action) {
   return true;
 }
 
+bool NavEpisode::SetAside(const Vector2& p_W) const {
+  const int now = static_cast<int>(record_.log.size());
+  for (const auto& [p, step] : unreachable_targets_) {
+    if (now - step < options_.unreachable_target_steps &&
+        (p - p_W).norm() < options_.approach_retry_exclusion_m) {
+      return true;
+    }
+  }
+  return false;
+}
+
 std::optional<scenegraph::MapObject> NavEpisode::RecognizedTarget() const {
   const std::string want = NormalizeWords(episode_.target_type);
   std::optional<scenegraph::MapObject> best;
   for (const scenegraph::MapObject& o : map_.objects()) {
     if (NormalizeWords(o.category) != want || o.max_pixels < options_.recognize_min_pixels) continue;
+    if (SetAside(o.p_W.head<2>())) continue;
     const double d = (o.p_W.head<2>() - estimate_.p_F).norm();
     if (!best || d < (best->p_W.head<2>() - estimate_.p_F).norm()) best = o;
   }

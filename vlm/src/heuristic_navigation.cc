@@ -86,6 +86,9 @@ struct Context {
   bool known_target = false;       // the priors have the target type
   std::set<std::string> explored;  // canonical room types already explored
   double unknown_prior = 0.5;      // the prior of a room whose type is unknown
+  // The previous answer's turn, if it was one: a remembered frontier is not turned to the other
+  // way right after (a 90-degree turn from one frontier and back to another looped).
+  std::optional<ViewAdjustment> last_turn;
 };
 
 bool IsExplored(const Context& c, const std::string& room_type) {
@@ -210,6 +213,8 @@ std::optional<NavigationCandidate> BestRememberedFrontier(const Context& c) {
   for (size_t i = 0; i < c.view.remembered_frontiers.size(); ++i) {
     const auto& f = c.view.remembered_frontiers[i];
     if (std::abs(f.bearing_rad) < c.o.min_turn_bearing_rad) continue;  // ahead, hidden
+    const ViewAdjustment turn = TurnTowards(f.bearing_rad);
+    if (c.last_turn && *c.last_turn != turn) continue;  // back where it just turned from
     NavigationCandidate n =
         Scored(c, NavigationPlaceKind::kRememberedFrontier, static_cast<int>(i), f.room_type, 1.0,
                f.distance_m, SizeFactor(c.o, f.size_m), false);
@@ -393,12 +398,17 @@ Status CheckFinite(const NavigationView& v) {
   return Status::Ok();
 }
 
-bool JustLookedAround(const std::vector<std::string>& history) {
-  if (history.empty()) return false;
+std::optional<ViewAdjustment> LastAdjustment(const std::vector<std::string>& history) {
+  if (history.empty()) return std::nullopt;
   ParseOptions po;
   po.kind = TaskKind::kNavigation;
   const auto last = ParseAnswer(history.back(), po);
-  return last.ok() && last->adjustment == ViewAdjustment::kLookAround;
+  if (!last.ok()) return std::nullopt;
+  return last->adjustment;
+}
+
+bool JustLookedAround(const std::vector<std::string>& history) {
+  return LastAdjustment(history) == ViewAdjustment::kLookAround;
 }
 
 HeuristicNavigationChoice GoTo(const Context& c, const NavigationCandidate& n,
@@ -505,6 +515,10 @@ Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
   for (const auto& r : view.rooms_visited)
     if (!r.empty()) c.explored.insert(CanonicalTypeName(r));
   c.unknown_prior = UnknownRoomPrior(c);
+  if (const auto last = LastAdjustment(history);
+      last == ViewAdjustment::kTurnLeft || last == ViewAdjustment::kTurnRight) {
+    c.last_turn = last;
+  }
 
   for (size_t i = 0; i < view.visible_objects.size(); ++i) {
     if (CanonicalTypeName(view.visible_objects[i].first) != c.key) continue;

@@ -48,6 +48,8 @@ class NavEpisode {
   /// distance of its seen footprint, nearest by path (preferring one from which nothing occupied
   /// hides it, and one the stop slack nearer).
   std::optional<Vector2> ApproachCell(const scenegraph::MapObject& target);
+  std::optional<Vector2> ApproachCell(const scenegraph::MapObject& target,
+                                      const MotionOptions& motion);
   bool GoToTargetAndStop(const scenegraph::MapObject& target, NavStepRecord& step);
 
   /// NavPolicy::kOracle at a goal cell: faces the nearest instance, tilts until it shows,
@@ -115,6 +117,14 @@ class NavEpisode {
   std::mt19937_64 rng_;
   std::vector<std::string> history_;
   std::vector<Vector2> visited_subgoals_F_;
+  /// Recognized targets with no approach cell on the map, and the step that found it.
+  std::vector<std::pair<Vector2, int>> unreachable_targets_;
+  /// True when p_W is within approach_retry_exclusion_m of a target set aside in the last
+  /// unreachable_target_steps steps.
+  bool SetAside(const Vector2& p_W) const;
+  /// Approach cells the robot went for and did not stop at (not reached, or the target not in
+  /// view from there).
+  std::vector<Vector2> failed_approaches_F_;
   /// Where the robot looked around: its map's region label there (0 none) and position.
   std::vector<std::pair<uint32_t, Vector2>> look_arounds_;
   /// Room types the robot has stood in (by its map), in order.

@@ -1,5 +1,6 @@
 // Executing a subgoal: the geometric layer (snap to reachable floor in view, OMPL path on the
 // robot's map, checked moves, replanning) or, with the layer off, the paper's straight walk.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -239,6 +240,11 @@ void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
         }
       }
       snapped = NearestReachable(grid, estimate_.p_F, goal, seen_floor, motion_);
+      if (!snapped) {
+        MotionOptions tight = motion_;
+        tight.planning_margin_m = tight.safety_margin_m;
+        snapped = NearestReachable(grid, estimate_.p_F, goal, seen_floor, tight);
+      }
     }
     if (!snapped) {
       step.planning = free_here ? how : "unreachable: no reachable floor in view or near it";
@@ -315,8 +321,17 @@ void NavEpisode::RecordDistanceGain(const Vector2& executed_F, NavStepRecord& st
 }
 
 std::optional<Vector2> NavEpisode::ApproachCell(const scenegraph::MapObject& target) {
+  if (std::optional<Vector2> cell = ApproachCell(target, motion_)) return cell;
+  // Between furniture where only the moves' clearance fits (as PlanOnMap falls back to).
+  MotionOptions tight = motion_;
+  tight.planning_margin_m = tight.safety_margin_m;
+  return ApproachCell(target, tight);
+}
+
+std::optional<Vector2> NavEpisode::ApproachCell(const scenegraph::MapObject& target,
+                                                const MotionOptions& motion) {
   const solvers::OccupancyGrid grid = PlanningGrid();
-  const solvers::OccupancyGrid clear = ClearanceGrid(grid, estimate_.p_F, motion_);
+  const solvers::OccupancyGrid clear = ClearanceGrid(grid, estimate_.p_F, motion);
   const solvers::GridDistanceField from_robot(clear, {clear.CellAt(estimate_.p_F)});
   // The reachable cell seen free within the approach distance of the target's seen footprint
   // that is nearest the robot by path; one the stop slack nearer first, so that stopping short of
@@ -354,6 +369,12 @@ std::optional<Vector2> NavEpisode::ApproachCell(const scenegraph::MapObject& tar
         // Floor the robot has seen: a cell it only planned through (unknown is free for
         // planning) may lie outside the house, beyond a window the target was seen through.
         if (seen_free && map_.At(p) != scenegraph::MapCell::kFree) continue;
+        if (std::any_of(failed_approaches_F_.begin(), failed_approaches_F_.end(),
+                        [&](const Vector2& q) {
+                          return (q - p).norm() < options_.approach_retry_exclusion_m;
+                        })) {
+          continue;
+        }
         if (line_of_sight && !sees_target(p, nearest)) continue;
         if (from_robot.Distance(c) < best_d) {
           best_d = from_robot.Distance(c);
@@ -378,11 +399,16 @@ bool NavEpisode::GoToTargetAndStop(const scenegraph::MapObject& target, NavStepR
   const std::optional<Vector2> best = ApproachCell(target);
   const double reach = options_.approach_distance_m;
   if (!best) {
+    // Set aside for a while: the reasoner explores on (another instance, or this one from
+    // another side once the map shows more).
+    unreachable_targets_.emplace_back(target.p_W.head<2>(), static_cast<int>(record_.log.size()));
     step.planning = "unreachable: no free place within " + Metres(reach) + " of the " +
                     TargetWords() + " on the map";
     return false;
   }
   step.subgoal_F = *best;
+  // Wherever this attempt ends short of stopping, the cell is not tried again.
+  failed_approaches_F_.push_back(*best);
   std::string how;
   std::vector<Vector2> path = (*best - estimate_.p_F).norm() <= motion_.subgoal_reach_m
                                   ? std::vector<Vector2>{estimate_.p_F, *best}
@@ -426,6 +452,17 @@ bool NavEpisode::GoToTargetAndStop(const scenegraph::MapObject& target, NavStepR
     if (!Act(tilt)) return true;
     if (agent_.pose().tilt_rad == before) break;
   }
+  if (!in_view()) {
+    // Not from here (a television on the far side of the wall it was seen through): back to
+    // the walking tilt; the next attempt takes another cell.
+    step.planning += "; the " + TargetWords() + " is not in view from there";
+    for (int i = 0; i < 5 && std::abs(agent_.pose().tilt_rad - camera_tilt_rad_) > 1e-9; ++i) {
+      const bool up = agent_.pose().tilt_rad < camera_tilt_rad_;
+      if (!Act(up ? sim::HouseAction::kLookUp : sim::HouseAction::kLookDown)) return true;
+    }
+    return false;
+  }
+  failed_approaches_F_.pop_back();
   Act(sim::HouseAction::kStop);
   step.outcome = "stopped at the target";
   return true;

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "objectnav/episode.h"
+#include "spatialcot/core/words.h"
 
 namespace spatialcot::planner::objectnav {
 namespace {
@@ -86,14 +87,20 @@ vlm::NavigationView NavEpisode::BuildNavigationView() const {
     region.explored = visited_near(p);
     nav.regions.push_back(region);
   }
+  const std::string target = NormalizeWords(episode_.target_type);
+  auto set_aside = [&](const std::string& category, const Vector3& p_W) {
+    return NormalizeWords(category) == target && SetAside(p_W.head<2>());
+  };
   for (const scenegraph::ViewObject& o : view_->objects) {
     if (o.category.empty() || o.pixels < options_.recognize_min_pixels) continue;
+    if (set_aside(o.category, o.centroid_W)) continue;
     nav.visible_objects.emplace_back(o.category, o.image_point_norm);
   }
   std::set<uint32_t> labels_in_view;
   for (const scenegraph::ViewObject& o : view_->objects) labels_in_view.insert(o.label);
   for (const scenegraph::MapObject& o : map_.objects()) {
     if (o.category.empty() || (o.label != 0 && labels_in_view.count(o.label))) continue;
+    if (set_aside(o.category, o.p_W)) continue;
     nav.remembered_objects.push_back({o.category, distance(o.p_W.head<2>()), bearing(o.p_W.head<2>())});
   }
   // A frontier is in view where its floor point projects into the image, also when something

@@ -114,6 +114,14 @@ struct NavLoopOptions {
   /// stands in, up to half a 5 cm cell diagonal from it): where a place that far in exists,
   /// stopping at it lands within approach_distance_m.
   double approach_stop_slack_m = 0.25;
+  /// The robot stops only where its own view shows the target; an approach cell it did not
+  /// stop at (not reached, or the target not in view from there) rules out the cells within
+  /// this of it for the next attempts.
+  double approach_retry_exclusion_m = 0.5;
+  /// A recognized target with no approach cell the robot can reach is set aside for this many
+  /// reasoning steps: it is not gone for, and the reasoner is not shown it, so it explores on
+  /// (it went for it and turned back and forth until the budget ran out).
+  int unreachable_target_steps = 20;
   /// The reasoner is told a room type is explored when the robot has stood in it and its
   /// frontiers on the map add up to less than this.
   double explored_room_max_frontier_m = 1.0;
