@@ -233,6 +233,23 @@ TEST(ObjectNavLoopTest, TheOracleReachesANearTargetWithoutCollision) {
   }
 }
 
+// tiny-val house 4, the laptop (eval objectnav --seed 9, episode 15): the oracle's moves ran into
+// a door jamb 445 times, where one near view had seen it and many far views had voted its cells
+// free floor. The checked moves keep clear of every cell a view saw an obstacle in.
+TEST(ObjectNavLoopTest, TheOracleDoesNotRunIntoAJambTheVotesCalledFree) {
+  TINY_VAL_OR_SKIP();
+  const auto episodes = Episodes(houses, 16, 9, 250, {1, 2, 3, 4});
+  ASSERT_EQ(episodes.size(), 16u);
+  const NavEpisodeRecord r = RunOne(houses, episodes[15], NavPolicy::kOracle);
+  EXPECT_EQ(r.collisions, 0) << r.message;
+  // By the votes alone it does.
+  const NavWorld world = NavWorld::Build(HouseOf(houses, episodes[15]));
+  NavLoopOptions o;
+  o.policy = NavPolicy::kOracle;
+  o.moves_avoid_any_obstacle_seen = false;
+  EXPECT_GT(RunObjectNavEpisode(episodes[15], world, nullptr, o).collisions, 0);
+}
+
 TEST(ObjectNavLoopTest, OursNeverCollidesAndTheSameEpisodeTwiceIsTheSameRecord) {
   TINY_VAL_OR_SKIP();
   const auto episodes = Episodes(houses, 2, 5, 60);

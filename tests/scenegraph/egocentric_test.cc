@@ -479,6 +479,28 @@ TEST(NavigationMap, GrowsAndKeepsCells) {
   EXPECT_EQ(map.trajectory_W().size(), 2u);
 }
 
+// A cell seen occupied once and as floor by many views is voted free, and occupied_views()
+// still says an obstacle was seen there (what the robot's checked moves keep clear of).
+TEST(NavigationMap, RemembersACellSeenOccupiedThatTheVotesCallFree) {
+  NavigationMap map;
+  const auto cam_at = [](const Vector2& c) {
+    Isometry3 X = Isometry3::Identity();
+    X.translation() = Vector3(c.x(), c.y(), 0.88);
+    return PinholeCamera(CameraIntrinsics{}, X);
+  };
+  const Vector2 jamb(1.02, 0.02);
+  EgocentricView near;
+  for (int k = 0; k < 4; ++k) near.obstacle_xy_W.push_back(jamb);
+  map.Integrate(near, cam_at({0, 0}));
+  ASSERT_EQ(map.At(jamb), MapCell::kOccupied);
+  EgocentricView far;
+  far.floor_xy_W.push_back(jamb);
+  for (int k = 0; k < 3; ++k) map.Integrate(far, cam_at({0, 0}));
+  EXPECT_EQ(map.At(jamb), MapCell::kFree);
+  const MapIndex c = map.IndexAt(jamb);
+  EXPECT_EQ(map.occupied_views()[size_t(c.row) * map.width() + c.col], 1);
+}
+
 TEST(HouseSensorLabels, NameEveryInstanceAndRoomFloors) {
   TINY_VAL_OR_SKIP(houses);
   const sim::HouseScene scene = sim::HouseScene::Build(houses[0]);

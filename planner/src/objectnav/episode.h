@@ -85,10 +85,13 @@ class NavEpisode {
 
   // --- helpers ---
   /// The map as a grid: occupied cells blocked, unknown ones when `unknown_blocks`.
-  solvers::OccupancyGrid MapGrid(bool unknown_blocks) const;
+  solvers::OccupancyGrid MapGrid(bool unknown_blocks, bool ever_occupied_blocks = false) const;
   /// The grid paths are planned on (NavLoopOptions::unknown_blocks; the oracle's unknown is
   /// free).
   solvers::OccupancyGrid PlanningGrid() const;
+  /// What a checked forward move keeps its clearance from (NavLoopOptions::unknown_blocks_moves,
+  /// moves_avoid_any_obstacle_seen).
+  solvers::OccupancyGrid MovesGrid() const;
   const sim::HouseAgentPose& estimate() const { return estimate_; }
   std::string TargetWords() const;
   void RecordDistanceGain(const Vector2& executed_F, NavStepRecord& step);

@@ -21,16 +21,22 @@ std::string Metres(double m) {
 
 }  // namespace
 
-solvers::OccupancyGrid NavEpisode::MapGrid(bool unknown_blocks) const {
+solvers::OccupancyGrid NavEpisode::MapGrid(bool unknown_blocks, bool ever_occupied_blocks) const {
   solvers::OccupancyGrid grid = solvers::OccupancyGrid::Empty(
       map_.width(), map_.height(), map_.resolution_m(), map_.origin_W());
   const std::vector<uint8_t>& cells = map_.cells();
+  const std::vector<uint16_t>& seen_occupied = map_.occupied_views();
   for (size_t i = 0; i < cells.size(); ++i) {
     const auto state = static_cast<scenegraph::MapCell>(cells[i]);
     grid.occupied[i] = state == scenegraph::MapCell::kOccupied ||
-                       (unknown_blocks && state == scenegraph::MapCell::kUnknown);
+                       (unknown_blocks && state == scenegraph::MapCell::kUnknown) ||
+                       (ever_occupied_blocks && seen_occupied[i] > 0);
   }
   return grid;
+}
+
+solvers::OccupancyGrid NavEpisode::MovesGrid() const {
+  return MapGrid(options_.unknown_blocks_moves, options_.moves_avoid_any_obstacle_seen);
 }
 
 solvers::OccupancyGrid NavEpisode::PlanningGrid() const {
@@ -98,7 +104,7 @@ FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, i
   while (actions < budget) {
     if (!BudgetLeft()) return FollowOutcome::kEpisodeOver;
     const solvers::OccupancyGrid grid = PlanningGrid();
-    const solvers::OccupancyGrid moves = MapGrid(options_.unknown_blocks_moves);
+    const solvers::OccupancyGrid moves = MovesGrid();
     // What the robot sees while it moves may block the rest of the path: replan then.
     for (size_t k = std::max<size_t>(next, 1); k < path.size(); ++k) {
       const Vector2 a = k == next ? estimate_.p_F : path[k - 1];
@@ -130,7 +136,7 @@ FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, i
         actions += std::abs(*k);
         if (over) return FollowOutcome::kEpisodeOver;
         // The turn showed more of the map: check the move again on it.
-        if (ForwardMoveIsSafe(estimate_, MapGrid(options_.unknown_blocks_moves), motion_)) {
+        if (ForwardMoveIsSafe(estimate_, MovesGrid(), motion_)) {
           if (!Act(sim::HouseAction::kMoveForward)) return FollowOutcome::kEpisodeOver;
           ++actions;
           peeked = false;

@@ -84,6 +84,10 @@ struct NavLoopOptions {
   /// swept disc must lie in floor the robot has seen or carved by its rays), with the rule
   /// that a cell already closer than the clearance may not come nearer.
   bool unknown_blocks_moves = true;
+  /// Forward moves also keep clear of every cell any view saw an obstacle in, whatever the views
+  /// agree on: the map fuses views by votes, and a door jamb seen occupied from near while the
+  /// floor beside it was seen from afar many times was voted free, and the robot ran into it.
+  bool moves_avoid_any_obstacle_seen = true;
   /// The robot's disc and the margin kept beyond it on the robot's own map (cells are 5 cm: a
   /// cell seen free can hide an obstacle's edge up to a cell away; the house world counts a
   /// collision when the robot's centre enters a cell whose centre is within its radius of an

@@ -112,6 +112,10 @@ class NavigationMap {
   const Vector2& origin_W() const { return origin_W_; }
   /// Row-major MapCell values (width x height).
   const std::vector<uint8_t>& cells() const { return cells_; }
+  /// Per cell (row-major, like cells()), the number of views that saw an obstacle in it: a cell
+  /// the views agree is free may still have been seen occupied (a door jamb seen from near, floor
+  /// beside it seen from afar).
+  const std::vector<uint16_t>& occupied_views() const { return occupied_views_; }
   bool InBounds(const MapIndex& c) const {
     return c.col >= 0 && c.row >= 0 && c.col < width_ && c.row < height_;
   }
