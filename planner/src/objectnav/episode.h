@@ -69,6 +69,10 @@ class NavEpisode {
 
   // --- executing (execute.cc) ---
   /// The geometric layer: snap, plan on the map, follow with checked moves, replan.
+  /// The nearest reachable floor to a subgoal that is not free: in this view, else seen by the
+  /// map within snap_map_radius_m; the planning clearance first, then the moves'.
+  std::optional<Vector2> SnapToReachable(const solvers::OccupancyGrid& grid,
+                                         const Vector2& goal) const;
   void ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step);
   /// The paper's setting: turn to the raw floor point and walk straight at it.
   void WalkStraight(const Vector2& p_F, NavStepRecord& step);

@@ -204,6 +204,36 @@ void NavEpisode::LookAround(NavStepRecord& step) {
   }
 }
 
+std::optional<Vector2> NavEpisode::SnapToReachable(const solvers::OccupancyGrid& grid,
+                                                   const Vector2& goal) const {
+  MotionOptions tight_options = motion_;
+  tight_options.planning_margin_m = tight_options.safety_margin_m;
+  const MotionOptions* const wide = &motion_;
+  const MotionOptions* const tight = &tight_options;
+  // The floor of this view, with the planning clearance, then the moves' clearance.
+  for (const MotionOptions* m : {wide, tight}) {
+    if (auto p = NearestReachable(grid, estimate_.p_F, goal, view_->floor_xy_W, *m)) return p;
+  }
+  // No floor in view is reachable (a strip between a bed and a wall): the floor the map has
+  // seen near the point.
+  std::vector<Vector2> seen_floor;
+  const double r = options_.snap_map_radius_m;
+  const solvers::GridCell lo = grid.CellAt(goal - Vector2::Constant(r));
+  const solvers::GridCell hi = grid.CellAt(goal + Vector2::Constant(r));
+  for (int row = lo.row; row <= hi.row; ++row) {
+    for (int col = lo.col; col <= hi.col; ++col) {
+      const solvers::GridCell c{col, row};
+      const Vector2 p = grid.CellCenter(c);
+      if (!grid.InBounds(c) || (p - goal).norm() > r) continue;
+      if (map_.At(p) == scenegraph::MapCell::kFree) seen_floor.push_back(p);
+    }
+  }
+  for (const MotionOptions* m : {wide, tight}) {
+    if (auto p = NearestReachable(grid, estimate_.p_F, goal, seen_floor, *m)) return p;
+  }
+  return std::nullopt;
+}
+
 void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
   switch (subgoal.kind) {
     case Subgoal::Kind::kTurnLeft: return Turn(sim::HouseAction::kTurnLeft, 3, step);
@@ -223,35 +253,7 @@ void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
   std::string how;
   if (free_here) path = PlanOnMap(goal, how);
   if (path.empty()) {
-    std::optional<Vector2> snapped =
-        NearestReachable(grid, estimate_.p_F, goal, view_->floor_xy_W, motion_);
-    if (!snapped) {
-      MotionOptions tight = motion_;
-      tight.planning_margin_m = tight.safety_margin_m;
-      snapped = NearestReachable(grid, estimate_.p_F, goal, view_->floor_xy_W, tight);
-    }
-    if (!snapped) {
-      // No floor in view is reachable (a strip between a bed and a wall): the floor the map
-      // has seen near the point.
-      std::vector<Vector2> seen_floor;
-      const double r = options_.snap_map_radius_m;
-      const solvers::GridCell lo = grid.CellAt(goal - Vector2::Constant(r));
-      const solvers::GridCell hi = grid.CellAt(goal + Vector2::Constant(r));
-      for (int row = lo.row; row <= hi.row; ++row) {
-        for (int col = lo.col; col <= hi.col; ++col) {
-          const solvers::GridCell c{col, row};
-          const Vector2 p = grid.CellCenter(c);
-          if (!grid.InBounds(c) || (p - goal).norm() > r) continue;
-          if (map_.At(p) == scenegraph::MapCell::kFree) seen_floor.push_back(p);
-        }
-      }
-      snapped = NearestReachable(grid, estimate_.p_F, goal, seen_floor, motion_);
-      if (!snapped) {
-        MotionOptions tight = motion_;
-        tight.planning_margin_m = tight.safety_margin_m;
-        snapped = NearestReachable(grid, estimate_.p_F, goal, seen_floor, tight);
-      }
-    }
+    const std::optional<Vector2> snapped = SnapToReachable(grid, goal);
     if (!snapped) {
       step.planning = free_here ? how : "unreachable: no reachable floor in view or near it";
       return Turn(sim::HouseAction::kTurnLeft, 3, step);
