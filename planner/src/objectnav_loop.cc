@@ -171,6 +171,15 @@ bool NavEpisode::Act(sim::HouseAction action) {
   return true;
 }
 
+bool NavEpisode::RestoreWalkingTilt() {
+  // At most the tilts the agent allows (30 degrees up to 60 down, 30-degree steps).
+  for (int i = 0; i < 5 && std::abs(agent_.pose().tilt_rad - camera_tilt_rad_) > 1e-9; ++i) {
+    const bool up = agent_.pose().tilt_rad < camera_tilt_rad_;
+    if (!Act(up ? sim::HouseAction::kLookUp : sim::HouseAction::kLookDown)) return false;
+  }
+  return true;
+}
+
 bool NavEpisode::SetAside(const Vector2& p_W) const {
   const int now = static_cast<int>(record_.log.size());
   for (const auto& [p, step] : unreachable_targets_) {
@@ -228,12 +237,7 @@ bool NavEpisode::OracleStopsHere(NavStepRecord& step) {
   if (!visible() && !oracle_closer_) {
     oracle_closer_ = true;
     oracle_field_ = DeepGoalField(world_.map, episode_.target_type, options_.oracle_closer_depth_m);
-    // Back to the navigation tilt (at most the tilts taken above).
-    for (int i = 0; i < 5 && std::abs(agent_.pose().tilt_rad - camera_tilt_rad_) > 1e-9; ++i) {
-      const bool up = agent_.pose().tilt_rad < camera_tilt_rad_;
-      if (!Act(up ? sim::HouseAction::kLookUp : sim::HouseAction::kLookDown)) return true;
-    }
-    return false;
+    return !RestoreWalkingTilt();  // true: the episode ended
   }
   Act(sim::HouseAction::kStop);
   step.outcome = "stopped at the target";

@@ -46,6 +46,13 @@ struct MotionOptions {
   void Validate() const;
   /// What a checked move keeps from blocked cells.
   double clearance_m() const { return robot_radius_m + safety_margin_m; }
+  /// These options with paths keeping only the moves' clearance (between furniture, where the
+  /// wider planning clearance finds no way).
+  MotionOptions Tight() const {
+    MotionOptions tight = *this;
+    tight.planning_margin_m = tight.safety_margin_m;
+    return tight;
+  }
   /// What planned paths and subgoals keep.
   double planning_clearance_m() const { return robot_radius_m + std::max(planning_margin_m, safety_margin_m); }
 };

@@ -42,14 +42,17 @@ class NavEpisode {
   bool BudgetLeft() const;
   /// The recognized target (a map object of the target's category), nullopt when none.
   std::optional<scenegraph::MapObject> RecognizedTarget() const;
-  /// Plans to a place within approach distance of the target, goes there, faces it, stops.
-  /// False when no such place is reachable on the map (exploration continues).
+  /// True when p_W is within approach_retry_exclusion_m of a target set aside in the last
+  /// unreachable_target_steps steps.
+  bool SetAside(const Vector2& p_W) const;
   /// Where to stop for a recognized target: a reachable cell seen free within the approach
   /// distance of its seen footprint, nearest by path (preferring one from which nothing occupied
   /// hides it, and one the stop slack nearer).
   std::optional<Vector2> ApproachCell(const scenegraph::MapObject& target);
   std::optional<Vector2> ApproachCell(const scenegraph::MapObject& target,
                                       const MotionOptions& motion);
+  /// Plans to ApproachCell, goes there, faces the target, stops where its own view shows it.
+  /// False when it did not stop (exploration continues).
   bool GoToTargetAndStop(const scenegraph::MapObject& target, NavStepRecord& step);
 
   /// NavPolicy::kOracle at a goal cell: faces the nearest instance, tilts until it shows,
@@ -82,6 +85,8 @@ class NavEpisode {
   /// Follows `path` with checked moves; the outcome.
   FollowOutcome Follow(const std::vector<Vector2>& path, int budget, int& actions);
   void LookAround(NavStepRecord& step);
+  /// Tilts back to the walking tilt; false when the episode ended on the way.
+  bool RestoreWalkingTilt();
   void Turn(sim::HouseAction turn, int times, NavStepRecord& step);
 
   // --- the reasoner's view (view.cc) ---
@@ -126,9 +131,6 @@ class NavEpisode {
   std::vector<Vector2> visited_subgoals_F_;
   /// Recognized targets with no approach cell on the map, and the step that found it.
   std::vector<std::pair<Vector2, int>> unreachable_targets_;
-  /// True when p_W is within approach_retry_exclusion_m of a target set aside in the last
-  /// unreachable_target_steps steps.
-  bool SetAside(const Vector2& p_W) const;
   /// Approach cells the robot went for and did not stop at (not reached, or the target not in
   /// view from there).
   std::vector<Vector2> failed_approaches_F_;

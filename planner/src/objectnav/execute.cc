@@ -48,10 +48,8 @@ std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how)
   if (!path.empty()) return path;
   // Where the robot has walked with the checked moves' clearance but cannot plan with the
   // wider planning one (between furniture), plan with the moves' clearance.
-  MotionOptions tight = motion_;
-  tight.planning_margin_m = tight.safety_margin_m;
   std::string tight_how;
-  path = PlanOnMap(p_F, tight_how, tight);
+  path = PlanOnMap(p_F, tight_how, motion_.Tight());
   if (!path.empty()) how = tight_how + " (tight)";
   return path;
 }
@@ -145,27 +143,6 @@ FollowOutcome NavEpisode::Follow(const std::vector<Vector2>& path, int budget, i
         }
       }
       ++record_.refused_moves;
-      if (std::getenv("NAVDBG")) {
-        const Vector2 a = estimate_.p_F;
-        std::fprintf(stderr, "REFUSED at (%.3f,%.3f) yaw %.0f tilt %.0f:", a.x(), a.y(),
-                     estimate_.yaw_rad * 57.3, estimate_.tilt_rad * 57.3);
-        const auto& cells = map_.cells();
-        for (int r = -8; r <= 8; ++r)
-          for (int c = -8; c <= 8; ++c) {
-            const Vector2 q = a + map_.resolution_m() * Vector2(c, r);
-            const solvers::GridCell g = moves.CellAt(q);
-            if (!moves.InBounds(g) || !moves.IsBlocked(g)) continue;
-            if ((moves.CellCenter(g) -
-                 (a + 0.125 * Vector2(std::cos(estimate_.yaw_rad), std::sin(estimate_.yaw_rad))))
-                    .norm() > 0.4)
-              continue;
-            std::fprintf(
-                stderr, " [%d,%d %s]", c, r,
-                cells[g.row * moves.width + g.col] == (uint8_t)scenegraph::MapCell::kUnknown ? "U"
-                                                                                             : "O");
-          }
-        std::fprintf(stderr, "\n");
-      }
       return FollowOutcome::kBlocked;
     }
     if (!action) return FollowOutcome::kReached;
@@ -206,8 +183,7 @@ void NavEpisode::LookAround(NavStepRecord& step) {
 
 std::optional<Vector2> NavEpisode::SnapToReachable(const solvers::OccupancyGrid& grid,
                                                    const Vector2& goal) const {
-  MotionOptions tight_options = motion_;
-  tight_options.planning_margin_m = tight_options.safety_margin_m;
+  const MotionOptions tight_options = motion_.Tight();
   const MotionOptions* const wide = &motion_;
   const MotionOptions* const tight = &tight_options;
   // The floor of this view, with the planning clearance, then the moves' clearance.
@@ -331,9 +307,7 @@ void NavEpisode::RecordDistanceGain(const Vector2& executed_F, NavStepRecord& st
 std::optional<Vector2> NavEpisode::ApproachCell(const scenegraph::MapObject& target) {
   if (std::optional<Vector2> cell = ApproachCell(target, motion_)) return cell;
   // Between furniture where only the moves' clearance fits (as PlanOnMap falls back to).
-  MotionOptions tight = motion_;
-  tight.planning_margin_m = tight.safety_margin_m;
-  return ApproachCell(target, tight);
+  return ApproachCell(target, motion_.Tight());
 }
 
 std::optional<Vector2> NavEpisode::ApproachCell(const scenegraph::MapObject& target,
@@ -464,11 +438,7 @@ bool NavEpisode::GoToTargetAndStop(const scenegraph::MapObject& target, NavStepR
     // Not from here (a television on the far side of the wall it was seen through): back to
     // the walking tilt; the next attempt takes another cell.
     step.planning += "; the " + TargetWords() + " is not in view from there";
-    for (int i = 0; i < 5 && std::abs(agent_.pose().tilt_rad - camera_tilt_rad_) > 1e-9; ++i) {
-      const bool up = agent_.pose().tilt_rad < camera_tilt_rad_;
-      if (!Act(up ? sim::HouseAction::kLookUp : sim::HouseAction::kLookDown)) return true;
-    }
-    return false;
+    return !RestoreWalkingTilt();  // true: the episode ended
   }
   failed_approaches_F_.pop_back();
   Act(sim::HouseAction::kStop);
