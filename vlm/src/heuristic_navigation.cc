@@ -86,10 +86,24 @@ struct Context {
   bool known_target = false;       // the priors have the target type
   std::set<std::string> explored;  // canonical room types already explored
   double unknown_prior = 0.5;      // the prior of a room whose type is unknown
-  // The previous answer's turn, if it was one: a remembered frontier is not turned to the other
-  // way right after (a 90-degree turn from one frontier and back to another looped).
-  std::optional<ViewAdjustment> last_turn;
+  // The previous answer's view adjustment, if it was one: no look around right after one, and
+  // a remembered frontier is not turned to the other way right after a turn (a 90-degree turn
+  // from one frontier and back to another looped).
+  std::optional<ViewAdjustment> last_adjustment;
 };
+
+bool JustLookedAround(const Context& c) {
+  return c.last_adjustment == ViewAdjustment::kLookAround;
+}
+
+// The previous answer's turn (left or right), if it was one.
+std::optional<ViewAdjustment> LastTurn(const Context& c) {
+  if (c.last_adjustment == ViewAdjustment::kTurnLeft ||
+      c.last_adjustment == ViewAdjustment::kTurnRight) {
+    return c.last_adjustment;
+  }
+  return std::nullopt;
+}
 
 bool IsExplored(const Context& c, const std::string& room_type) {
   return !room_type.empty() && c.explored.count(CanonicalTypeName(room_type)) > 0;
@@ -214,7 +228,7 @@ std::optional<NavigationCandidate> BestRememberedFrontier(const Context& c) {
     const auto& f = c.view.remembered_frontiers[i];
     if (std::abs(f.bearing_rad) < c.o.min_turn_bearing_rad) continue;  // ahead, hidden
     const ViewAdjustment turn = TurnTowards(f.bearing_rad);
-    if (c.last_turn && *c.last_turn != turn) continue;  // back where it just turned from
+    if (const auto last = LastTurn(c); last && *last != turn) continue;  // turned from just now
     NavigationCandidate n =
         Scored(c, NavigationPlaceKind::kRememberedFrontier, static_cast<int>(i), f.room_type, 1.0,
                f.distance_m, SizeFactor(c.o, f.size_m), false);
@@ -407,10 +421,6 @@ std::optional<ViewAdjustment> LastAdjustment(const std::vector<std::string>& his
   return last->adjustment;
 }
 
-bool JustLookedAround(const std::vector<std::string>& history) {
-  return LastAdjustment(history) == ViewAdjustment::kLookAround;
-}
-
 HeuristicNavigationChoice GoTo(const Context& c, const NavigationCandidate& n,
                                const std::string& reason_prefix) {
   HeuristicNavigationChoice out;
@@ -433,9 +443,9 @@ HeuristicNavigationChoice Adjust(const Context& c, ViewAdjustment a, const std::
 }
 
 // Nothing promising in view: the remembered frontier, a look around, or the best place anyway.
-HeuristicNavigationChoice WhenNothingPromising(const Context& c,
-                                               const std::vector<NavigationCandidate>& in_view,
-                                               const std::vector<std::string>& history) {
+HeuristicNavigationChoice WhenNothingPromising(
+    const Context& c, const std::vector<NavigationCandidate>& in_view,
+    const std::optional<NavigationCandidate>& remembered) {
   std::string in_view_reason = "nothing navigable is in view";
   if (!in_view.empty()) {
     in_view_reason = "nothing in view is promising (at best " +
@@ -445,7 +455,6 @@ HeuristicNavigationChoice WhenNothingPromising(const Context& c,
                           : " into the " + RoomWords(in_view[0].leads_to)) +
                      ")";
   }
-  const auto remembered = BestRememberedFrontier(c);
   const double best_in_view = in_view.empty() ? -1.0 : in_view[0].effective_prior;
   if (remembered && remembered->effective_prior > best_in_view) {
     const auto& f = c.view.remembered_frontiers[static_cast<size_t>(remembered->index)];
@@ -457,7 +466,7 @@ HeuristicNavigationChoice WhenNothingPromising(const Context& c,
     out.chosen = *remembered;
     return out;
   }
-  if (!JustLookedAround(history)) {
+  if (!JustLookedAround(c)) {
     return Adjust(c, ViewAdjustment::kLookAround,
                   in_view_reason + " and I remember no better frontier");
   }
@@ -510,15 +519,12 @@ Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
   const RoomPriors& priors =
       options.room_priors != nullptr ? *options.room_priors : RoomPriors::Embedded();
   Context c{view, priors, options.navigation, CanonicalTypeName(view.target_object), false,
-            {},   0.5};
+            {},   0.5,     std::nullopt};
   c.known_target = priors.HasObjectType(view.target_object);
   for (const auto& r : view.rooms_visited)
     if (!r.empty()) c.explored.insert(CanonicalTypeName(r));
   c.unknown_prior = UnknownRoomPrior(c);
-  if (const auto last = LastAdjustment(history);
-      last == ViewAdjustment::kTurnLeft || last == ViewAdjustment::kTurnRight) {
-    c.last_turn = last;
-  }
+  c.last_adjustment = LastAdjustment(history);
 
   for (size_t i = 0; i < view.visible_objects.size(); ++i) {
     if (CanonicalTypeName(view.visible_objects[i].first) != c.key) continue;
@@ -560,7 +566,7 @@ Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
   HeuristicNavigationChoice out;
   // A room not looked around yet: the full circle shows what the single view misses (a turn
   // costs no path length).
-  if (c.o.look_around_new_rooms && !view.looked_around_here && !JustLookedAround(history)) {
+  if (c.o.look_around_new_rooms && !view.looked_around_here && !JustLookedAround(c)) {
     out = Adjust(c, ViewAdjustment::kLookAround,
                  "I have not looked around " +
                      (view.current_room_type.empty() ? std::string("here")
@@ -570,8 +576,9 @@ Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
     return out;
   }
   const auto remembered = BestRememberedFrontier(c);
-  if (!in_view.empty() && in_view[0].effective_prior >= c.o.min_promising_prior && remembered &&
-      remembered->effective_prior >= c.o.min_promising_prior &&
+  const bool promising_in_view =
+      !in_view.empty() && in_view[0].effective_prior >= c.o.min_promising_prior;
+  if (promising_in_view && remembered && remembered->effective_prior >= c.o.min_promising_prior &&
       remembered->score * c.o.remembered_turn_factor > in_view[0].score) {
     const auto& f = c.view.remembered_frontiers[static_cast<size_t>(remembered->index)];
     std::string where = "the frontier I remember " +
@@ -580,11 +587,11 @@ Result<HeuristicNavigationChoice> PlanNavigation(const NavigationView& view,
                         " and promises more than " + ShortPlace(c, in_view[0]);
     out = Adjust(c, TurnTowards(f.bearing_rad), where);
     out.chosen = *remembered;
-  } else if (!in_view.empty() && in_view[0].effective_prior >= c.o.min_promising_prior) {
+  } else if (promising_in_view) {
     out = GoTo(c, in_view[0], "");
     if (in_view.size() > 1) out.thought += RunnerUpClause(c, in_view[0], in_view[1]);
   } else {
-    out = WhenNothingPromising(c, in_view, history);
+    out = WhenNothingPromising(c, in_view, remembered);
   }
   out.in_view = in_view;
   return out;
