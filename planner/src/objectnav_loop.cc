@@ -16,9 +16,6 @@
 namespace spatialcot::planner {
 namespace {
 
-// Reasoning-step frames kept per episode (keep_images): enough for a report's strip.
-constexpr size_t kMaxKeptFrames = 16;
-
 double Ms(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -51,6 +48,7 @@ void NavLoopOptions::Validate() const {
   auto check = [](bool ok, const char* what) {
     if (!ok) throw std::invalid_argument(std::string("NavLoopOptions: ") + what);
   };
+  check(max_kept_frames >= 0, "max_kept_frames must be >= 0");
   check(look_down_steps >= 0 && look_down_steps <= 2, "look_down_steps must be in [0, 2]");
   check(robot_radius_m > 0.0 && safety_margin_m >= 0.0 && planning_margin_m >= 0.0,
         "robot_radius_m must be > 0, safety_margin_m and planning_margin_m >= 0");
@@ -244,28 +242,47 @@ bool NavEpisode::OracleStopsHere(NavStepRecord& step) {
   return true;
 }
 
+void NavEpisode::LogStep(NavStepRecord step) {
+  record_.log.push_back(std::move(step));
+  if (options_.observer == nullptr) return;
+  NavStepState state;
+  state.p_F = agent_.pose().p_F;
+  state.yaw_rad = agent_.pose().yaw_rad;
+  state.trajectory_F = record_.trajectory_F;
+  for (const SceneFrontier& f : map_.Frontiers()) state.frontiers_F.push_back(f.free_point_F.head<2>());
+  for (const scenegraph::MapObject& o : map_.objects()) {
+    state.seen_objects_F.emplace_back(o.category, o.p_W.head<2>());
+  }
+  state.actions = agent_.steps();
+  options_.observer->OnNavStep(record_.log.back(), state);
+}
+
 NavEpisodeRecord NavEpisode::Run() {
   Observe();
   for (int i = 0; i < options_.look_down_steps; ++i) Act(sim::HouseAction::kLookDown);
   camera_tilt_rad_ = agent_.pose().tilt_rad;
   int step_index = 0;
   while (BudgetLeft()) {
+    if (options_.observer != nullptr && options_.observer->Cancelled()) {
+      record_.message = "cancelled";
+      break;
+    }
     NavStepRecord step;
     step.step = step_index++;
     step.action_index = agent_.steps();
     if (options_.policy == NavPolicy::kOracle && OracleStopsHere(step)) {
-      record_.log.push_back(std::move(step));
+      LogStep(std::move(step));
       break;
     }
     if (const auto target = RecognizedTarget()) {
       step.parsed_action = "target";
       if (GoToTargetAndStop(*target, step)) {
-        record_.log.push_back(std::move(step));
+        LogStep(std::move(step));
         break;
       }
     }
     Subgoal subgoal = ChooseSubgoal(step);
-    if (options_.keep_images && record_.log.size() < kMaxKeptFrames) {
+    if (options_.keep_images && record_.log.size() < static_cast<size_t>(options_.max_kept_frames)) {
       step.frame = DrawStepFrame(observation_->rgb, camera_estimate_, subgoal.image_norm,
                                  subgoal.floor_F,
                                  "step " + std::to_string(step.step) + ": " + step.parsed_action);
@@ -278,7 +295,7 @@ NavEpisodeRecord NavEpisode::Run() {
       step.outcome += step.outcome.empty() ? "no progress: turned" : "; no progress: turned";
     }
     step.actions = agent_.steps() - step.action_index;
-    record_.log.push_back(std::move(step));
+    LogStep(std::move(step));
   }
   // The end: the world's judgement (ground truth) of where the agent stopped and what it saw.
   record_.steps = agent_.steps();

@@ -81,7 +81,21 @@ struct Episode {
   const LoopOptions& options;
   PerceptionMemory memory;  // what the last observation saw
   EpisodeRecord& record;
+
+  // Adds a record to the log and tells the observer.
+  void Log(StepRecord step) {
+    record.log.push_back(std::move(step));
+    if (options.observer != nullptr) options.observer->OnTabletopStep(record.log.back(), world.scene());
+  }
 };
+
+std::vector<PlannedMoveRecord> PlanRecords(const std::vector<RefinedMove>& planned) {
+  std::vector<PlannedMoveRecord> plan;
+  for (const RefinedMove& m : planned) {
+    plan.push_back({m.object_id, m.category, m.from, m.to, m.outline_to});
+  }
+  return plan;
+}
 
 // Executes the moves of one answer: the refined plan (each move revalidated, from the second on
 // a fresh observation, and stopped when it no longer holds) or, without refinement, the answer's
@@ -131,7 +145,7 @@ void ExecutePlan(Episode& e, const SceneGraph& graph, const sim::Observation& ob
       next.prompt_id = step.prompt_id;
       next.parsed_action = "(continuing the refined plan)";
       next.refinement = "planned move " + std::to_string(k + 1) + " of " + std::to_string(n);
-      e.record.log.push_back(std::move(step));
+      e.Log(std::move(step));
       step = std::move(next);
     }
     if (checked) execute = checked->move;
@@ -153,7 +167,7 @@ void ExecutePlan(Episode& e, const SceneGraph& graph, const sim::Observation& ob
                checked->top_m, checked->on_graph_id);
     }
   }
-  e.record.log.push_back(std::move(step));
+  e.Log(std::move(step));
 }
 
 // One reasoner call and what follows from it. Returns false when the episode ends (the
@@ -170,7 +184,7 @@ bool RunStep(Episode& e, const TabletopTask& task, vlm::Reasoner& reasoner, int 
   if (!graph.ok()) {
     e.record.message = "perception failed: " + graph.status().message();
     step.result = e.record.message;
-    e.record.log.push_back(std::move(step));
+    e.Log(std::move(step));
     return false;
   }
 
@@ -192,21 +206,22 @@ bool RunStep(Episode& e, const TabletopTask& task, vlm::Reasoner& reasoner, int 
     ++e.record.reasoner_errors;
     step.parsed_action = "error: " + out.status().message();
     step.result = "no action";
-    e.record.log.push_back(std::move(step));
+    e.Log(std::move(step));
     return true;
   }
   step.raw_answer = out->raw_text;
+  step.thought = out->thought;
   if (out->action == vlm::ActionKind::kDone) {
     step.parsed_action = "done";
     step.result = "done";
     e.record.said_done = true;
-    e.record.log.push_back(std::move(step));
+    e.Log(std::move(step));
     return false;
   }
   if (out->action != vlm::ActionKind::kMove || !out->move) {
     ++e.record.reasoner_errors;
     step.parsed_action = "error: the answer is neither a move nor done";
-    e.record.log.push_back(std::move(step));
+    e.Log(std::move(step));
     return true;
   }
   step.proposed = *out->move;
@@ -218,11 +233,12 @@ bool RunStep(Episode& e, const TabletopTask& task, vlm::Reasoner& reasoner, int 
     if (!refined.ok()) {
       step.refinement = "not executed: " + refined.status().message();
       step.result = "skipped";
-      e.record.log.push_back(std::move(step));
+      e.Log(std::move(step));
       return true;
     }
     planned = std::move(refined->moves);
     step.refinement = refined->note;
+    step.plan = PlanRecords(planned);
   } else {
     step.refinement = "off";
   }
@@ -237,6 +253,7 @@ Json ToJson(const StepRecord& s) {
          {"prompt_id", s.prompt_id},
          {"prompt", s.prompt},
          {"raw_answer", s.raw_answer},
+         {"thought", s.thought},
          {"parsed_action", s.parsed_action},
          {"refinement", s.refinement},
          {"result", s.result}};
@@ -246,6 +263,17 @@ Json ToJson(const StepRecord& s) {
   };
   j["proposed"] = s.proposed ? move_json(*s.proposed) : Json(nullptr);
   j["executed"] = s.executed ? move_json(*s.executed) : Json(nullptr);
+  Json plan = Json::array();
+  for (const PlannedMoveRecord& m : s.plan) {
+    Json outline = Json::array();
+    for (const Vector2& p : m.outline_to_T) outline.push_back({p.x(), p.y()});
+    plan.push_back({{"object", m.object_id},
+                    {"category", m.category},
+                    {"from", {m.from_T.x, m.from_T.y, m.from_T.yaw_rad}},
+                    {"to", {m.to_T.x, m.to_T.y, m.to_T.yaw_rad}},
+                    {"outline_to", outline}});
+  }
+  j["plan"] = plan;
   return j;
 }
 
@@ -289,11 +317,24 @@ StepRecord StepFromJson(const Json& j) {
   s.prompt_id = j.at("prompt_id").get<std::string>();
   s.prompt = j.at("prompt").get<std::string>();
   s.raw_answer = j.at("raw_answer").get<std::string>();
+  s.thought = j.value("thought", std::string());
   s.parsed_action = j.at("parsed_action").get<std::string>();
   s.refinement = j.at("refinement").get<std::string>();
   s.result = j.at("result").get<std::string>();
   s.proposed = MoveFromJson(j.at("proposed"));
   s.executed = MoveFromJson(j.at("executed"));
+  for (const Json& m : j.value("plan", Json::array())) {
+    PlannedMoveRecord r;
+    r.object_id = m.at("object").get<std::string>();
+    r.category = m.at("category").get<std::string>();
+    const auto pose = [](const Json& a) {
+      return Pose2{a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()};
+    };
+    r.from_T = pose(m.at("from"));
+    r.to_T = pose(m.at("to"));
+    for (const Json& p : m.at("outline_to")) r.outline_to_T.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+    s.plan.push_back(std::move(r));
+  }
   return s;
 }
 
@@ -343,6 +384,10 @@ EpisodeRecord RunTabletopEpisode(const TabletopTask& task, vlm::Reasoner& reason
   std::vector<std::string> history;
   const int max_calls = task.step_limit + options.extra_reasoner_calls;
   for (int call = 0; call < max_calls && !world.finished(); ++call) {
+    if (options.observer != nullptr && options.observer->Cancelled()) {
+      record.message = "cancelled";
+      break;
+    }
     if (!RunStep(episode, task, reasoner, call, history)) break;
   }
 

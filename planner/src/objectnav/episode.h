@@ -32,6 +32,8 @@ class NavEpisode {
   NavEpisode(const sim::ObjectNavEpisode& episode, const NavWorld& world, vlm::Reasoner* reasoner,
              const NavLoopOptions& options);
   NavEpisodeRecord Run();
+  /// Adds a step to the log and tells the observer (NavLoopOptions::observer).
+  void LogStep(NavStepRecord step);
 
   // --- steps (objectnav_loop.cc) ---
   /// Renders the true pose, perceives from the odometry pose and integrates into the map.

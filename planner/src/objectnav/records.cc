@@ -32,6 +32,7 @@ NavStepRecord StepFromJson(const Json& j) {
   s.action_index = j.at("action_index").get<int>();
   s.prompt_id = j.at("prompt_id").get<std::string>();
   s.raw_answer = j.at("raw_answer").get<std::string>();
+  s.thought = j.value("thought", std::string());
   s.parsed_action = j.at("parsed_action").get<std::string>();
   s.proposed_norm = OptionalPointFrom(j.at("proposed"));
   s.subgoal_F = OptionalPointFrom(j.at("subgoal_F"));
@@ -84,6 +85,7 @@ Json ToJson(const NavStepRecord& step) {
       {"action_index", step.action_index},
       {"prompt_id", step.prompt_id},
       {"raw_answer", step.raw_answer},
+      {"thought", step.thought},
       {"parsed_action", step.parsed_action},
       {"proposed", OptionalPoint(step.proposed_norm)},
       {"subgoal_F", OptionalPoint(step.subgoal_F)},

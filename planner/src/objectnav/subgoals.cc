@@ -86,6 +86,7 @@ Subgoal NavEpisode::AskReasoner(NavStepRecord& step) {
   }
   const vlm::ReasonerOutput& out = *turn.output;
   step.raw_answer = out.raw_text;
+  step.thought = out.thought;
   if (out.action == vlm::ActionKind::kAdjustView && out.adjustment) {
     switch (*out.adjustment) {
       case vlm::ViewAdjustment::kTurnLeft:

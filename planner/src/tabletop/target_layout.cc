@@ -477,6 +477,9 @@ Result<Refined> SequenceAndValidate(const TabletopScene& perceived, const Tablet
       rm.support_category = state.Get(*m.to_on).category;
     }
     rm.reason = m.reason;
+    TableObject placed = state.Get(m.object_id);
+    placed.pose = m.to;
+    rm.outline_to = placed.Outline(16);
     refined.moves.push_back(rm);
     SPATIALCOT_ASSIGN_OR_RETURN(state, solvers::ApplyMove(state, m));
   }

@@ -28,6 +28,8 @@ struct RefinedMove {
   std::optional<Pose2> support_pose;
   std::optional<std::string> support_category;
   std::string reason;
+  /// The object's footprint at `to` (T).
+  Polygon2 outline_to;
 };
 
 /// A refined plan and what the refinement did, for the step log.

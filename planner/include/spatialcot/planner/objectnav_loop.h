@@ -17,6 +17,7 @@
 #include "spatialcot/core/geometry.h"
 #include "spatialcot/core/image.h"
 #include "spatialcot/core/io.h"
+#include "spatialcot/planner/observer.h"
 #include "spatialcot/planner/perception.h"
 #include "spatialcot/sim/house.h"
 #include "spatialcot/sim/house_episodes.h"
@@ -155,6 +156,11 @@ struct NavLoopOptions {
   int dg_rows = 10;
   /// Keep the reasoning frames (with the proposed point drawn) and the robot's map picture.
   bool keep_images = false;
+  /// Reasoning frames kept at most (keep_images): 16 fill a report's strip.
+  int max_kept_frames = 16;
+  /// Told each step as it ends, and asked before each reasoning step whether to stop
+  /// (non-owning; may be null).
+  EpisodeObserver* observer = nullptr;
   sim::HouseRenderOptions render;
   /// Throws std::invalid_argument naming the bad option.
   void Validate() const;
@@ -168,6 +174,8 @@ struct NavStepRecord {
   std::string prompt_id;
   std::string prompt;
   std::string raw_answer;
+  /// The answer's rationale, empty when it gave none.
+  std::string thought;
   /// "go to (0.42, 0.71)", "turn left", "look around", "target", "error: ...".
   std::string parsed_action;
   std::optional<Vector2> proposed_norm;

@@ -14,6 +14,7 @@
 #include "spatialcot/core/image.h"
 #include "spatialcot/core/io.h"
 #include "spatialcot/core/tabletop.h"
+#include "spatialcot/planner/observer.h"
 #include "spatialcot/planner/perception.h"
 #include "spatialcot/vlm/reasoner.h"
 
@@ -51,7 +52,20 @@ struct LoopOptions {
   }
   /// Keep the per-step images (observation with overlays) in the record.
   bool keep_images = false;
+  /// Told each record as it is added, and asked before each reasoning step whether to stop
+  /// (non-owning; may be null).
+  EpisodeObserver* observer = nullptr;
   void Validate() const;
+};
+
+/// One move of a step's refined plan: the perceived object (scene-graph id and category), where
+/// it is and where the plan puts it (T, metres), and its footprint there.
+struct PlannedMoveRecord {
+  std::string object_id;
+  std::string category;
+  Pose2 from_T;
+  Pose2 to_T;
+  Polygon2 outline_to_T;
 };
 
 /// One step of an episode.
@@ -60,12 +74,16 @@ struct StepRecord {
   std::string prompt_id;
   std::string prompt;
   std::string raw_answer;
+  /// The answer's rationale ("Thought: ..."), empty when it gave none.
+  std::string thought;
   /// "move (0.31, 0.62) to (0.55, 0.40)", "done", or "error: ...".
   std::string parsed_action;
   std::optional<vlm::ImageMove> proposed;
   std::optional<vlm::ImageMove> executed;
   /// What the geometric layer did ("refined: ...", "infeasible: ...", "kept").
   std::string refinement;
+  /// The refined plan of the answer (on its first record; empty without refinement).
+  std::vector<PlannedMoveRecord> plan;
   /// The world's answer ("ok", "collision: ...", "invalid start: ...", "done").
   std::string result;
   /// Observation with overlays (when LoopOptions::keep_images).
