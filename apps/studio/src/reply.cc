@@ -1,0 +1,115 @@
+#include "reply.h"
+
+namespace spatialcot::studio {
+
+Reply Reply::Error(int status, const std::string& code, const std::string& message) {
+  return {status, Json{{"error", {{"code", code}, {"message", message}}}}};
+}
+
+Reply Reply::From(const Status& status) {
+  switch (status.code()) {
+    case StatusCode::kOk:
+      return Ok(Json::object());
+    case StatusCode::kInvalidArgument:
+    case StatusCode::kOutOfRange:
+      return Error(400, "invalid_argument", status.message());
+    case StatusCode::kNotFound:
+      return Error(404, "not_found", status.message());
+    case StatusCode::kFailedPrecondition:
+      return Error(409, "failed_precondition", status.message());
+    case StatusCode::kInfeasible:
+      return Error(422, "infeasible", status.message());
+    case StatusCode::kUnavailable:
+      return Error(503, "unavailable", status.message());
+    case StatusCode::kIoError:
+      return Error(500, "io_error", status.message());
+    case StatusCode::kInternal:
+      break;
+  }
+  return Error(500, "internal", status.message());
+}
+
+std::string ErrorCodeOfHttpStatus(int status) {
+  switch (status) {
+    case 400:
+      return "invalid_argument";
+    case 403:
+      return "permission_denied";
+    case 404:
+      return "not_found";
+    case 405:
+      return "method_not_allowed";
+    case 409:
+      return "failed_precondition";
+    case 413:
+      return "payload_too_large";
+    case 414:
+      return "uri_too_long";
+    case 422:
+      return "infeasible";
+    case 429:
+      return "resource_exhausted";
+    default:
+      return status >= 500 ? "internal" : "invalid_argument";
+  }
+}
+
+namespace {
+
+template <typename T, typename Check>
+Result<T> Field(const Json& body, const std::string& name, T fallback, Check is_type,
+                const char* expected) {
+  if (!body.is_object() || !body.contains(name) || body.at(name).is_null()) return fallback;
+  const Json& v = body.at(name);
+  if (!is_type(v)) {
+    return InvalidArgumentError("field '" + name + "': expected " + expected + ", got " + v.dump());
+  }
+  return v.get<T>();
+}
+
+}  // namespace
+
+Result<int> IntField(const Json& body, const std::string& name, int fallback) {
+  return Field<int>(
+      body, name, fallback,
+      [](const Json& v) {
+        return v.is_number_integer() ||
+               (v.is_number_float() && v.get<double>() == static_cast<int>(v.get<double>()));
+      },
+      "an integer");
+}
+
+Result<double> NumberField(const Json& body, const std::string& name, double fallback) {
+  return Field<double>(body, name, fallback, [](const Json& v) { return v.is_number(); },
+                       "a number");
+}
+
+Result<bool> BoolField(const Json& body, const std::string& name, bool fallback) {
+  return Field<bool>(body, name, fallback, [](const Json& v) { return v.is_boolean(); },
+                     "true or false");
+}
+
+Result<std::string> StringField(const Json& body, const std::string& name,
+                                const std::string& fallback) {
+  return Field<std::string>(body, name, fallback, [](const Json& v) { return v.is_string(); },
+                            "a string");
+}
+
+Result<Json> ObjectField(const Json& body, const std::string& name) {
+  if (!body.is_object() || !body.contains(name)) {
+    return InvalidArgumentError("field '" + name + "' is missing");
+  }
+  if (!body.at(name).is_object()) {
+    return InvalidArgumentError("field '" + name + "': expected an object");
+  }
+  return body.at(name);
+}
+
+std::string PngDataUrl(const ImageRgb8& image) {
+  if (image.width <= 0 || image.height <= 0) return "";
+  const Result<std::vector<uint8_t>> png = EncodePng(image);
+  if (!png.ok()) return "";
+  return "data:image/png;base64," + Base64Encode(*png);
+}
+
+}  // namespace spatialcot::studio
