@@ -27,11 +27,16 @@ target_compile_definitions(fuzz_replay_test PRIVATE
     SPATIALCOT_FUZZ_CORPUS_DIR="${PROJECT_SOURCE_DIR}/fuzz/corpus")
 
 # One folder (and one test executable) per module.
-foreach(_module sim scenegraph solvers vlm planner datagen)
+foreach(_module sim scenegraph solvers vlm planner datagen apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_module}/CMakeLists.txt)
     add_subdirectory(${_module})
   endif()
 endforeach()
+
+# The studio's page in headless Chromium (Playwright; docs/studio.md).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/studio/CMakeLists.txt)
+  add_subdirectory(studio)
+endif()
 
 # A downstream project builds against a staged install: find_package(SpatialCoT).
 add_test(NAME install_consumer
