@@ -13,11 +13,17 @@ foreach(_module core vlm solvers scenegraph sim)
   spatialcot_set_warnings(spatialcot_fuzz_${_module})
 endforeach()
 
+# The studio's request bodies (apps/studio; its private handlers).
+add_library(spatialcot_fuzz_studio STATIC src/studio_targets.cc)
+target_link_libraries(spatialcot_fuzz_studio PUBLIC spatialcot_fuzz_common spatialcot_studio)
+target_include_directories(spatialcot_fuzz_studio PRIVATE ${PROJECT_SOURCE_DIR}/apps/studio/src)
+spatialcot_set_warnings(spatialcot_fuzz_studio)
+
 # Every target, with the registry AllFuzzTargets().
 add_library(spatialcot_fuzz_targets STATIC src/registry.cc)
 target_link_libraries(spatialcot_fuzz_targets PUBLIC
   spatialcot_fuzz_core spatialcot_fuzz_vlm spatialcot_fuzz_solvers spatialcot_fuzz_scenegraph
-  spatialcot_fuzz_sim)
+  spatialcot_fuzz_sim spatialcot_fuzz_studio)
 spatialcot_set_warnings(spatialcot_fuzz_targets)
 
 # target:module of each fuzzer (fuzz/<target>_fuzzer.cc, seeds in fuzz/corpus/<target>/).
@@ -26,7 +32,8 @@ set(_fuzzers
   vlm_answer:vlm replay_file:vlm room_priors:vlm
   placement_json:solvers movingai_map:solvers movingai_scenario:solvers
   cloud_pcd:scenegraph cloud_ply:scenegraph
-  task_json:sim house_json:sim asset_database:sim)
+  task_json:sim house_json:sim asset_database:sim
+  studio_request:studio)
 
 if(SPATIALCOT_BUILD_FUZZERS)
   add_custom_target(spatialcot_fuzzers)

@@ -53,15 +53,15 @@ SCENE = {
               "height_m": 0.75},
     "objects": [
         {"id": "plate_1", "category": "plate", "shape": "cylinder", "size_m": [0.241, 0.241, 0.028],
-         "pose": {"x": -0.5207, "y": 0.2605, "yaw": 0.0}, "on": None},
+         "pose": {"x": -0.5207, "y": 0.2605, "yaw_rad": 0.0}, "on": None},
         {"id": "bottle_1", "category": "bottle", "shape": "cylinder",
-         "size_m": [0.071, 0.071, 0.206], "pose": {"x": 0.0037, "y": 0.2545, "yaw": 0.0}, "on": None},
+         "size_m": [0.071, 0.071, 0.206], "pose": {"x": 0.0037, "y": 0.2545, "yaw_rad": 0.0}, "on": None},
         {"id": "laptop_1", "category": "laptop", "shape": "box", "size_m": [0.312, 0.227, 0.022],
          "pose": {"x": 0.1722, "y": -0.1475, "yaw": -0.03}, "on": None}]}
 STACKED = json.loads(json.dumps(SCENE))
 STACKED["objects"].append(
     {"id": "apple_1", "category": "apple", "shape": "cylinder", "size_m": [0.08, 0.08, 0.08],
-     "pose": {"x": -0.5207, "y": 0.2605, "yaw": 0.0}, "on": "plate_1"})
+     "pose": {"x": -0.5207, "y": 0.2605, "yaw_rad": 0.0}, "on": "plate_1"})
 write("scene_json", "docs-sim", json.dumps(SCENE, indent=1))
 write("scene_json", "stacked", json.dumps(STACKED))
 TASK = {"id": "L1-single_relation-4", "level": 1, "family": "single_relation", "seed": 4,
@@ -189,3 +189,31 @@ for x, y, z, _, _ in PTS[:3]:
     plyb += struct.pack("<fff", x, y, z)
 plyb += struct.pack("<Biii", 3, 0, 1, 2)
 write("cloud_ply", "binary-xyz-face.ply", plyb)
+
+# studio_request: byte 0 = route (0 table/task, 1 solvers/example, 2 solvers/refine, 3 house/list,
+# 4 house/episodes, 5 job control), then the body, as docs/studio.md shows them.
+STUDIO = [
+    (0, "task-generated", {"level": 2, "family": "put_on", "seed": 3}),
+    (0, "task-file", {"path": "task.json"}),
+    (0, "task-outside", {"path": "../../etc/passwd"}),
+    (0, "task-bad-level", {"level": 9}),
+    (0, "task-unknown-family", {"family": "juggling"}),
+    (1, "example", {"seed": 3, "objects": 6}),
+    (2, "refine", {"solver": "fast", "problem": {
+        "region": [[-0.5, -0.3], [0.5, -0.3], [0.5, 0.3], [-0.5, 0.3]], "clearance_m": 0.01,
+        "objects": [
+            {"id": "a", "shape": "box", "size_m": [0.1, 0.1], "movable": True,
+             "current_pose": {"x": 0.0, "y": 0.0, "yaw_rad": 0.0},
+             "candidate_pose": {"x": 0.0, "y": 0.0, "yaw_rad": 0.0}},
+            {"id": "b", "shape": "cylinder", "size_m": [0.08, 0.08], "movable": True,
+             "current_pose": {"x": 0.3, "y": 0.0, "yaw_rad": 0.0},
+             "candidate_pose": {"x": 0.02, "y": 0.0, "yaw_rad": 0.0}}],
+        "constraints": [{"relation": "left_of", "subjects": ["a"], "reference": "b",
+                         "margin_m": 0.02}]}}),
+    (3, "house-list", {"path": "houses.jsonl.gz"}),
+    (4, "house-episodes", {"path": "task.json", "index": 0, "count": 2, "seed": 1}),
+    (5, "control", {"job": "j0123456789abcdef", "action": "goto", "point": [0.5, 0.5]}),
+]
+for route, name, body in STUDIO:
+    write("studio_request", name, bytes([route]) + json.dumps(body).encode())
+write("studio_request", "malformed", b"\x00{\"level\": 2,")

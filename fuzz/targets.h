@@ -43,6 +43,9 @@ int FuzzMovingAiScenario(const uint8_t* data, size_t size);
 int FuzzReplayFile(const uint8_t* data, size_t size);
 /// vlm/heuristic_room_priors.h RoomPriors::FromJson.
 int FuzzRoomPriors(const uint8_t* data, size_t size);
+/// The studio's request bodies (apps/studio): byte 0 picks the route (table task, solvers example
+/// and refine, house list and episodes, job control), the rest is the body.
+int FuzzStudioRequest(const uint8_t* data, size_t size);
 
 struct FuzzTarget {
   /// The target's name: fuzz/corpus/<name>/ holds its seeds, spatialcot_fuzz_<name> runs it.

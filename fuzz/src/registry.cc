@@ -17,6 +17,7 @@ const std::vector<FuzzTarget>& AllFuzzTargets() {
       {"movingai_scenario", FuzzMovingAiScenario},
       {"replay_file", FuzzReplayFile},
       {"room_priors", FuzzRoomPriors},
+      {"studio_request", FuzzStudioRequest},
   };
   return targets;
 }

@@ -54,6 +54,15 @@ std::string ErrorCodeOfHttpStatus(int status) {
   }
 }
 
+Reply ParseBody(const std::string& text, Json* out) {
+  try {
+    *out = text.empty() ? Json::object() : Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    return Reply::Error(400, "invalid_argument", std::string("malformed JSON: ") + e.what());
+  }
+  return Reply::Ok(Json::object());
+}
+
 namespace {
 
 template <typename T, typename Check>

@@ -26,6 +26,9 @@ struct Reply {
 /// raises itself.
 std::string ErrorCodeOfHttpStatus(int status);
 
+/// The JSON of a request body (empty: {}); 400 "malformed JSON: ..." when it does not parse.
+Reply ParseBody(const std::string& text, Json* out);
+
 /// A request field, typed: kInvalidArgument "field 'level': expected an integer" when mistyped,
 /// `fallback` when absent.
 Result<int> IntField(const Json& body, const std::string& name, int fallback);

@@ -139,10 +139,8 @@ struct Studio::Impl {
   void Post(const std::string& pattern, BodyHandler handler) {
     server.Post(pattern, [this, handler](const httplib::Request& req, httplib::Response& res) {
       Json body;
-      try {
-        body = req.body.empty() ? Json::object() : Json::parse(req.body);
-      } catch (const Json::parse_error& e) {
-        Send(res, Reply::Error(400, "invalid_argument", std::string("malformed JSON: ") + e.what()));
+      if (Reply parsed = ParseBody(req.body, &body); !parsed.ok()) {
+        Send(res, parsed);
         return;
       }
       Send(res, handler(ctx, body));
@@ -253,10 +251,8 @@ struct Studio::Impl {
     });
     server.Post(job + "/control", [this](const httplib::Request& req, httplib::Response& res) {
       Json body;
-      try {
-        body = req.body.empty() ? Json::object() : Json::parse(req.body);
-      } catch (const Json::parse_error& e) {
-        Send(res, Reply::Error(400, "invalid_argument", std::string("malformed JSON: ") + e.what()));
+      if (Reply parsed = ParseBody(req.body, &body); !parsed.ok()) {
+        Send(res, parsed);
         return;
       }
       Send(res, JobControl(ctx, req.matches[1], body));
