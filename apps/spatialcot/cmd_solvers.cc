@@ -1,10 +1,12 @@
 // `spatialcot path` (MovingAI grid queries, grid or OMPL planner) and `spatialcot refine`
 // (placement problems, docs/solvers.md).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include "command.h"
 #include "spatialcot/core/io.h"
@@ -112,12 +114,101 @@ struct RefineArgs {
   uint64_t seed = 1;
 };
 
+bool IsJsonLines(const std::string& path) {
+  return path == "-" || (path.size() > 6 && path.compare(path.size() - 6, 6, ".jsonl") == 0);
+}
+
+// One line of a batch: its result, or why it has none ({"line", "feasible": false, "status",
+// "message"}). The same object as one problem's output otherwise, with "line" (1-based).
+Json RefineLine(const std::string& line, int number, const solvers::RefineOptions& options) {
+  Json out;
+  const Result<Json> j = ParseJson(line, "line " + std::to_string(number));
+  Result<solvers::PlacementProblem> problem =
+      j.ok() ? solvers::PlacementProblemFromJson(*j) : Result<solvers::PlacementProblem>(j.status());
+  if (problem.ok()) {
+    if (const Status valid = problem->Validate(); !valid.ok()) problem = valid;
+  }
+  if (!problem.ok()) {
+    out["feasible"] = false;
+    out["status"] = std::string(StatusCodeName(problem.status().code()));
+    out["message"] = problem.status().message();
+  } else {
+    const auto result = solvers::Refine(*problem, options);
+    if (result.ok()) {
+      out = solvers::ToJson(*result, *problem);
+    } else {
+      out["feasible"] = false;
+      out["status"] = std::string(StatusCodeName(result.status().code()));
+      out["message"] = result.status().message();
+    }
+  }
+  out["line"] = number;
+  return out;
+}
+
+// `refine PROBLEMS.jsonl --json OUT.jsonl`: one problem per line (empty lines skipped), one result
+// per line in the same order, in one warm process (docs/solvers.md, "Batch refinement").
+void RunRefineBatch(const RefineArgs& args, const solvers::RefineOptions& options) {
+  std::string text;
+  if (args.problem_path == "-") {
+    std::ostringstream in;
+    in << std::cin.rdbuf();
+    text = in.str();
+  } else {
+    text = ValueOrFail(ReadTextFile(args.problem_path));
+  }
+  std::vector<std::pair<int, std::string>> lines;
+  std::istringstream stream(text);
+  int number = 0;
+  for (std::string line; std::getline(stream, line);) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    lines.emplace_back(number, line);
+  }
+  // One thread: Ipopt's MUMPS (the sequential build Debian ships) is not reentrant.
+  std::vector<Json> results;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& [n, line] : lines) results.push_back(RefineLine(line, n, options));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::string out;
+  int feasible = 0, infeasible = 0, invalid = 0;
+  for (const Json& r : results) {
+    out += r.dump() + "\n";
+    if (r["feasible"].get<bool>()) {
+      ++feasible;
+    } else if (r["status"] == std::string(StatusCodeName(StatusCode::kInfeasible))) {
+      ++infeasible;
+    } else {
+      ++invalid;
+    }
+  }
+  if (args.json_out == "-") {
+    std::cout << out;
+  } else {
+    OkOrFail(WriteFileAtomic(args.json_out, out));
+  }
+  (args.json_out == "-" ? std::cerr : std::cout)
+      << results.size() << " problems: " << feasible << " feasible, " << infeasible
+      << " infeasible, " << invalid << " not read; " << seconds << " s ("
+      << (results.empty() ? 0.0 : 1000.0 * seconds / results.size()) << " ms per problem)\n";
+  if (invalid > 0) {
+    Fail(InvalidArgumentError(std::to_string(invalid) +
+                                  " line(s) could not be read; their results say why"),
+         2);
+  }
+}
+
 void RunRefine(const RefineArgs& args) {
-  const Json j = ValueOrFail(ReadJsonFile(args.problem_path));
-  const solvers::PlacementProblem problem = ValueOrFail(solvers::PlacementProblemFromJson(j));
   solvers::RefineOptions options;
   options.solver = ValueOrFail(solvers::ParseSolverKind(args.solver));
   options.seed = args.seed;
+  if (IsJsonLines(args.problem_path)) {
+    RunRefineBatch(args, options);
+    return;
+  }
+  const Json j = ValueOrFail(ReadJsonFile(args.problem_path));
+  const solvers::PlacementProblem problem = ValueOrFail(solvers::PlacementProblemFromJson(j));
   const auto result = solvers::Refine(problem, options);
   Json out;
   if (result.ok()) {
@@ -158,11 +249,16 @@ void RegisterSolverCommands(CLI::App& app) {
 
   auto refine_args = std::make_shared<RefineArgs>();
   CLI::App* refine = app.add_subcommand("refine", "Refine a placement problem (docs/solvers.md)");
-  refine->add_option("problem", refine_args->problem_path, "Placement problem JSON")->required();
+  refine->add_option("problem", refine_args->problem_path,
+                     "Placement problem JSON, or a .jsonl file (- for standard input) of one "
+                     "problem per line: one result per line")
+      ->required();
   refine->add_option("--solver", refine_args->solver, "auto (default), fast, ceres or ipopt")
       ->check(CLI::IsMember({"ceres", "ipopt", "auto", "fast"}));
   refine->add_option("--seed", refine_args->seed, "Seed of the restarts");
-  refine->add_option("--json", refine_args->json_out, "Output JSON")->required();
+  refine->add_option("--json", refine_args->json_out,
+                     "Output JSON (JSON Lines for a batch; - for standard output)")
+      ->required();
   refine->callback([refine_args] { RunRefine(*refine_args); });
 }
 

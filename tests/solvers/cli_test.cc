@@ -4,6 +4,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "spatialcot/core/io.h"
 #include "spatialcot/solvers/placement.h"
@@ -79,6 +81,44 @@ TEST(Cli, RefineFeasibleAndInfeasible) {
   const auto j = ReadJsonFile(dir / "bad_out.json");
   ASSERT_TRUE(j.ok());
   EXPECT_FALSE((*j)["feasible"].get<bool>());
+}
+
+TEST(Cli, RefineABatchWritesOneResultPerLineAsSingleProblemsDo) {
+  const fs::path dir = TempDir();
+  PlacementProblem p;
+  p.region = {{-0.5, -0.3}, {0.5, -0.3}, {0.5, 0.3}, {-0.5, 0.3}};
+  p.objects = {{"a", Footprint::Box(0.2, 0.2), {}, {0.0, 0.0, 0.0}, true},
+               {"b", Footprint::Disc(0.2), {}, {0.05, 0.0, 0.0}, true}};
+  PlacementProblem too_wide = p;
+  too_wide.objects[0].footprint = Footprint::Box(2.0, 0.2);
+  {
+    std::ofstream batch(dir / "batch.jsonl");
+    batch << ToJson(p).dump() << "\n\n" << ToJson(too_wide).dump() << "\n{\"region\": 3}\n";
+  }
+  // A line that cannot be read fails the command (exit 2) after every line is answered.
+  ASSERT_EQ(RunCli("refine " + (dir / "batch.jsonl").string() + " --json " +
+                   (dir / "out.jsonl").string()),
+            2);
+  const Result<std::string> text = ReadTextFile(dir / "out.jsonl");
+  ASSERT_TRUE(text.ok());
+  std::vector<Json> lines;
+  std::istringstream in(*text);
+  for (std::string line; std::getline(in, line);) lines.push_back(Json::parse(line));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0]["line"], 1);
+  EXPECT_TRUE(lines[0]["feasible"].get<bool>());
+  EXPECT_EQ(lines[1]["line"], 3);  // the empty line 2 is skipped
+  EXPECT_FALSE(lines[1]["feasible"].get<bool>());
+  EXPECT_EQ(lines[1]["status"], std::string(StatusCodeName(StatusCode::kInfeasible)));
+  EXPECT_EQ(lines[2]["line"], 4);
+  EXPECT_EQ(lines[2]["status"], std::string(StatusCodeName(StatusCode::kInvalidArgument)));
+  // The feasible line's poses are those of the problem refined alone.
+  ASSERT_TRUE(WriteJsonFile(dir / "p.json", ToJson(p)).ok());
+  ASSERT_EQ(RunCli("refine " + (dir / "p.json").string() + " --json " + (dir / "one.json").string()),
+            0);
+  const auto one = ReadJsonFile(dir / "one.json");
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(lines[0]["poses"], (*one)["poses"]);
 }
 
 }  // namespace
