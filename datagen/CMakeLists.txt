@@ -6,7 +6,9 @@ spatialcot_add_module(datagen SOURCES
   src/driver.cc
   src/dataset_io.cc
   src/forms.cc
+  src/geodesic.cc
   src/house_samples.cc
+  src/image_codec.cc
   src/merge.cc
   src/object_samples.cc
   src/tabletop_samples.cc
@@ -15,4 +17,5 @@ spatialcot_add_module(datagen SOURCES
 # Public headers include only core; the worlds, solvers and prompts are private.
 target_link_libraries(spatialcot_datagen
   PUBLIC spatialcot::core
-  PRIVATE spatialcot::sim spatialcot::solvers spatialcot::vlm spatialcot::planner Threads::Threads)
+  PRIVATE spatialcot::sim spatialcot::solvers spatialcot::vlm spatialcot::planner Threads::Threads
+          PkgConfig::STB ZLIB::ZLIB)

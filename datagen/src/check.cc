@@ -3,6 +3,8 @@
 // generator and renderer, the house renderer and map), the prompt and answer are read from the
 // written ShareGPT text, and each answer is judged against the world: the label image, the
 // navigable map, the task predicates, the world's own move.
+#include <stb_image.h>
+
 #include <algorithm>
 #include <atomic>
 #include <fstream>
@@ -511,16 +513,42 @@ Result<DataSet> ReadDataSet(const std::filesystem::path& dir) {
   return d;
 }
 
-// The image file must be the view its truth record describes: both encoders are deterministic,
-// so the rebuilt view encoded again gives the file's bytes.
+// The pixels of a PNG or JPEG file (stb_image's decoder, nothing of the writer's).
+Result<ImageRgb8> DecodeImage(const std::string& bytes) {
+  int w = 0;
+  int h = 0;
+  int channels = 0;
+  uint8_t* pixels = stbi_load_from_memory(reinterpret_cast<const uint8_t*>(bytes.data()),
+                                          static_cast<int>(bytes.size()), &w, &h, &channels, 3);
+  if (pixels == nullptr) {
+    return InvalidArgumentError(std::string("not a readable image: ") + stbi_failure_reason());
+  }
+  ImageRgb8 image(w, h);
+  std::copy(pixels, pixels + image.data.size(), image.data.begin());
+  stbi_image_free(pixels);
+  if (channels != 3) return InvalidArgumentError(std::to_string(channels) + " channels, not 3");
+  return image;
+}
+
+// The image file must be the view its truth record describes. A PNG file must decode to the
+// rebuilt view's pixels (lossless, whatever encoder wrote it); a JPEG file must be the bytes the
+// rebuilt view encodes to (the encoder is deterministic) at the recorded quality.
 Verdict CheckImage(const DataSet& d, const Json& first, const Result<Rebuilt>& r) {
   if (!r.ok()) return "the view cannot be rebuilt: " + r.status().message();
   const std::string name = first.at("image").get<std::string>();
   const bool png = name.size() > 4 && name.substr(name.size() - 4) == ".png";
   const Result<std::string> file = ReadBytes(d.dir / name);
   if (!file.ok()) return file.status().message();
-  const Result<std::vector<uint8_t>> again =
-      png ? EncodePng(r->rgb) : EncodeJpeg(r->rgb, d.options.value("jpeg_quality", 90));
+  if (png) {
+    const Result<ImageRgb8> decoded = DecodeImage(*file);
+    if (!decoded.ok()) return "'" + name + "': " + decoded.status().message();
+    if (decoded->width != r->rgb.width || decoded->height != r->rgb.height ||
+        decoded->data != r->rgb.data) {
+      return "'" + name + "' is not the rendered view";
+    }
+    return std::nullopt;
+  }
+  const Result<std::vector<uint8_t>> again = EncodeJpeg(r->rgb, d.options.value("jpeg_quality", 90));
   if (!again.ok() || std::string(again->begin(), again->end()) != *file) {
     return "'" + name + "' is not the rendered view";
   }

@@ -6,11 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <mutex>
 #include <regex>
 #include <stdexcept>
 
 #include "cot_internal.h"
 #include "driver.h"
+#include "geodesic.h"
+#include "image_codec.h"
 #include "spatialcot/core/coord_text.h"
 #include "spatialcot/core/words.h"
 #include "spatialcot/planner/objectnav_metrics.h"
@@ -54,15 +58,47 @@ std::string RoomTypeAt(const sim::House& house, const Vector2& p_F) {
   return room < 0 ? "" : house.rooms[static_cast<size_t>(room)].type;
 }
 
-// The target types a view of this house can be asked about: the evaluation's targets that the
-// house has and that have a navigable approach.
-std::vector<std::string> TargetsOf(const internal::HouseCache::Entry& house) {
-  std::vector<std::string> out;
-  for (const std::string& t : sim::DefaultObjectNavTargetTypes()) {
-    if (!house.house.ObjectsOfType(t).empty() && !house.map->GoalCells(t).empty()) out.push_back(t);
+// What every view of a house shares: the target types it can be asked about (the evaluation's
+// targets that the house has and that have a navigable approach), their goal cells, and the
+// moves of its grid for the distance fields. Made once per house.
+struct HouseTargets {
+  std::vector<std::string> types;
+  std::map<std::string, std::vector<solvers::GridCell>> goals;
+  std::unique_ptr<const internal::DistanceField::Moves> moves;
+};
+
+// HouseTargets by house, made the first time a view of the house needs them; thread-safe.
+class TargetCache {
+ public:
+  const HouseTargets& Of(const internal::HouseCache::Entry& house) {
+    Slot* slot = nullptr;
+    {
+      const std::lock_guard<std::mutex> lock(mu_);
+      std::unique_ptr<Slot>& s = slots_[&house];
+      if (!s) s = std::make_unique<Slot>();
+      slot = s.get();
+    }
+    std::call_once(slot->once, [&] {
+      for (const std::string& t : sim::DefaultObjectNavTargetTypes()) {
+        if (house.house.ObjectsOfType(t).empty()) continue;
+        std::vector<solvers::GridCell> goals = house.map->GoalCells(t);
+        if (goals.empty()) continue;
+        slot->targets.types.push_back(t);
+        slot->targets.goals.emplace(t, std::move(goals));
+      }
+      slot->targets.moves = std::make_unique<const internal::DistanceField::Moves>(house.map->grid());
+    });
+    return slot->targets;
   }
-  return out;
-}
+
+ private:
+  struct Slot {
+    std::once_flag once;
+    HouseTargets targets;
+  };
+  std::mutex mu_;
+  std::map<const internal::HouseCache::Entry*, std::unique_ptr<Slot>> slots_;
+};
 
 struct Optimal {
   Vector2 xy_norm;
@@ -72,39 +108,63 @@ struct Optimal {
   int candidates = 0;
 };
 
+// What the samples of one view share: the grid points whose pixel shows floor with their floor
+// points, the visible pixels of each object, and the answer for each target asked so far (a
+// function of the view and the target alone).
+struct ViewMemo {
+  const HouseTargets* targets = nullptr;
+  std::vector<std::pair<Vector2, Vector2>> floor_points;
+  std::map<int, int> visible_pixels;
+  std::map<std::string, std::optional<Optimal>> best;
+
+  ViewMemo(const View& view, TargetCache& cache) : targets(&cache.Of(*view.house)) {
+    const planner::objectnav::CandidateGridOptions grid;
+    for (const Vector2& xy : planner::objectnav::CandidateImagePoints(grid)) {
+      if (const std::optional<Vector2> p =
+              planner::objectnav::ExactFloorPointAt(*view.observation, xy)) {
+        floor_points.emplace_back(xy, *p);
+      }
+    }
+    visible_pixels = sim::VisibleObjectPixels(*view.house->scene, *view.observation);
+  }
+};
+
 // The candidate subgoal nearest the target by path, when it brings the robot min_progress_m
 // nearer than it stands.
-std::optional<Optimal> OptimalSubgoal(const View& view, const std::string& target,
-                                      const CotOptions& o) {
+std::optional<Optimal> FindOptimalSubgoal(const View& view, const std::string& target,
+                                          const ViewMemo& memo, const CotOptions& o) {
   const planner::objectnav::CandidateGridOptions grid;
-  const solvers::GridDistanceField field = view.house->map->ObjectTypeField(target);
+  const internal::DistanceField field(*memo.targets->moves, memo.targets->goals.at(target));
   const std::optional<double> here =
-      planner::objectnav::GeodesicAt(*view.house->map, field, view.pose.p_F, grid.snap_m);
+      internal::GeodesicAt(*view.house->map, field, view.pose.p_F, grid.snap_m);
   if (!here) return std::nullopt;
   std::optional<Optimal> best;
   int candidates = 0;
-  for (const Vector2& xy : planner::objectnav::CandidateImagePoints(grid)) {
-    const std::optional<Vector2> p = planner::objectnav::ExactFloorPointAt(*view.observation, xy);
-    if (!p) continue;
-    const std::optional<double> d =
-        planner::objectnav::GeodesicAt(*view.house->map, field, *p, grid.snap_m);
+  for (const auto& [xy, p] : memo.floor_points) {
+    const std::optional<double> d = internal::GeodesicAt(*view.house->map, field, p, grid.snap_m);
     if (!d) continue;
     ++candidates;
-    if (!best || *d < best->geodesic_m) best = Optimal{xy, *p, *d, *here, 0};
+    if (!best || *d < best->geodesic_m) best = Optimal{xy, p, *d, *here, 0};
   }
   if (!best || *here - best->geodesic_m < o.min_progress_m) return std::nullopt;
   best->candidates = candidates;
   return best;
 }
 
+std::optional<Optimal> OptimalSubgoal(const View& view, const std::string& target, ViewMemo& memo,
+                                      const CotOptions& o) {
+  const auto it = memo.best.find(target);
+  if (it != memo.best.end()) return it->second;
+  return memo.best.emplace(target, FindOptimalSubgoal(view, target, memo, o)).first->second;
+}
+
 // The thought: what the view shows of the target, the room priors, the room the robot stands
 // in and where the subgoal's floor leads; never the subgoal's coordinates.
-std::string Thought(const View& view, const std::string& target, const Optimal& best,
-                    const CotOptions& o) {
+std::string Thought(const View& view, const ViewMemo& memo, const std::string& target,
+                    const Optimal& best, const CotOptions& o) {
   const std::string words = TypeWords(target);
   int visible = 0;
-  for (const auto& [object, pixels] :
-       sim::VisibleObjectPixels(*view.house->scene, *view.observation)) {
+  for (const auto& [object, pixels] : memo.visible_pixels) {
     if (view.house->house.objects[static_cast<size_t>(object)].type == target) visible += pixels;
   }
   if (visible >= o.min_target_pixels) {
@@ -168,14 +228,14 @@ AlignmentOptions ViewOptions(const CotOptions& o) {
 
 // Sample s on `view`: its target (the view's targets in a seeded order, from the sample's turn
 // on), the optimal subgoal, the texts; nullopt when no target of the view can be asked.
-std::optional<SampleRecord> MakeOne(const CotOptions& o, const View& view, int64_t s, int64_t turn,
-                                    ViewResult& out) {
-  std::vector<std::string> targets = TargetsOf(*view.house);
+std::optional<SampleRecord> MakeOne(const CotOptions& o, const View& view, ViewMemo& memo,
+                                    int64_t s, int64_t turn, ViewResult& out) {
+  std::vector<std::string> targets = memo.targets->types;
   if (targets.empty()) return std::nullopt;
   RandomGenerator(o.seed ^ kTargetStream).Fork(static_cast<uint64_t>(s - turn)).Shuffle(targets);
   for (size_t k = 0; k < targets.size(); ++k) {
     const std::string& target = targets[(static_cast<size_t>(turn) + k) % targets.size()];
-    const std::optional<Optimal> best = OptimalSubgoal(view, target, o);
+    const std::optional<Optimal> best = OptimalSubgoal(view, target, memo, o);
     if (!best) continue;
     const std::string words = TypeWords(target);
     const std::string action =
@@ -200,7 +260,7 @@ std::optional<SampleRecord> MakeOne(const CotOptions& o, const View& view, int64
         annotated = overlay.Finish();
       }
       const std::optional<std::string> thought = internal::FinalThought(
-          o, Thought(view, target, *best, o), annotated, "find the " + words + ".",
+          o, Thought(view, memo, target, *best, o), annotated, "find the " + words + ".",
           "a red dot labelled 'subgoal' marks the floor point to go to next", {best->xy_norm}, out);
       if (!thought) continue;
       r.answer = "Thought: " + *thought + "\nAction: " + action;
@@ -216,38 +276,54 @@ std::optional<SampleRecord> MakeOne(const CotOptions& o, const View& view, int64
   return std::nullopt;
 }
 
-// An encoded image added to the view's output.
-Status AddPlain(const CotOptions& o, const ImageRgb8& rgb, const std::string& name,
-                ViewResult& out) {
-  SPATIALCOT_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes,
-                              internal::EncodeImage(o.image_format, o.jpeg_quality, rgb));
-  out.images.emplace_back(name, std::move(bytes));
-  return Status();
-}
+// A view's plain image (what the model is trained on), encoded once: for its file and for the
+// annotated images drawn on it, which compress again only the rows their drawing changes.
+class ViewImage {
+ public:
+  ViewImage(const CotOptions& o, const ImageRgb8& rgb) : o_(o), rgb_(rgb) {}
 
-// The view's plain image (what the model is trained on).
-Status AddPlainImage(const CotOptions& o, const View& view, const std::string& name,
-                     ViewResult& out) {
-  SPATIALCOT_ASSIGN_OR_RETURN(std::vector<uint8_t> plain,
-                              internal::EncodeImage(o.image_format, o.jpeg_quality, view.rgb));
-  out.images.emplace_back(name, std::move(plain));
-  return Status();
+  Result<const internal::EncodedImage*> Plain() {
+    if (!plain_) {
+      SPATIALCOT_ASSIGN_OR_RETURN(internal::EncodedImage e,
+                                  internal::EncodeImageParts(o_.image_format, o_.jpeg_quality, rgb_));
+      plain_ = std::move(e);
+    }
+    return &*plain_;
+  }
+  // The view's file added to the output.
+  Status AddPlain(const std::string& name, ViewResult& out) {
+    SPATIALCOT_ASSIGN_OR_RETURN(const internal::EncodedImage* plain, Plain());
+    out.images.emplace_back(name, plain->bytes);
+    return Status();
+  }
+  // A drawing on the view added to the output.
+  Status AddDrawn(const ImageRgb8& drawn, const std::string& name, ViewResult& out) {
+    SPATIALCOT_ASSIGN_OR_RETURN(const internal::EncodedImage* plain, Plain());
+    SPATIALCOT_ASSIGN_OR_RETURN(internal::EncodedImage e,
+                                internal::EncodeEditedImage(*plain, rgb_, drawn, o_.jpeg_quality));
+    out.images.emplace_back(name, std::move(e.bytes));
+    return Status();
+  }
+
+ private:
+  const CotOptions& o_;
+  const ImageRgb8& rgb_;
+  std::optional<internal::EncodedImage> plain_;
+};
+
+std::string AnnotatedName(const CotOptions& o, const std::string& id) {
+  return std::string(internal::kImagesDir) + "/annotated/" + id +
+         (o.image_format == ImageFormat::kPng ? ".png" : ".jpg");
 }
 
 // The sample's annotated image: its subgoal drawn on the view, the picture the paper's rationale
 // writer is shown (one per sample, so shards that split a view write the same files).
-Status AddAnnotatedImage(const CotOptions& o, const View& view, const SampleRecord& r,
-                         const Vector2& subgoal, ViewResult& out) {
+Status AddAnnotatedImage(const CotOptions& o, ViewImage& image, const View& view,
+                         const SampleRecord& r, const Vector2& subgoal, ViewResult& out) {
   if (!o.annotated_images) return Status();
   sim::Overlay overlay(view.rgb);
   overlay.Point(subgoal, {230, 40, 40}, "subgoal");
-  SPATIALCOT_ASSIGN_OR_RETURN(
-      std::vector<uint8_t> annotated,
-      internal::EncodeImage(o.image_format, o.jpeg_quality, overlay.Finish()));
-  out.images.emplace_back(std::string(internal::kImagesDir) + "/annotated/" + r.id +
-                              (o.image_format == ImageFormat::kPng ? ".png" : ".jpg"),
-                          std::move(annotated));
-  return Status();
+  return image.AddDrawn(overlay.Finish(), AnnotatedName(o, r.id), out);
 }
 
 Vector2 SubgoalOf(const SampleRecord& r) {
@@ -258,7 +334,7 @@ Vector2 SubgoalOf(const SampleRecord& r) {
 }
 
 ViewResult RunView(const CotOptions& o, int64_t v, int64_t begin, int64_t end,
-                   internal::HouseCache* houses) {
+                   internal::HouseCache* houses, TargetCache& targets) {
   ViewResult out;
   const AlignmentOptions a = ViewOptions(o);
   Result<View> view = internal::DrawView(a, v, houses);
@@ -269,29 +345,35 @@ ViewResult RunView(const CotOptions& o, int64_t v, int64_t begin, int64_t end,
   const int64_t k = o.samples_per_view;
   const std::string shared = ImageName(o, "v" + std::to_string(v));
   bool shared_used = false;
+  ViewMemo memo(*view, targets);
+  ViewImage image(o, view->rgb);
   for (int64_t s = std::max(begin, v * k); s < std::min(end, (v + 1) * k) && out.status.ok(); ++s) {
-    if (std::optional<SampleRecord> r = MakeOne(o, *view, s, s - v * k, out)) {
+    if (std::optional<SampleRecord> r = MakeOne(o, *view, memo, s, s - v * k, out)) {
       r->image = shared;
       shared_used = true;
-      out.status = AddAnnotatedImage(o, *view, *r, SubgoalOf(*r), out);
+      out.status = AddAnnotatedImage(o, image, *view, *r, SubgoalOf(*r), out);
       out.samples.push_back(std::move(*r));
       continue;
     }
     for (int attempt = 0; attempt < kMaxSpareViews; ++attempt) {
       Result<View> spare = internal::DrawSpareView(a, s, attempt, houses);
       if (!spare.ok()) continue;
-      std::optional<SampleRecord> r = MakeOne(o, *spare, s, 0, out);
+      ViewMemo spare_memo(*spare, targets);
+      std::optional<SampleRecord> r = MakeOne(o, *spare, spare_memo, s, 0, out);
       if (!r) continue;
       r->image = ImageName(o, "x" + std::to_string(s) + "-" + std::to_string(attempt));
-      out.status = AddPlainImage(o, *spare, r->image, out);
-      if (out.status.ok()) out.status = AddAnnotatedImage(o, *spare, *r, SubgoalOf(*r), out);
+      ViewImage spare_image(o, spare->rgb);
+      out.status = spare_image.AddPlain(r->image, out);
+      if (out.status.ok()) {
+        out.status = AddAnnotatedImage(o, spare_image, *spare, *r, SubgoalOf(*r), out);
+      }
       out.samples.push_back(std::move(*r));
       break;
     }
   }
   if (shared_used && out.status.ok()) {
     ViewResult plain;
-    out.status = AddPlainImage(o, *view, shared, plain);
+    out.status = image.AddPlain(shared, plain);
     out.images.insert(out.images.begin(), std::make_move_iterator(plain.images.begin()),
                       std::make_move_iterator(plain.images.end()));
   }
@@ -309,10 +391,10 @@ ViewResult RunTabletopView(const CotOptions& o, int64_t s) {
   c->record.id = id;
   const char* ext = o.image_format == ImageFormat::kPng ? ".png" : ".jpg";
   c->record.image = std::string(internal::kImagesDir) + "/" + id + ext;
-  out.status = AddPlain(o, c->rgb, c->record.image, out);
+  ViewImage image(o, c->rgb);
+  out.status = image.AddPlain(c->record.image, out);
   if (out.status.ok() && o.annotated_images) {
-    out.status = AddPlain(o, internal::DrawMove(c->rgb, c->arrow),
-                          std::string(internal::kImagesDir) + "/annotated/" + id + ext, out);
+    out.status = image.AddDrawn(internal::DrawMove(c->rgb, c->arrow), AnnotatedName(o, id), out);
   }
   out.samples.push_back(std::move(c->record));
   return out;
@@ -346,6 +428,7 @@ Json OptionsJson(const CotOptions& o) {
     j["assets"] = std::filesystem::absolute(o.assets).lexically_normal().string();
   }
   if (o.image_format == ImageFormat::kJpeg) j["jpeg_quality"] = o.jpeg_quality;
+  if (o.image_format == ImageFormat::kPng) j["png_encoder"] = internal::kPngEncoder;
   if (o.rationale && o.rationale_source == RationaleSource::kOpenAi) {
     j["rationale_model"] = o.rationale_model;
     j["rationale_base_url"] = o.rationale_base_url;
@@ -472,8 +555,9 @@ Result<DatasetSummary> GenerateCot(const CotOptions& o, const std::filesystem::p
   SPATIALCOT_ASSIGN_OR_RETURN(std::unique_ptr<internal::HouseCache> houses,
                               internal::HouseCache::Load(o.houses, o.assets));
   spec.samples_per_view = o.samples_per_view;
+  TargetCache targets;
   spec.run_view = [&](int64_t v, int64_t begin, int64_t end) {
-    return RunView(o, v, begin, end, houses.get());
+    return RunView(o, v, begin, end, houses.get(), targets);
   };
   return internal::RunDriver(spec, out_dir, progress);
 }

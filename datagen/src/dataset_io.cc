@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "image_codec.h"
 #include "spatialcot/core/version.h"
 #include "spatialcot/vlm/prompts.h"
 
@@ -56,6 +57,7 @@ Json OptionsJson(const AlignmentOptions& o) {
          {"point_margin_px", o.point_margin_px},
          {"decision_margin_m", o.decision_margin_m}};
   if (o.image_format == ImageFormat::kJpeg) j["jpeg_quality"] = o.jpeg_quality;
+  if (o.image_format == ImageFormat::kPng) j["png_encoder"] = kPngEncoder;
   if (o.world == DataWorld::kHouse) {
     // Absolute, so that `datagen check` finds them from any folder (the same bytes for the same
     // seed and the same input files at the same place).

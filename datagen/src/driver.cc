@@ -5,6 +5,7 @@
 #include <chrono>
 #include <thread>
 
+#include "image_codec.h"
 #include "spatialcot/core/image.h"
 
 namespace spatialcot::datagen::internal {
@@ -90,7 +91,8 @@ Status WriteSamples(const DriverSpec& spec, const std::filesystem::path& staging
 
 Result<std::vector<uint8_t>> EncodeImage(ImageFormat format, int jpeg_quality,
                                          const ImageRgb8& rgb) {
-  return format == ImageFormat::kPng ? EncodePng(rgb) : EncodeJpeg(rgb, jpeg_quality);
+  SPATIALCOT_ASSIGN_OR_RETURN(EncodedImage e, EncodeImageParts(format, jpeg_quality, rgb));
+  return std::move(e.bytes);
 }
 
 Result<DatasetSummary> RunDriver(const DriverSpec& spec, const std::filesystem::path& out_dir,

@@ -266,6 +266,33 @@ TEST(DatagenTest, TableCotAnswersAreMovesTheWorldExecutesOrDoneWhenTheGoalHolds)
   }
 }
 
+TEST(DatagenTest, CotSameSeedSameBytesWhateverTheThreads) {
+  // Stage 2 shares work between the samples of a view (fields, encoded images) and between the
+  // views of a house: none of it may depend on which thread made what.
+  SPATIALCOT_DATA_OR_SKIP(houses, "houses/procthor/tiny-val.jsonl.gz");
+  SPATIALCOT_DATA_OR_SKIP(assets, "houses/procthor/asset-database.json");
+  for (const DataWorld world : {DataWorld::kHouse, DataWorld::kTabletop}) {
+    CotOptions o;
+    o.world = world;
+    o.houses = houses;
+    o.assets = assets;
+    o.n = 16;
+    o.seed = 11;
+    o.width_px = 320;
+    o.height_px = 240;
+    o.min_target_pixels = 50;
+    o.threads = 1;
+    const fs::path a = Fresh("cot_det_a");
+    const fs::path b = Fresh("cot_det_b");
+    ASSERT_TRUE(GenerateCot(o, a).ok());
+    o.threads = 3;
+    ASSERT_TRUE(GenerateCot(o, b).ok());
+    EXPECT_EQ(Files(a), Files(b)) << Name(world);
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
+}
+
 TEST(DatagenTest, TheLeakageFilterRejectsRationalesThatGiveTheAnswer) {
   const Vector2 answer(0.35, 0.85);
   EXPECT_FALSE(
