@@ -87,7 +87,7 @@ test.describe('API', () => {
 
   test('a control for a finished job is 409 failed_precondition', async ({ request }) => {
     const task = (await post(request, '/api/table/task', { level: 1, seed: 2 })).task;
-    const run = await post(request, '/api/table/run', { task, reasoner: { kind: 'heuristic' } }, 202);
+    const run = await post(request, '/api/table/run', { task, reasoner: { kind: 'heuristic' } });
     expect(run.events).toBe(`/api/jobs/${run.job}/events`);
     const events = await jobEvents(request, run.job);
     expect(events[events.length - 1].event).toBe('done');

@@ -48,6 +48,7 @@ test.describe('Solvers', () => {
     // Refined poses are drawn for the movable objects.
     const movable = problem.objects.filter((o) => o.movable !== false).length;
     await expect(page.getByTestId('solvers-svg').locator('.refined')).toHaveCount(movable);
+    await page.evaluate(() => window.scrollTo(0, 0));
     await page.screenshot({ path: screenshotPath(testInfo, 'studio-solvers.png'), fullPage: true });
 
     // Switching the solver refines again.

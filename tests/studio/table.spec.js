@@ -11,7 +11,7 @@ async function apiEpisode(request) {
   const observation = await post(request, '/api/table/observe', { task, perception: 'labels' });
   const run = await post(request, '/api/table/run', {
     task, reasoner: { kind: 'heuristic' }, noise: 0, rationale: true, refine: true, perception: 'labels',
-  }, 202);
+  });
   const events = await jobEvents(request, run.job);
   const names = events.map((e) => e.event);
   expect(names[0]).toBe('start');
@@ -21,6 +21,12 @@ async function apiEpisode(request) {
     task, observation, start: events[0].data, steps: events.filter((e) => e.event === 'step').map((e) => e.data),
     done: events[events.length - 1].data,
   };
+}
+
+/** The rationale behind record k: its own, or that of the earlier record of the same answer. */
+function thoughtOf(steps, k) {
+  for (let j = k; j >= 0 && steps[j].step === steps[k].step; j--) if (steps[j].thought) return steps[j].thought;
+  return '';
 }
 
 test.describe('Table', () => {
@@ -40,7 +46,7 @@ test.describe('Table', () => {
     await expect(page.getByTestId('table-task-id')).toHaveText(want.task.id);
     await expect(page.getByTestId('table-instruction')).toHaveValue(want.task.instruction);
     await expect(page.getByTestId('table-object-row')).toHaveCount(want.observation.objects.length);
-    await expect(page.getByTestId('table-relation')).toHaveCount(Math.max(1, want.observation.relations.length));
+    await expect(page.getByTestId('table-relation')).toHaveCount(want.observation.relations.length);
     for (const o of want.observation.objects) await expect(page.getByTestId(`overlay-object-${o.id}`)).toHaveCount(1);
     await expect(page.getByTestId('table-image')).toHaveAttribute('src', want.observation.image);
     for (const o of want.task.scene.objects) await expect(page.getByTestId(`topview-object-${o.id}`)).toHaveCount(1);
@@ -69,19 +75,27 @@ test.describe('Table', () => {
       await page.getByTestId('table-step').click();
       const st = want.steps[k];
       await expect(page.getByTestId('table-step-pos')).toHaveText(`step record ${k + 1} of ${n}`);
-      await expect(page.getByTestId('table-thought')).toHaveText(st.thought || '(no rationale)');
+      // The rationale: the record's own, or (a record continuing a refined plan) its answer's.
+      await expect(page.getByTestId('table-thought')).toHaveText(thoughtOf(want.steps, k) || '(no rationale)');
       await expect(page.getByTestId('table-action')).toHaveText(st.parsed_action);
       await expect(page.getByTestId('table-result')).toHaveText(st.result);
-      await expect(page.getByTestId('table-image')).toHaveAttribute('src', st.image);
+      // The record's image (a record without one, like "done", shows the latest before it).
+      const shown = [...want.steps.slice(0, k + 1)].reverse().find((r) => r.image);
+      await expect(page.getByTestId('table-image')).toHaveAttribute('src', shown ? shown.image : want.observation.image);
       await expect(page.getByTestId('table-step-collision')).toHaveCount(st.collision ? 1 : 0);
-      if (st.plan && st.plan.length) await expect(page.getByTestId('topview-plan').locator('.plan-outline')).toHaveCount(
-        st.plan.filter((m) => m.outline_to && m.outline_to.length).length);
+      // The top view: the world after the record, and the target layout of the answer it executes.
+      for (const o of st.scene.objects) await expect(page.getByTestId(`topview-object-${o.id}`)).toHaveCount(1);
+      let j = k;
+      while (j > 0 && !(want.steps[j].plan && want.steps[j].plan.length) && want.steps[j - 1].step === st.step) j--;
+      const plan = want.steps[j].step === st.step ? want.steps[j].plan || [] : [];
+      await expect(page.getByTestId('table-topview').locator('.plan-outline')).toHaveCount(
+        plan.filter((m) => m.outline_to && m.outline_to.length).length);
     }
     await expect(page.getByTestId('table-step')).toBeDisabled();
     await page.getByTestId('table-back').click();
     await page.getByTestId('table-back').click();
     await expect(page.getByTestId('table-step-pos')).toHaveText(`step record ${n - 2} of ${n}`);
-    await expect(page.getByTestId('table-thought')).toHaveText(want.steps[n - 3].thought || '(no rationale)');
+    await expect(page.getByTestId('table-thought')).toHaveText(thoughtOf(want.steps, n - 3) || '(no rationale)');
     // A step with a move: the proposed and executed points are listed.
     const k = want.steps.findIndex((st) => st.executed);
     expect(k).toBeGreaterThanOrEqual(0);
@@ -95,6 +109,7 @@ test.describe('Table', () => {
     const episode = await downloadJson(dl);
     expect(episode).toEqual(want.done.episode);
 
+    await page.evaluate(() => window.scrollTo(0, 0));
     await page.screenshot({ path: screenshotPath(testInfo, 'studio-table.png'), fullPage: true });
     expect(errors).toEqual([]);
   });
@@ -143,7 +158,7 @@ test.describe('Table', () => {
     // The edited scene runs: the page's run ends like the API's run of the exported task.
     await page.getByTestId('table-run').click();
     await expect(page.getByTestId('table-state')).toHaveText('done');
-    const run = await post(request, '/api/table/run', { task: edited, reasoner: { kind: 'heuristic' } }, 202);
+    const run = await post(request, '/api/table/run', { task: edited, reasoner: { kind: 'heuristic' } });
     const events = await jobEvents(request, run.job);
     const done = events[events.length - 1].data;
     await expect(page.getByTestId('table-moves')).toHaveText(String(done.moves));

@@ -290,18 +290,17 @@ export function createHouseView(root, info) {
     const W = m.width;
     const H = m.height;
     const ppm = m.pixels_per_m;
-    const top = m.origin[1] + H / ppm;
+    const top = m.top ?? m.origin[1] + H / ppm;
     const px = ([x, z]) => [(x - m.origin[0]) * ppm, (top - z) * ppm];
     const line = (pts) => pts.map((p) => px(p).map((v) => v.toFixed(1)).join(',')).join(' ');
     mapOverlay.setAttribute('viewBox', `0 0 ${W} ${H}`);
     mapOverlay.setAttribute('preserveAspectRatio', 'none');
     mapOverlay.replaceChildren();
     const step = shownStep();
-    const following = s.selected < 0;
     if (step && step.trajectory && step.trajectory.length > 1)
       mapOverlay.append(svg('polyline', { class: 'traj', points: line(step.trajectory), 'data-testid': 'house-trajectory' }));
-    if (step && step.path && step.path.length > 1)
-      mapOverlay.append(svg('polyline', { class: 'path', points: line(step.path), 'data-testid': 'house-path' }));
+    if (step && step.path_F && step.path_F.length > 1)
+      mapOverlay.append(svg('polyline', { class: 'path', points: line(step.path_F), 'data-testid': 'house-path' }));
     for (const f of (step && step.frontiers) || []) {
       const [x, y] = px(f);
       mapOverlay.append(svg('circle', { class: 'frontier', cx: x, cy: y, r: 3 }));
@@ -311,13 +310,13 @@ export function createHouseView(root, info) {
       mapOverlay.append(svg('g', { class: 'seen' }, svg('circle', { cx: x, cy: y, r: 3.5 }),
                             svg('text', { x: x + 5, y: y - 4, text: o.type })));
     }
-    if (step && step.subgoal) {
-      const [x, y] = px(step.subgoal);
+    if (step && step.subgoal_F) {
+      const [x, y] = px(step.subgoal_F);
       mapOverlay.append(svg('g', { class: 'subgoal', 'data-testid': 'house-subgoal' },
                             svg('line', { x1: x - 6, y1: y - 6, x2: x + 6, y2: y + 6 }),
                             svg('line', { x1: x - 6, y1: y + 6, x2: x + 6, y2: y - 6 })));
     }
-    const pose = following && s.view && s.view.pose ? s.view.pose : step ? step.pose : st0Pose();
+    const pose = step ? step.pose : st0Pose();
     if (pose) {
       const [x, y] = px([pose[0], pose[1]]);
       const h = pose[2] || 0;
@@ -362,10 +361,10 @@ export function createHouseView(root, info) {
       el('dl', {},
         el('dt', { text: 'action' }), el('dd', { testid: 'house-action', text: step.parsed_action ?? '–' }),
         el('dt', { text: 'proposed' }), el('dd', { testid: 'house-proposed', text: pt(step.proposed) }),
-        el('dt', { text: 'subgoal (F)' }), el('dd', { text: pt(step.subgoal) }),
+        el('dt', { text: 'subgoal (F)' }), el('dd', { testid: 'house-subgoal-text', text: pt(step.subgoal_F) }),
         el('dt', { text: 'planning' }), el('dd', { text: step.planning || '–' }),
-        el('dt', { text: 'actions' }), el('dd', { text: Array.isArray(step.actions) ? step.actions.join(' ') : step.actions ?? '–' }),
-        el('dt', { text: 'distance gain' }), el('dd', { text: step.distance_gain === null || step.distance_gain === undefined ? '–' : `${num(step.distance_gain)} m` })),
+        el('dt', { text: 'actions' }), el('dd', { text: `${step.actions ?? '–'} (${step.actions_total ?? '–'} in all)` }),
+        el('dt', { text: 'distance gain' }), el('dd', { text: step.distance_gain_m === null || step.distance_gain_m === undefined ? '–' : `${num(step.distance_gain_m)} m` })),
       el('details', {}, el('summary', { text: 'raw answer' }), el('pre', { testid: 'house-raw-answer', text: step.raw_answer ?? '' })));
   }
 
@@ -392,7 +391,7 @@ export function createHouseView(root, info) {
       el('dl', {},
         el('dt', { text: 'steps' }), el('dd', { testid: 'house-done-steps', text: d.steps ?? '–' }),
         el('dt', { text: 'SPL' }), el('dd', { testid: 'house-spl', text: num(d.spl, 3) }),
-        el('dt', { text: 'distance gain' }), el('dd', { testid: 'house-distance-gain', text: `${num(d.distance_gain_m ?? d.distance_gain)} m` }),
+        el('dt', { text: 'distance gain' }), el('dd', { testid: 'house-distance-gain', text: d.distance_gain_m === null || d.distance_gain_m === undefined ? '–' : `${num(d.distance_gain_m)} m` }),
         el('dt', { text: 'path length' }), el('dd', { text: `${num(d.path_length_m)} m (shortest ${num(d.shortest_m)} m)` }),
         el('dt', { text: 'collisions' }), el('dd', { testid: 'house-collisions', text: d.collisions ?? '–' }),
         el('dt', { text: 'message' }), el('dd', { text: d.message || '–' })),

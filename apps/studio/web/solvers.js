@@ -19,7 +19,7 @@ export function createSolversView(root, info) {
   const s = { problem: null, answer: null, busy: false };
   const error = errorBox('solvers-error');
 
-  const text = el('textarea', { testid: 'solvers-problem', rows: 14, spellcheck: 'false',
+  const text = el('textarea', { testid: 'solvers-problem', rows: 14, spellcheck: 'false', wrap: 'off',
                                 placeholder: '{"region": [[x, y], ...], "objects": [...], "constraints": [...]}' });
   const upload = el('input', { type: 'file', accept: '.json,application/json', testid: 'solvers-upload' });
   upload.addEventListener('change', async () => {
@@ -175,6 +175,7 @@ export function createSolversView(root, info) {
 
   function violationText(v) {
     if (typeof v === 'string') return v;
+    if (v && typeof v.text === 'string') return v.text;
     if (v && typeof v === 'object') {
       const who = [v.a ?? v.subject ?? v.object, v.b ?? v.reference].filter((x) => x !== undefined && x !== null).join(' / ');
       const kind = v.kind ?? v.term ?? v.relation ?? '';
@@ -182,6 +183,14 @@ export function createSolversView(root, info) {
       if (kind || who) return `${kind}${who ? ' ' + who : ''}${amount !== undefined ? `: ${num(amount, 4)} m` : ''}`;
     }
     return JSON.stringify(v);
+  }
+
+  function constraintText(c) {
+    const bounds = [['min_m', 'min'], ['max_m', 'max'], ['margin_m', 'margin'], ['tolerance_m', 'tolerance']]
+      .filter(([k]) => typeof c[k] === 'number' && !(k === 'min_m' && c[k] === 0))
+      .map(([k, name]) => `${name} ${num(c[k], 3)} m`);
+    return `${(c.subjects || []).join(', ')} ${c.relation}${c.reference ? ' ' + c.reference : ''}` +
+      (bounds.length ? ` (${bounds.join(', ')})` : '');
   }
 
   function listViolations(node, part) {
@@ -194,7 +203,7 @@ export function createSolversView(root, info) {
     const a = s.answer;
     const p = s.problem;
     constraints.replaceChildren(...((p && p.constraints) || []).map((c) =>
-      el('li', { text: `${(c.subjects || []).join(', ')} ${c.relation}${c.reference ? ' ' + c.reference : ''}` })));
+      el('li', { testid: 'solvers-constraint', text: constraintText(c) })));
     if (p && !(p.constraints || []).length) constraints.append(el('li', { class: 'hint', text: 'none (non-collision and region only)' }));
     if (!a) {
       if (!s.busy) fill(summary, el('p', { class: 'hint', testid: 'solvers-status', text: p ? 'press Refine' : 'paste, upload or generate a problem' }));

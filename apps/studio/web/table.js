@@ -368,13 +368,43 @@ export function createTableView(root, info) {
     renderGraph();
   }
 
+  /** The image of record k, or (a record without one, e.g. "done") the latest before it. */
+  function imageFor(k) {
+    for (let j = k; j >= 0; j--) if (s.steps[j] && s.steps[j].image) return { src: s.steps[j].image, from: j };
+    const first = s.observation ? s.observation.image : s.start ? s.start.image : '';
+    return { src: first, from: -1 };
+  }
+
+  /**
+   * The refined target layout record k executes: its own plan, or that of the earlier record of
+   * the same answer (one answer whose plan has several moves gives one record per move).
+   */
+  function planFor(k) {
+    const st = s.steps[k];
+    if (!st) return null;
+    for (let j = k; j >= 0 && s.steps[j].step === st.step; j--) {
+      if (s.steps[j].plan && s.steps[j].plan.length) return { plan: s.steps[j].plan, from: j };
+    }
+    return null;
+  }
+
+  /** The rationale behind record k: its own, or that of the earlier record of the same answer. */
+  function thoughtFor(k) {
+    const st = s.steps[k];
+    for (let j = k; j >= 0 && s.steps[j].step === st.step; j--) {
+      if (s.steps[j].thought) return { text: s.steps[j].thought, from: j };
+    }
+    return { text: '', from: k };
+  }
+
   function renderObservation() {
     const step = s.cursor >= 0 ? s.steps[s.cursor] : null;
-    const src = step ? step.image : s.observation ? s.observation.image : s.start ? s.start.image : '';
+    const { src, from } = imageFor(s.cursor);
     if (src && obsImg.getAttribute('src') !== src) obsImg.src = src;
     if (!src) obsImg.removeAttribute('src');
-    frameLabel.textContent = step ? `after step record ${s.cursor} (red: proposed, green: executed)`
-                                  : s.observation ? 'first observation' : '';
+    frameLabel.textContent = !step ? (s.observation ? 'first observation' : '')
+      : from === s.cursor ? `step record ${s.cursor} (red: proposed, green: executed)`
+      : `record ${s.cursor} has no image; showing ${from >= 0 ? 'record ' + from : 'the first observation'}`;
     overlay.replaceChildren();
     const obs = s.observation;
     overlay.style.display = !step && obs && overlayToggle.checked ? '' : 'none';
@@ -406,10 +436,11 @@ export function createTableView(root, info) {
     const step = s.cursor >= 0 ? s.steps[s.cursor] : null;
     const scene = shownScene();
     const draggable = !step && !!s.task && s.state !== 'running' && s.state !== 'starting';
-    drawTopView(topview, scene, { plan: step ? step.plan : null, draggable, onMove: onDrag });
+    const plan = step ? planFor(s.cursor) : null;
+    drawTopView(topview, scene, { plan: plan ? plan.plan : null, draggable, onMove: onDrag });
     topHint.textContent = !scene ? 'load a task to see its scene'
-      : step ? (step.plan && step.plan.length
-        ? `the world after step record ${s.cursor}; dashed: the refined target layout (${step.plan.length} object(s))`
+      : step ? (plan
+        ? `the world after step record ${s.cursor}; dashed: the refined target layout of step ${step.step}'s answer (${plan.plan.length} object(s))`
         : `the world after step record ${s.cursor}`)
       : draggable ? 'drag an object standing on the table (with what stands on it) to a new pose, then Run again'
       : 'the world at the start';
@@ -433,14 +464,15 @@ export function createTableView(root, info) {
       return;
     }
     const failed = isFailedStep(step);
+    const thought = thoughtFor(s.cursor);
     const move = (m) => (m ? `${pt(m.start)} → ${pt(m.end)}` : '–');
     fill(stepDetail,
       el('div', { class: 'row' },
         el('strong', { text: `record ${step.index ?? s.cursor} · step ${step.step}` }),
         step.collision ? badge('collision', false, 'table-step-collision') : null,
         failed ? badge('failed check', false, 'table-step-failed') : badge('ok', true)),
-      el('h4', { text: 'Thought' }),
-      el('p', { class: 'thought', testid: 'table-thought', text: step.thought || '(no rationale)' }),
+      el('h4', { testid: 'table-thought-head', text: thought.from === s.cursor ? 'Thought' : `Thought (of record ${thought.from}'s answer, which this record continues)` }),
+      el('p', { class: 'thought', testid: 'table-thought', text: thought.text || '(no rationale)' }),
       el('dl', {},
         el('dt', { text: 'action' }), el('dd', { testid: 'table-action', text: step.parsed_action ?? '–' }),
         el('dt', { text: 'proposed' }), el('dd', { class: 'proposed', testid: 'table-proposed', text: move(step.proposed) }),
@@ -492,8 +524,15 @@ export function createTableView(root, info) {
     graphObjects.replaceChildren(...((obs && obs.objects) || []).map((o) =>
       el('tr', { testid: 'table-object-row' }, el('td', { text: o.id }), el('td', { text: o.category }),
          el('td', { text: pt(o.point) }), el('td', { text: o.on ?? 'table' }), el('td', { text: num(o.height_m, 3) }))));
-    graphRelations.replaceChildren(...((obs && obs.relations) || []).map((r) =>
-      el('li', { testid: 'table-relation', text: `${r.subject} ${r.relation} ${r.reference}` })));
+    // One line per subject: "o0: right_of o1 · behind o2 · ...".
+    const bySubject = new Map();
+    for (const r of (obs && obs.relations) || []) {
+      if (!bySubject.has(r.subject)) bySubject.set(r.subject, []);
+      bySubject.get(r.subject).push(r);
+    }
+    graphRelations.replaceChildren(...[...bySubject].map(([subject, rs]) =>
+      el('li', {}, el('strong', { text: `${subject}: ` }),
+         ...rs.map((r, i) => [i ? ' · ' : '', el('span', { testid: 'table-relation', text: `${r.relation} ${r.reference}` })]))));
     if (obs && !(obs.relations || []).length) graphRelations.append(el('li', { class: 'hint', text: 'no relation' }));
   }
 
