@@ -9,6 +9,7 @@ spatialcot_add_module(scenegraph
     src/navigation_map.cc
     src/navigation_map_views.cc
     src/neighbours.cc
+    src/pcd_reader.cc
     src/queries.cc
     src/render.cc
     src/scoring.cc

@@ -1,6 +1,7 @@
 # Scene-graph benchmarks: Google Benchmark timing and the C++ side of the Open3D comparison.
 add_executable(scenegraph_bench scenegraph_bench.cc)
-target_link_libraries(scenegraph_bench PRIVATE spatialcot::scenegraph benchmark::benchmark)
+target_link_libraries(scenegraph_bench PRIVATE spatialcot::scenegraph benchmark::benchmark
+                      pcl_common pcl_io)
 spatialcot_set_warnings(scenegraph_bench)
 
 add_executable(scenegraph_compare scenegraph_compare.cc)

@@ -1,6 +1,10 @@
-// Timing of BuildSceneGraph on the real 640x480 organized clouds of ../shared/data (one core).
+// Timing of BuildSceneGraph on the real 640x480 organized clouds of ../shared/data (one core),
+// and of loading them: our PCD reader (LoadPointCloud) against PCL's (pcl::io::loadPCDFile into
+// a PCLPointCloud2, what LoadPointCloud used before; PCL is linked here for that reference only).
 //   build-*/bench/scenegraph/scenegraph_bench
 #include <benchmark/benchmark.h>
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
 
 #include <iostream>
 #include <map>
@@ -63,5 +67,40 @@ BENCHMARK_CAPTURE(BM_BuildSceneGraph, mosd_test55_by_labels, std::string("mosd/t
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+void BM_LoadPointCloud(benchmark::State& state, const std::string& rel) {
+  const auto path = spatialcot::SharedDataDir() / "pointclouds" / rel;
+  for (auto _ : state) {
+    auto r = sg::LoadPointCloud(path);
+    if (!r.ok()) {
+      state.SkipWithError(r.status().message().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(r);
+  }
+}
+
+void BM_LoadWithPcl(benchmark::State& state, const std::string& rel) {
+  const auto path = (spatialcot::SharedDataDir() / "pointclouds" / rel).string();
+  for (auto _ : state) {
+    pcl::PCLPointCloud2 blob;
+    if (pcl::io::loadPCDFile(path, blob) != 0) {
+      state.SkipWithError("PCL cannot read it");
+      return;
+    }
+    benchmark::DoNotOptimize(blob);
+  }
+}
+
+BENCHMARK_CAPTURE(BM_LoadPointCloud, mosd_test0, std::string("mosd/test0.pcd"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LoadWithPcl, mosd_test0, std::string("mosd/test0.pcd"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LoadPointCloud, pcl_mug_compressed,
+                  std::string("pcl/table_scene_mug_stereo_textured.pcd"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LoadWithPcl, pcl_mug_compressed,
+                  std::string("pcl/table_scene_mug_stereo_textured.pcd"))
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

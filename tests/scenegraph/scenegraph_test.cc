@@ -376,10 +376,17 @@ TEST(LoadPointCloud, AFieldPastTheEndOfThePointIsAMalformedHeader) {
       << after_data.status();
   const Result<PointCloud> many = LoadPointCloud(write(
       "many.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
-                  "100000000\nHEIGHT 100\nPOINTS 4\nDATA binary\n0000"));
+                  "100000000\nHEIGHT 1\nPOINTS 100000000\nDATA binary\n0000"));
   ASSERT_FALSE(many.ok());
   EXPECT_NE(many.status().message().find("more than a file of"), std::string::npos)
       << many.status();
+  // POINTS must be WIDTH x HEIGHT.
+  const Result<PointCloud> disagree = LoadPointCloud(write(
+      "disagree.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+                      "100000000\nHEIGHT 100\nPOINTS 4\nDATA binary\n0000"));
+  ASSERT_FALSE(disagree.ok());
+  EXPECT_NE(disagree.status().message().find("is not WIDTH x HEIGHT"), std::string::npos)
+      << disagree.status();
   // PCL takes a keyword by its first letters, so "POINTSE" declared points to it
   // (found-points-keyword-prefix: 3.3 billion points, a 33 GB allocation): a keyword that is not
   // whole is refused.
