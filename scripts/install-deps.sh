@@ -21,7 +21,14 @@ PACKAGES=(
   libembree-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  # The studio's browser tests (tests/studio): Debian's Chromium, driven by Playwright from npm.
+  chromium
 )
+# Node.js and npm for the browser tests: Debian's packages unless the machine already has both
+# (a newer Node.js installed otherwise is kept).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
+fi
 if [[ "${1:-}" == "--bench" ]]; then
   PACKAGES+=(python3-scipy python3-numpy python3-open3d)
 fi
