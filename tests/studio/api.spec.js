@@ -95,6 +95,25 @@ test.describe('API', () => {
                       409, 'failed_precondition');
   });
 
+  test('jobs run at once, each with its own task and log', async ({ request }) => {
+    const picks = [{ level: 1, seed: 1 }, { level: 2, seed: 4 }, { level: 3, seed: 2 }];
+    const tasks = (await Promise.all(picks.map((p) => post(request, '/api/table/task', p)))).map((r) => r.task);
+    const runs = await Promise.all(tasks.map((task) => post(request, '/api/table/run', { task, reasoner: { kind: 'heuristic' } })));
+    expect(new Set(runs.map((r) => r.job)).size).toBe(picks.length);
+    const logs = await Promise.all(runs.map((r) => jobEvents(request, r.job)));
+    for (let i = 0; i < picks.length; i++) {
+      const events = logs[i];
+      expect(events[0].event).toBe('start');
+      expect(events[0].data.task_id).toBe(tasks[i].id);
+      const done = events[events.length - 1];
+      expect(done.event).toBe('done');
+      expect(done.data.episode.task_id).toBe(tasks[i].id);
+      expect(done.data.episode.log.length).toBe(events.filter((e) => e.event === 'step').length);
+      const st = await (await request.get(`/api/jobs/${runs[i].job}`)).json();
+      expect(st).toEqual({ job: runs[i].job, kind: 'table', state: 'done', events: events.length });
+    }
+  });
+
   test('the page shows the API error message', async ({ page, request }) => {
     const errors = watchPageErrors(page);
     await page.goto('/#table');

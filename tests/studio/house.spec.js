@@ -106,6 +106,13 @@ test.describe('House', () => {
     await rows.nth(0).click(); // back to following the latest step
     if (last.trajectory && last.trajectory.length > 1) await expect(page.getByTestId('house-trajectory')).toHaveCount(1);
 
+    // The picture: the last step the reasoner planned a path for (its subgoal, path and rationale).
+    let k = steps.length - 1;
+    while (k > 0 && !(steps[k].path_F && steps[k].path_F.length > 1 && steps[k].thought && steps[k].image)) k--;
+    await rows.nth(k).click();
+    await expect(page.getByTestId('house-thought')).toHaveText(steps[k].thought || '(no rationale)');
+    if (steps[k].subgoal_F) await expect(page.getByTestId('house-subgoal')).toHaveCount(1);
+    if (steps[k].path_F && steps[k].path_F.length > 1) await expect(page.getByTestId('house-path')).toHaveCount(1);
     await page.evaluate(() => window.scrollTo(0, 0));
     await page.screenshot({ path: screenshotPath(testInfo, 'studio-house.png'), fullPage: true });
     expect(errors).toEqual([]);

@@ -23,6 +23,9 @@ if [[ "${1:-}" == "--screenshots" ]]; then
   shift 2
 fi
 
+web_root=""
+[[ -n "${STUDIO_WEB_ROOT:-}" ]] && web_root=$(realpath "$STUDIO_WEB_ROOT")
+
 [[ -x "$bin" ]] || { echo "run-e2e: $bin is not an executable" >&2; exit 2; }
 chromium=${STUDIO_CHROMIUM:-/usr/bin/chromium}
 [[ -x "$chromium" ]] || { echo "run-e2e: no Chromium at $chromium (Debian: apt-get install chromium)" >&2; exit 1; }
@@ -37,7 +40,7 @@ fi
 work=$(mktemp -d "${TMPDIR:-/tmp}/studio-e2e.XXXXXX")
 log="$work/studio.log"
 args=(studio --port 0 --data "$repo/data")
-[[ -n "${STUDIO_WEB_ROOT:-}" ]] && args+=(--web-root "$(realpath "$STUDIO_WEB_ROOT")")
+[[ -n "$web_root" ]] && args+=(--web-root "$web_root")
 "$bin" "${args[@]}" >"$log" 2>&1 &
 server=$!
 cleanup() {
@@ -64,7 +67,7 @@ if [[ -z "$url" ]]; then
   cat "$log" >&2
   exit 1
 fi
-echo "run-e2e: $url (server log: $log)"
+echo "run-e2e: studio at $url"
 
 export STUDIO_URL=$url
 export PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1

@@ -313,8 +313,9 @@ export function createHouseView(root, info) {
     if (step && step.subgoal_F) {
       const [x, y] = px(step.subgoal_F);
       mapOverlay.append(svg('g', { class: 'subgoal', 'data-testid': 'house-subgoal' },
-                            svg('line', { x1: x - 6, y1: y - 6, x2: x + 6, y2: y + 6 }),
-                            svg('line', { x1: x - 6, y1: y + 6, x2: x + 6, y2: y - 6 })));
+                            svg('circle', { cx: x, cy: y, r: 8 }),
+                            svg('line', { x1: x - 5, y1: y - 5, x2: x + 5, y2: y + 5 }),
+                            svg('line', { x1: x - 5, y1: y + 5, x2: x + 5, y2: y - 5 })));
     }
     const pose = step ? step.pose : st0Pose();
     if (pose) {
