@@ -120,8 +120,11 @@ export function createHouseView(root, info) {
     if (houseSel.value === '') return;
     try {
       const r = await api('/api/house/map', { path: fileSel.value, index: Number(houseSel.value) });
-      if (!s.job) {
-        s.map = r;
+      if (!isActive()) {
+        // A finished episode of another house gives way to this house's map.
+        stop();
+        Object.assign(s, { job: null, startEv: null, view: null, steps: [], done: null, waiting: false, selected: -1, click: null, map: r });
+        setState('idle');
         render();
       }
     } catch (e) {
@@ -253,8 +256,12 @@ export function createHouseView(root, info) {
     updateButtons();
   }
 
+  function isActive() {
+    return ['starting', 'running', 'waiting'].includes(s.state);
+  }
+
   function updateButtons() {
-    const active = ['starting', 'running', 'waiting'].includes(s.state);
+    const active = isActive();
     startBtn.disabled = active || !s.episodes[Number(epSel.value)];
     stepBtn.disabled = !(s.job && s.waiting);
     playBtn.disabled = !(s.job && active);
@@ -317,7 +324,7 @@ export function createHouseView(root, info) {
                             svg('line', { x1: x - 5, y1: y - 5, x2: x + 5, y2: y + 5 }),
                             svg('line', { x1: x - 5, y1: y + 5, x2: x + 5, y2: y - 5 })));
     }
-    const pose = step ? step.pose : st0Pose();
+    const pose = step ? step.pose : s.startEv ? s.startEv.pose : null;
     if (pose) {
       const [x, y] = px([pose[0], pose[1]]);
       const h = pose[2] || 0;
@@ -325,10 +332,6 @@ export function createHouseView(root, info) {
       mapOverlay.append(svg('g', { class: 'agent', 'data-testid': 'house-agent', transform: `translate(${x} ${y}) rotate(${deg})` },
                             svg('circle', { r: 6 }), svg('path', { d: 'M 4 -5 L 13 0 L 4 5 z' })));
     }
-  }
-
-  function st0Pose() {
-    return s.startEv ? s.startEv.pose : null;
   }
 
   function renderView() {

@@ -192,6 +192,8 @@ export function createTableView(root, info) {
   }
 
   function setTask(task, edited) {
+    // A run of the task shown so far is abandoned: stop it on the server too.
+    if (s.job && s.state === 'running') api(`/api/jobs/${encodeURIComponent(s.job)}/cancel`, {}).catch(() => {});
     stopStream();
     s.task = task;
     s.edited = edited;
