@@ -2,6 +2,7 @@ spatialcot_add_module(core SOURCES
   src/camera.cc
   src/coord_text.cc
   src/footprint.cc
+  src/free_space.cc
   src/geometry.cc
   src/image.cc
   src/io.cc
@@ -15,7 +16,9 @@ spatialcot_add_module(core SOURCES
 )
 target_link_libraries(spatialcot_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::STB ZLIB::ZLIB)
+  PRIVATE PkgConfig::STB ZLIB::ZLIB
+          # CGAL (exact free space) in src/free_space.cc only: no CGAL type in a header.
+          CGAL::CGAL)
 target_compile_definitions(spatialcot_core PRIVATE
   SPATIALCOT_VERSION_STRING="${PROJECT_VERSION}"
   SPATIALCOT_DEFAULT_SHARED_DATA_DIR="${SPATIALCOT_SHARED_DATA_DIR}"
