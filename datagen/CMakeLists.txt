@@ -7,10 +7,12 @@ spatialcot_add_module(datagen SOURCES
   src/dataset_io.cc
   src/forms.cc
   src/geodesic.cc
+  src/house_frame.cc
   src/house_samples.cc
   src/image_codec.cc
   src/merge.cc
   src/object_samples.cc
+  src/table_render.cc
   src/tabletop_samples.cc
   src/views.cc
 )

@@ -14,6 +14,7 @@
 #include "spatialcot/sim/world.h"
 #include "spatialcot/solvers/sequencer.h"
 #include "spatialcot/vlm/prompts.h"
+#include "table_render.h"
 #include "views.h"
 
 namespace spatialcot::datagen::internal {
@@ -123,10 +124,8 @@ std::optional<CotSample> MakeTabletopCot(const CotOptions& o, int64_t s, ViewRes
     if (!st) continue;
     const PinholeCamera camera =
         sim::TabletopCamera(st->state, sim::CameraView::kOblique, o.width_px, o.height_px);
-    sim::RenderOptions render;
-    render.depth_noise = false;
     CotSample c;
-    c.rgb = sim::Render(st->state, camera, render).rgb;
+    c.rgb = RenderTable(st->state, camera).rgb;  // sim::Render's pixels, without depth noise
     std::string action;
     std::string thought;
     const char* form = o.rationale ? "manipulation.cot" : "manipulation.direct";

@@ -5,10 +5,12 @@
 #include <numbers>
 #include <set>
 
+#include "house_frame.h"
 #include "spatialcot/core/coord_text.h"
 #include "spatialcot/core/words.h"
 #include "spatialcot/sim/generator.h"
 #include "spatialcot/sim/render.h"
+#include "table_render.h"
 
 namespace spatialcot::datagen::internal {
 namespace {
@@ -29,18 +31,25 @@ PixelTruth TruthFromLabels(const std::vector<uint32_t>& labels, int width, int h
   t.width = width;
   t.height = height;
   t.label = labels;
-  std::map<uint32_t, Vector2> sum;
+  // Per label (flat arrays, labels are small): pixel count and the sum of the pixel centres in
+  // raster order.
+  const uint32_t top = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end());
+  std::vector<int> pixels(static_cast<size_t>(top) + 1, 0);
+  std::vector<Vector2> sum(static_cast<size_t>(top) + 1, Vector2::Zero());
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
       const uint32_t l = labels[t.Index(u, v)];
       if (l == 0) continue;
-      PixelTruth::Instance& inst = t.instances[l];
-      ++inst.pixels;
-      auto [it, fresh] = sum.try_emplace(l, Vector2::Zero());
-      it->second += Vector2(u + 0.5, v + 0.5);
+      ++pixels[l];
+      sum[l] += Vector2(u + 0.5, v + 0.5);
     }
   }
-  for (auto& [l, inst] : t.instances) inst.centroid_px = sum[l] / inst.pixels;
+  for (uint32_t l = 1; l <= top; ++l) {
+    if (pixels[l] == 0) continue;
+    PixelTruth::Instance& inst = t.instances[l];
+    inst.pixels = pixels[l];
+    inst.centroid_px = sum[l] / inst.pixels;
+  }
   return t;
 }
 
@@ -49,14 +58,17 @@ PixelTruth TruthFromLabels(const std::vector<uint32_t>& labels, int width, int h
 bool HasPointableObject(const AlignmentOptions& options, View& view) {
   view.interior =
       UniformWithin(view.truth.label, view.truth.width, view.truth.height, options.point_margin_px);
-  std::set<uint32_t> with_interior;
+  const uint32_t top = view.truth.instances.empty() ? 0 : view.truth.instances.rbegin()->first;
+  std::vector<uint8_t> has_interior(static_cast<size_t>(top) + 1, 0);
   for (size_t i = 0; i < view.interior.size(); ++i) {
-    if (view.interior[i]) with_interior.insert(view.truth.label[i]);
+    if (view.interior[i]) has_interior[view.truth.label[i]] = 1;
   }
-  view.with_interior.assign(with_interior.begin(), with_interior.end());
+  view.with_interior.clear();
+  for (uint32_t l = 0; l <= top; ++l) {
+    if (has_interior[l]) view.with_interior.push_back(l);
+  }
   for (const auto& [label, inst] : view.truth.instances) {
-    if (inst.object >= 0 && inst.pixels >= options.min_object_pixels &&
-        with_interior.count(label)) {
+    if (inst.object >= 0 && inst.pixels >= options.min_object_pixels && has_interior[label]) {
       return true;
     }
   }
@@ -75,9 +87,8 @@ Result<View> DrawTabletopView(const AlignmentOptions& options, RandomGenerator& 
     if (reference && task->reference_layout) task->scene = *task->reference_layout;
     view.camera = sim::TabletopCamera(task->scene, sim::CameraView::kOblique, options.width_px,
                                       options.height_px);
-    sim::RenderOptions render;
-    render.depth_noise = false;
-    sim::Observation obs = sim::Render(task->scene, *view.camera, render);
+    // sim::Render's RGB and labels (no depth noise).
+    TableFrame obs = RenderTable(task->scene, *view.camera);
     view.truth = TruthFromLabels(obs.label_image, options.width_px, options.height_px);
     for (auto& [label, inst] : view.truth.instances) {
       inst.object = static_cast<int>(label) - 1;
@@ -134,7 +145,8 @@ Result<View> DrawHouseView(const AlignmentOptions& options, RandomGenerator& rng
     pose.p_F = house.map->CellCentre(cell);
     pose.yaw_rad = rng.Uniform(-std::numbers::pi, std::numbers::pi);
     pose.tilt_rad = rng.Bernoulli(0.5) ? 0.0 : -kTiltStepRad;
-    sim::HouseObservation obs = sim::RenderHouse(*house.scene, pose, render);
+    // sim::RenderHouse's RGB and label images (no depth or cloud: nothing here reads them).
+    sim::HouseObservation obs = RenderHouseFrame(*house.scene, pose, render);
     View view;
     view.truth = TruthFromLabels(obs.label_image, options.width_px, options.height_px);
     for (auto& [label, inst] : view.truth.instances) {
@@ -189,7 +201,7 @@ Vector2 AsWritten(const Vector2& xy, int decimals) {
 
 std::vector<uint8_t> UniformWithin(const std::vector<uint32_t>& key, int width, int height,
                                    int radius) {
-  // Horizontal runs first, then vertical runs of the horizontal result.
+  // Horizontal runs first: row_ok when the pixel's row run reaches `radius` both ways.
   std::vector<uint8_t> row_ok(key.size(), 0);
   for (int v = 0; v < height; ++v) {
     const size_t base = static_cast<size_t>(v) * width;
@@ -201,17 +213,25 @@ std::vector<uint8_t> UniformWithin(const std::vector<uint32_t>& key, int width, 
       run_start = u;
     }
   }
+  // Then vertical runs of row_ok pixels with one key, row by row: `run[u]` is the length of the
+  // run ending at row v in column u; a run of 2 radius + 1 ending at v makes row v - radius's
+  // pixel uniform (its window is in the image and has one key).
   std::vector<uint8_t> out(key.size(), 0);
-  for (int u = 0; u < width; ++u) {
-    for (int v = radius; v < height - radius; ++v) {
-      const size_t i = static_cast<size_t>(v) * width + u;
-      if (!row_ok[i]) continue;
-      bool ok = true;
-      for (int d = -radius; d <= radius && ok; ++d) {
-        const size_t j = static_cast<size_t>(v + d) * width + u;
-        ok = row_ok[j] && key[j] == key[i];
+  std::vector<int> run(static_cast<size_t>(width), 0);
+  const int need = 2 * radius + 1;
+  for (int v = 0; v < height; ++v) {
+    const size_t base = static_cast<size_t>(v) * width;
+    for (int u = 0; u < width; ++u) {
+      const size_t i = base + u;
+      int& r = run[static_cast<size_t>(u)];
+      if (!row_ok[i]) {
+        r = 0;
+      } else if (v > 0 && r > 0 && key[i] == key[i - width]) {
+        ++r;
+      } else {
+        r = 1;
       }
-      out[i] = ok ? 1 : 0;
+      if (r >= need) out[i - static_cast<size_t>(radius) * width] = 1;
     }
   }
   return out;

@@ -1,0 +1,80 @@
+// sim/src/house_render_frame.cc's RenderHouse loop (rays through the pixel centres one image row
+// at a time, HouseScene::CastAll, Shade with the palette) with its arithmetic kept expression for
+// expression, less what only the depth image and the cloud need.
+#include "house_frame.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "table_render.h"
+
+namespace spatialcot::datagen::internal {
+namespace {
+
+using Rgb = std::array<uint8_t, 3>;
+
+// sim/src/house_render_frame.cc's sky.
+constexpr Rgb kBackgroundRgb{176, 204, 228};
+
+// std::lround for 0 <= x < 2^52: the integer part plus one from a fraction of at least a half
+// (x - trunc(x) is exact).
+inline uint8_t RoundChannel(double x) {
+  const int64_t i = static_cast<int64_t>(x);
+  return static_cast<uint8_t>(i + ((x - static_cast<double>(i)) >= 0.5 ? 1 : 0));
+}
+
+Rgb Shade(const Rgb& rgb, const Vector3& normal_W, const Vector3& view_W) {
+  static const Vector3 light = Vector3(0.45, 0.25, 1.0).normalized();
+  const double sun = std::max(0.0, normal_W.dot(light));
+  const double head = std::max(0.0, -normal_W.dot(view_W));
+  const double k = std::min(1.0, 0.22 + 0.45 * sun + 0.40 * head);
+  Rgb out;
+  for (int i = 0; i < 3; ++i) out[i] = RoundChannel(rgb[i] * k);
+  return out;
+}
+
+}  // namespace
+
+sim::HouseObservation RenderHouseFrame(const sim::HouseScene& scene,
+                                       const sim::HouseAgentPose& pose,
+                                       const sim::HouseRenderOptions& options) {
+  options.Validate();
+  const PinholeCamera camera = sim::HouseAgentCamera(pose, options.camera);
+  const int W = camera.width_px(), H = camera.height_px();
+  sim::HouseObservation obs;
+  obs.camera = camera;
+  obs.rgb = ImageRgb8(W, H);
+  obs.label_image.assign(static_cast<size_t>(W) * H, 0);
+  obs.category_image.assign(static_cast<size_t>(W) * H, 0);
+  std::vector<Rgb> palette(scene.instances().size() + 1);
+  for (size_t l = 0; l < palette.size(); ++l) {
+    palette[l] = sim::HouseSurfaceColour(scene, static_cast<uint32_t>(l));
+  }
+  const std::vector<sim::HouseInstance>& instances = scene.instances();
+  const PixelRays pixel_rays(camera);
+  std::vector<Ray> rays(static_cast<size_t>(W));
+  for (int v = 0; v < H; ++v) {
+    for (int u = 0; u < W; ++u) {
+      rays[static_cast<size_t>(u)].origin = pixel_rays.origin();
+      rays[static_cast<size_t>(u)].direction = pixel_rays.Direction(u, v);
+    }
+    const std::vector<std::optional<sim::HouseHit>> hits = scene.CastAll(rays);
+    for (int u = 0; u < W; ++u) {
+      const size_t idx = static_cast<size_t>(v) * W + u;
+      const std::optional<sim::HouseHit>& hit = hits[static_cast<size_t>(u)];
+      uint8_t* px = obs.rgb.at(u, v);
+      if (!hit) {
+        px[0] = kBackgroundRgb[0], px[1] = kBackgroundRgb[1], px[2] = kBackgroundRgb[2];
+        continue;
+      }
+      const Rgb rgb = Shade(palette[hit->label], hit->normal_W, rays[static_cast<size_t>(u)].direction);
+      px[0] = rgb[0], px[1] = rgb[1], px[2] = rgb[2];
+      obs.label_image[idx] = hit->label;
+      obs.category_image[idx] = instances[hit->label - 1].category;
+    }
+  }
+  return obs;
+}
+
+}  // namespace spatialcot::datagen::internal
