@@ -179,7 +179,7 @@ ImageRgb8 DrawHouseMap(const HouseMap& map, const HouseMapImageOptions& options)
   cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
   DrawCells(cr, map, f);
   cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
-  DrawObjects(cr, map, f);
+  if (options.objects) DrawObjects(cr, map, f);
   DrawWalls(cr, map, f);
   if (options.labels) DrawLabels(cr, map, f);
   ImageRgb8 out = ToImage(surface, width, height);

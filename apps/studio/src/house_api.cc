@@ -58,7 +58,9 @@ Reply HouseOf(const ApiContext& ctx, const Json& body, std::filesystem::path* fi
 }
 
 Json MapJson(const planner::NavWorld& world) {
+  // The plan without the objects: the page draws them as the robot sees them.
   sim::HouseMapImageOptions o;
+  o.objects = false;
   const ImageRgb8 image = sim::DrawHouseMap(world.map, o);
   const solvers::OccupancyGrid& g = world.map.grid();
   return Json{{"image", PngDataUrl(image)},

@@ -15,6 +15,9 @@ struct HouseMapImageOptions {
   double pixels_per_m = 40.0;
   /// Room type and navigable area written at each room's centre.
   bool labels = true;
+  /// The objects' footprints (false: rooms, walls, doors and windows only, for a view that
+  /// shows the objects as far as a robot has seen them).
+  bool objects = true;
   /// Throws std::invalid_argument naming the bad option.
   void Validate() const;
 };
