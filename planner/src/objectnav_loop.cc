@@ -276,12 +276,21 @@ NavEpisodeRecord NavEpisode::Run() {
     }
     if (const auto target = RecognizedTarget()) {
       step.parsed_action = "target";
+      if (options_.keep_images && record_.log.size() < static_cast<size_t>(options_.max_kept_frames)) {
+        step.frame = DrawStepFrame(observation_->rgb, camera_estimate_, std::nullopt, std::nullopt,
+                                   "step " + std::to_string(step.step) + ": the " +
+                                       episode_.target_type + " is in view");
+      }
       if (GoToTargetAndStop(*target, step)) {
         LogStep(std::move(step));
         break;
       }
     }
     Subgoal subgoal = ChooseSubgoal(step);
+    if (options_.observer != nullptr && options_.observer->Cancelled()) {
+      record_.message = "cancelled";  // while the answer was awaited: the step is not taken
+      break;
+    }
     if (options_.keep_images && record_.log.size() < static_cast<size_t>(options_.max_kept_frames)) {
       step.frame = DrawStepFrame(observation_->rgb, camera_estimate_, subgoal.image_norm,
                                  subgoal.floor_F,
@@ -329,7 +338,7 @@ NavEpisodeRecord NavEpisode::Run() {
   record_.distance_gain_m = record_.dg_steps > 0 ? dg_sum / record_.dg_steps : nan;
   record_.distance_gain_chosen_m =
       record_.dg_chosen_steps > 0 ? dg_chosen_sum / record_.dg_chosen_steps : nan;
-  if (!record_.success) {
+  if (!record_.success && record_.message != "cancelled") {
     record_.message = !record_.stopped ? "the step budget ran out"
                       : record_.final_distance_m > 0.0
                           ? "stopped " + std::to_string(record_.final_distance_m) +

@@ -82,8 +82,13 @@ struct Episode {
   PerceptionMemory memory;  // what the last observation saw
   EpisodeRecord& record;
 
-  // Adds a record to the log and tells the observer.
+  // Adds a record to the log and tells the observer. With keep_images, a record without a move
+  // (done, an error, a refused answer) gets the observation it answered, with what it proposed.
   void Log(StepRecord step) {
+    if (options.keep_images && step.overlay.width == 0) {
+      step.overlay = StepOverlay(world.Observe().rgb, step.proposed, std::nullopt,
+                                 "answer " + std::to_string(step.step + 1) + ": " + step.parsed_action);
+    }
     record.log.push_back(std::move(step));
     if (options.observer != nullptr) options.observer->OnTabletopStep(record.log.back(), world.scene());
   }

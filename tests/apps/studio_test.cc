@@ -167,6 +167,9 @@ TEST(Studio, ServesThePageAndWhatItCanDo) {
   ASSERT_EQ(info.status, 200);
   EXPECT_EQ(info.body["families"].size(), sim::TaskFamilies().size());
   EXPECT_EQ(info.body["data"][0], fs::canonical(kRepoData).string());
+  const Answer example = Post(c, "/api/table/task", Json{{"path", "tasks/L2-put_on-3.json"}});
+  ASSERT_EQ(example.status, 200) << example.body.dump();
+  EXPECT_EQ(example.body["task"]["id"], "L2-put_on-3");
   const Answer files = Get(c, "/api/files?ext=.jsonl.gz");
   ASSERT_EQ(files.status, 200);
   bool listed = false;
@@ -321,9 +324,17 @@ TEST(Studio, AHouseEpisodeWaitsForThePageAndTakesItsSubgoal) {
   ExpectError(Post(c, "/api/jobs/" + job + "/control",
                    Json{{"action", "goto"}, {"point", {1.5, 0.2}}}),
               400, "invalid_argument");
+  // Cancelled while it waits for the next subgoal: it stops there, no step taken, no error.
+  ASSERT_EQ(reader.WaitFor("view", 3), 3);
   ASSERT_EQ(Post(c, "/api/jobs/" + job + "/cancel", Json::object()).status, 200);
   reader.WaitClosed();
   EXPECT_EQ(reader.events().back().name, "cancelled");
+  EXPECT_EQ(reader.WaitFor("step", 3, 0.0), 2);
+  EXPECT_EQ(reader.events().back().data["message"], "cancelled");
+  EXPECT_EQ(reader.events().back().data["reasoner_errors"], 0);
+  for (const auto& e : reader.events()) {
+    if (e.name == "view") EXPECT_TRUE(e.data["waiting"].get<bool>());  // step mode
+  }
   EXPECT_EQ(Get(c, "/api/jobs/" + job).body["state"], "cancelled");
   ExpectError(Post(c, "/api/jobs/" + job + "/control", Json{{"action", "step"}}), 409,
               "failed_precondition");

@@ -70,6 +70,11 @@ bool Job::cancelled() const {
   return cancel_;
 }
 
+bool Job::paused() const {
+  std::lock_guard lock(mutex_);
+  return paused_;
+}
+
 GateDecision Job::Wait() {
   std::unique_lock lock(mutex_);
   if (!paused_ && !cancel_) return {};

@@ -54,6 +54,8 @@ class Job {
   // --- cancel and the step gate ---
   void Cancel();
   bool cancelled() const;
+  /// In step mode (or paused): the next Wait() waits for a control.
+  bool paused() const;
   /// Called by the episode before a reasoning step: returns at once in play mode; in step mode
   /// waits (state kWaiting) for Control.
   GateDecision Wait();

@@ -65,7 +65,9 @@ GatedReasoner::GatedReasoner(std::unique_ptr<vlm::Reasoner> inner, Job& job)
 std::string GatedReasoner::name() const { return inner_->name(); }
 
 Result<vlm::ReasonerOutput> GatedReasoner::Propose(const vlm::ReasonerInput& input) {
-  Json view{{"step", input.step}, {"waiting", true}};
+  // "waiting": the job waits here for the page's control (step mode); in play mode it answers
+  // at once.
+  Json view{{"step", input.step}, {"waiting", job_.paused()}};
   view["image"] = input.image != nullptr ? PngDataUrl(*input.image) : "";
   job_.Emit("view", view);
   const GateDecision decision = job_.Wait();

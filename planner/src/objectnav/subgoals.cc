@@ -80,6 +80,12 @@ Subgoal NavEpisode::AskReasoner(NavStepRecord& step) {
   step.prompt_id = input.prompt_id;
   step.prompt = turn.prompt;
   if (!turn.output.ok()) {
+    // An observer that stopped the episode while the answer was awaited (the studio's cancel)
+    // ends it here: no error, no action.
+    if (options_.observer != nullptr && options_.observer->Cancelled()) {
+      step.parsed_action = "cancelled";
+      return Subgoal{};
+    }
     ++record_.reasoner_errors;
     step.parsed_action = "error: " + turn.output.status().message();
     return AdjustSubgoal(Subgoal::Kind::kNone);
