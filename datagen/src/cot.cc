@@ -125,7 +125,10 @@ struct ViewMemo {
         floor_points.emplace_back(xy, *p);
       }
     }
-    visible_pixels = sim::VisibleObjectPixels(*view.house->scene, *view.observation);
+    // sim::VisibleObjectPixels(scene, observation), from the labels already counted.
+    for (const auto& [label, inst] : view.truth.instances) {
+      if (inst.object >= 0) visible_pixels[inst.object] += inst.pixels;
+    }
   }
 };
 

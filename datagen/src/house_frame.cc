@@ -54,10 +54,12 @@ sim::HouseObservation RenderHouseFrame(const sim::HouseScene& scene,
   const std::vector<sim::HouseInstance>& instances = scene.instances();
   const PixelRays pixel_rays(camera);
   std::vector<Ray> rays(static_cast<size_t>(W));
+  std::vector<double> dx(rays.size()), dy(rays.size()), dz(rays.size());
   for (int v = 0; v < H; ++v) {
-    for (int u = 0; u < W; ++u) {
-      rays[static_cast<size_t>(u)].origin = pixel_rays.origin();
-      rays[static_cast<size_t>(u)].direction = pixel_rays.Direction(u, v);
+    pixel_rays.Row(v, dx.data(), dy.data(), dz.data());
+    for (size_t u = 0; u < rays.size(); ++u) {
+      rays[u].origin = pixel_rays.origin();
+      rays[u].direction = Vector3(dx[u], dy[u], dz[u]);
     }
     const std::vector<std::optional<sim::HouseHit>> hits = scene.CastAll(rays);
     for (int u = 0; u < W; ++u) {

@@ -185,20 +185,67 @@ bool Overlaps(const PixelBox& b, int u0, int v0, int u1, int v1) {
 
 }  // namespace
 
-PixelRays::PixelRays(const PinholeCamera& camera) : origin_(camera.X_WC().translation()) {
+namespace {
+
+std::vector<double> Centres(int n) {
+  std::vector<double> c(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) c[static_cast<size_t>(i)] = i + 0.5;
+  return c;
+}
+
+// ((i + 0.5) / image) * camera: PixelCentre, then PinholeCamera::NormalizedToPixel.
+std::vector<double> NormalizedCentres(int image, int camera) {
+  std::vector<double> c(static_cast<size_t>(image));
+  for (int i = 0; i < image; ++i) c[static_cast<size_t>(i)] = ((i + 0.5) / image) * camera;
+  return c;
+}
+
+}  // namespace
+
+PixelRays::PixelRays(const PinholeCamera& camera)
+    : PixelRays(camera, Centres(camera.width_px()), Centres(camera.height_px())) {}
+
+PixelRays::PixelRays(const PinholeCamera& camera, int image_width, int image_height)
+    : PixelRays(camera, NormalizedCentres(image_width, camera.width_px()),
+                NormalizedCentres(image_height, camera.height_px())) {}
+
+PixelRays::PixelRays(const PinholeCamera& camera, const std::vector<double>& u_px,
+                     const std::vector<double>& v_px)
+    : origin_(camera.X_WC().translation()) {
+  // RayThroughPixel: d_C = ((u - cx) / fx, (v - cy) / fy, 1).
   const Eigen::Matrix3d R = camera.X_WC().linear();
   const CameraIntrinsics& K = camera.intrinsics();
-  column_.resize(static_cast<size_t>(camera.width_px()) * 3);
-  row_.resize(static_cast<size_t>(camera.height_px()) * 3);
-  for (int u = 0; u < camera.width_px(); ++u) {
-    const double x = (u + 0.5 - K.cx_px) / K.fx_px;
-    for (int i = 0; i < 3; ++i) column_[static_cast<size_t>(u) * 3 + i] = R(i, 0) * x;
+  for (auto& c : column_) c.resize(u_px.size());
+  row_.resize(v_px.size() * 3);
+  for (size_t u = 0; u < u_px.size(); ++u) {
+    const double x = (u_px[u] - K.cx_px) / K.fx_px;
+    for (int i = 0; i < 3; ++i) column_[i][u] = R(i, 0) * x;
   }
-  for (int v = 0; v < camera.height_px(); ++v) {
-    const double y = (v + 0.5 - K.cy_px) / K.fy_px;
-    for (int i = 0; i < 3; ++i) row_[static_cast<size_t>(v) * 3 + i] = R(i, 1) * y;
+  for (size_t v = 0; v < v_px.size(); ++v) {
+    const double y = (v_px[v] - K.cy_px) / K.fy_px;
+    for (int i = 0; i < 3; ++i) row_[v * 3 + i] = R(i, 1) * y;
   }
   for (int i = 0; i < 3; ++i) last_[i] = R(i, 2) * 1.0;
+}
+
+void PixelRays::Row(int v, double* __restrict dx, double* __restrict dy,
+                    double* __restrict dz) const {
+  const size_t r = static_cast<size_t>(v) * 3;
+  const double ry = row_[r], ry1 = row_[r + 1], ry2 = row_[r + 2];
+  const double l0 = last_[0], l1 = last_[1], l2 = last_[2];
+  const double* __restrict c0 = column_[0].data();
+  const double* __restrict c1 = column_[1].data();
+  const double* __restrict c2 = column_[2].data();
+  const size_t n = column_[0].size();
+  for (size_t u = 0; u < n; ++u) {
+    const double x = (c0[u] + ry) + l0;
+    const double y = (c1[u] + ry1) + l1;
+    const double z = (c2[u] + ry2) + l2;
+    const double norm = std::sqrt((x * x + y * y) + z * z);
+    dx[u] = x / norm;
+    dy[u] = y / norm;
+    dz[u] = z / norm;
+  }
 }
 
 TableFrame RenderTable(const TabletopScene& scene, const PinholeCamera& camera, bool draw_floor) {
@@ -246,127 +293,152 @@ TableFrame RenderTable(const TabletopScene& scene, const PinholeCamera& camera, 
   const PixelBox top_box = ProjectedBox(camera, top_corners);
   const PixelRays rays(camera);
 
-  std::vector<int> tile_objects;
-  std::vector<int> tile_edges;
-  for (int tv = 0; tv < H; tv += kTile) {
-    for (int tu = 0; tu < W; tu += kTile) {
-      const int tu1 = std::min(W, tu + kTile) - 1;
-      const int tv1 = std::min(H, tv + kTile) - 1;
-      tile_objects.clear();
-      tile_edges.clear();
+  // Per tile (kTile x kTile pixels): the objects and edges whose box overlaps it, in scene
+  // order, and whether the table top's does.
+  const int tiles_u = (W + kTile - 1) / kTile;
+  const int tiles_v = (H + kTile - 1) / kTile;
+  std::vector<std::vector<int>> tile_objects(static_cast<size_t>(tiles_u) * tiles_v);
+  std::vector<std::vector<int>> tile_edges(tile_objects.size());
+  std::vector<uint8_t> tile_top(tile_objects.size(), 0);
+  for (int tv = 0; tv < tiles_v; ++tv) {
+    for (int tu = 0; tu < tiles_u; ++tu) {
+      const int u0 = tu * kTile, v0 = tv * kTile;
+      const int u1 = std::min(W, u0 + kTile) - 1, v1 = std::min(H, v0 + kTile) - 1;
+      const size_t t = static_cast<size_t>(tv) * tiles_u + tu;
       for (size_t i = 0; i < object_box.size(); ++i) {
-        if (Overlaps(object_box[i], tu, tv, tu1, tv1)) tile_objects.push_back(static_cast<int>(i));
+        if (Overlaps(object_box[i], u0, v0, u1, v1)) tile_objects[t].push_back(static_cast<int>(i));
       }
       for (size_t i = 0; i < edge_box.size(); ++i) {
-        if (Overlaps(edge_box[i], tu, tv, tu1, tv1)) tile_edges.push_back(static_cast<int>(i));
+        if (Overlaps(edge_box[i], u0, v0, u1, v1)) tile_edges[t].push_back(static_cast<int>(i));
       }
-      const bool tile_top = Overlaps(top_box, tu, tv, tu1, tv1);
-      for (int v = tv; v <= tv1; ++v) {
-        for (int u = tu; u <= tu1; ++u) {
-          Ray ray;
-          ray.origin = rays.origin();
-          ray.direction = rays.Direction(u, v);
-          // CastRayImpl: the first hit. kind 0 object, 1 table, 2 floor.
-          bool hit = false;
-          int kind = 0;
-          double best_t = 0.0;
-          int object = -1;
-          LocalHit object_hit;
-          Vector3 normal_W = Vector3::UnitZ();
-          Vector3 p_W = Vector3::Zero();
-          for (const int i : tile_objects) {
-            const TableObject& o = scene.objects[static_cast<size_t>(i)];
-            const Prepared& pr = prep[static_cast<size_t>(i)];
-            const Vector3 oc = pr.sphere_W - ray.origin;
-            const double tc = oc.dot(ray.direction);
-            if (oc.squaredNorm() - tc * tc > pr.sphere_r2) continue;
-            const Vector3 q = ray.origin - pr.base_W;
-            const Vector3 o_L(pr.c * q.x() + pr.s * q.y(), -pr.s * q.x() + pr.c * q.y(), q.z());
-            const Vector3 d_L(pr.c * ray.direction.x() + pr.s * ray.direction.y(),
-                              -pr.s * ray.direction.x() + pr.c * ray.direction.y(),
-                              ray.direction.z());
-            LocalHit lh;
-            if (o.shape == ShapeType::kBox) {
-              const Vector3 half(0.5 * o.size_m.x(), 0.5 * o.size_m.y(), 0.0);
-              lh = HitBox(o_L, d_L, Vector3(-half.x(), -half.y(), 0.0),
-                          Vector3(half.x(), half.y(), o.size_m.z()));
-            } else {
-              lh = HitCylinder(o_L, d_L, 0.5 * o.size_m.x(), o.size_m.z());
-            }
-            if (!std::isfinite(lh.t)) continue;
-            if (!hit || lh.t < best_t) {
-              hit = true;
-              kind = 0;
-              best_t = lh.t;
-              object = i;
-              object_hit = lh;
-            }
-          }
-          if (hit) {
-            const Prepared& pr = prep[static_cast<size_t>(object)];
-            const Vector3& nl = object_hit.normal_L;
-            normal_W = Vector3(pr.c * nl.x() - pr.s * nl.y(), pr.s * nl.x() + pr.c * nl.y(), nl.z());
-          }
-          if (tile_top && std::abs(ray.direction.z()) > 1e-15) {
-            const double t = -ray.origin.z() / ray.direction.z();
-            if (t > kEps && (!hit || t < best_t)) {
-              const Vector3 p = ray.origin + t * ray.direction;
-              if (InsidePolygon(poly, p.head<2>())) {
-                hit = true;
-                kind = 1;
-                best_t = t;
-                normal_W = Vector3(0.0, 0.0, ray.origin.z() > 0 ? 1.0 : -1.0);
-              }
-            }
-          }
-          for (const int i : tile_edges) {
-            const Edge& edge = edges[static_cast<size_t>(i)];
-            const Vector3& n = edge.n;
-            const double denom = n.dot(ray.direction);
-            if (std::abs(denom) < 1e-15) continue;
-            const Vector3 a3(edge.a.x(), edge.a.y(), 0.0);
-            const double t = (a3 - ray.origin).dot(n) / denom;
-            if (t <= kEps || (hit && t >= best_t)) continue;
-            const Vector3 p = ray.origin + t * ray.direction;
-            const double s = (p.head<2>() - edge.a).dot(edge.e) / edge.e.squaredNorm();
-            if (s < 0.0 || s > 1.0 || p.z() > 0.0 || p.z() < -kTableThicknessM) continue;
+      tile_top[t] = Overlaps(top_box, u0, v0, u1, v1) ? 1 : 0;
+    }
+  }
+  // One row at a time: the rays, and the floor's and table plane's ray parameters, for every
+  // pixel of the row in vectorized loops (the same operations as per pixel), then each pixel.
+  std::vector<double> dir_x(static_cast<size_t>(W)), dir_y(dir_x.size()), dir_z(dir_x.size());
+  std::vector<double> floor_t(dir_x.size()), top_t(dir_x.size());
+  const Vector3 origin = rays.origin();
+  const double floor_num = -scene.table.height_m - origin.z();
+  const double top_num = -origin.z();
+  for (int v = 0; v < H; ++v) {
+    rays.Row(v, dir_x.data(), dir_y.data(), dir_z.data());
+    {
+      const double* __restrict dz = dir_z.data();
+      double* __restrict ft = floor_t.data();
+      double* __restrict tt = top_t.data();
+      for (size_t u = 0; u < dir_z.size(); ++u) {
+        ft[u] = floor_num / dz[u];
+        tt[u] = top_num / dz[u];
+      }
+    }
+    const size_t tile_row = static_cast<size_t>(v / kTile) * tiles_u;
+    for (int u = 0; u < W; ++u) {
+      const size_t tile = tile_row + static_cast<size_t>(u / kTile);
+      Ray ray;
+      ray.origin = origin;
+      ray.direction = Vector3(dir_x[static_cast<size_t>(u)], dir_y[static_cast<size_t>(u)],
+                              dir_z[static_cast<size_t>(u)]);
+      // CastRayImpl: the first hit. kind 0 object, 1 table, 2 floor.
+      bool hit = false;
+      int kind = 0;
+      double best_t = 0.0;
+      int object = -1;
+      LocalHit object_hit;
+      Vector3 normal_W = Vector3::UnitZ();
+      Vector3 p_W = Vector3::Zero();
+      for (const int i : tile_objects[tile]) {
+        const TableObject& o = scene.objects[static_cast<size_t>(i)];
+        const Prepared& pr = prep[static_cast<size_t>(i)];
+        const Vector3 oc = pr.sphere_W - ray.origin;
+        const double tc = oc.dot(ray.direction);
+        if (oc.squaredNorm() - tc * tc > pr.sphere_r2) continue;
+        const Vector3 q = ray.origin - pr.base_W;
+        const Vector3 o_L(pr.c * q.x() + pr.s * q.y(), -pr.s * q.x() + pr.c * q.y(), q.z());
+        const Vector3 d_L(pr.c * ray.direction.x() + pr.s * ray.direction.y(),
+                          -pr.s * ray.direction.x() + pr.c * ray.direction.y(), ray.direction.z());
+        LocalHit lh;
+        if (o.shape == ShapeType::kBox) {
+          const Vector3 half(0.5 * o.size_m.x(), 0.5 * o.size_m.y(), 0.0);
+          lh = HitBox(o_L, d_L, Vector3(-half.x(), -half.y(), 0.0),
+                      Vector3(half.x(), half.y(), o.size_m.z()));
+        } else {
+          lh = HitCylinder(o_L, d_L, 0.5 * o.size_m.x(), o.size_m.z());
+        }
+        if (!std::isfinite(lh.t)) continue;
+        if (!hit || lh.t < best_t) {
+          hit = true;
+          kind = 0;
+          best_t = lh.t;
+          object = i;
+          object_hit = lh;
+        }
+      }
+      if (hit) {
+        const Prepared& pr = prep[static_cast<size_t>(object)];
+        const Vector3& nl = object_hit.normal_L;
+        normal_W = Vector3(pr.c * nl.x() - pr.s * nl.y(), pr.s * nl.x() + pr.c * nl.y(), nl.z());
+      }
+      const bool vertical = std::abs(ray.direction.z()) > 1e-15;
+      if (tile_top[tile] && vertical) {
+        const double t = top_t[static_cast<size_t>(u)];  // -ray.origin.z() / ray.direction.z()
+        if (t > kEps && (!hit || t < best_t)) {
+          const Vector3 p = ray.origin + t * ray.direction;
+          if (InsidePolygon(poly, p.head<2>())) {
             hit = true;
             kind = 1;
             best_t = t;
-            normal_W = denom < 0 ? n : Vector3(-n);
+            normal_W = Vector3(0.0, 0.0, ray.origin.z() > 0 ? 1.0 : -1.0);
           }
-          if (draw_floor && std::abs(ray.direction.z()) > 1e-15) {
-            const double t = (-scene.table.height_m - ray.origin.z()) / ray.direction.z();
-            if (t > kEps && (!hit || t < best_t)) {
-              hit = true;
-              kind = 2;
-              best_t = t;
-              p_W = ray.origin + t * ray.direction;
-              normal_W = Vector3::UnitZ();
-            }
-          }
-          uint8_t* px = frame.rgb.at(u, v);
-          if (!hit) {
-            px[0] = kBackgroundRgb[0], px[1] = kBackgroundRgb[1], px[2] = kBackgroundRgb[2];
-            continue;
-          }
-          std::array<uint8_t, 3> rgb = kTableRgb;
-          uint32_t label = 0;
-          if (kind == 0) {
-            rgb = colours[static_cast<size_t>(object)];
-            label = static_cast<uint32_t>(object + 1);
-          } else if (kind == 2) {
-            const int tx = static_cast<int>(std::floor(p_W.x() / 0.5));
-            const int ty = static_cast<int>(std::floor(p_W.y() / 0.5));
-            rgb = kFloorRgb;
-            if ((tx + ty) % 2 != 0)
-              for (auto& ch : rgb) ch = static_cast<uint8_t>(ch - 10);
-          }
-          rgb = Shade(rgb, normal_W, ray.direction);
-          px[0] = rgb[0], px[1] = rgb[1], px[2] = rgb[2];
-          frame.label_image[static_cast<size_t>(v) * W + u] = label;
         }
       }
+      for (const int i : tile_edges[tile]) {
+        const Edge& edge = edges[static_cast<size_t>(i)];
+        const Vector3& n = edge.n;
+        const double denom = n.dot(ray.direction);
+        if (std::abs(denom) < 1e-15) continue;
+        const Vector3 a3(edge.a.x(), edge.a.y(), 0.0);
+        const double t = (a3 - ray.origin).dot(n) / denom;
+        if (t <= kEps || (hit && t >= best_t)) continue;
+        const Vector3 p = ray.origin + t * ray.direction;
+        const double s = (p.head<2>() - edge.a).dot(edge.e) / edge.e.squaredNorm();
+        if (s < 0.0 || s > 1.0 || p.z() > 0.0 || p.z() < -kTableThicknessM) continue;
+        hit = true;
+        kind = 1;
+        best_t = t;
+        normal_W = denom < 0 ? n : Vector3(-n);
+      }
+      if (draw_floor && vertical) {
+        // (-table.height_m - ray.origin.z()) / ray.direction.z()
+        const double t = floor_t[static_cast<size_t>(u)];
+        if (t > kEps && (!hit || t < best_t)) {
+          hit = true;
+          kind = 2;
+          best_t = t;
+          p_W = ray.origin + t * ray.direction;
+          normal_W = Vector3::UnitZ();
+        }
+      }
+      uint8_t* px = frame.rgb.at(u, v);
+      if (!hit) {
+        px[0] = kBackgroundRgb[0], px[1] = kBackgroundRgb[1], px[2] = kBackgroundRgb[2];
+        continue;
+      }
+      std::array<uint8_t, 3> rgb = kTableRgb;
+      uint32_t label = 0;
+      if (kind == 0) {
+        rgb = colours[static_cast<size_t>(object)];
+        label = static_cast<uint32_t>(object + 1);
+      } else if (kind == 2) {
+        const int tx = static_cast<int>(std::floor(p_W.x() / 0.5));
+        const int ty = static_cast<int>(std::floor(p_W.y() / 0.5));
+        rgb = kFloorRgb;
+        if ((tx + ty) % 2 != 0)
+          for (auto& ch : rgb) ch = static_cast<uint8_t>(ch - 10);
+      }
+      rgb = Shade(rgb, normal_W, ray.direction);
+      px[0] = rgb[0], px[1] = rgb[1], px[2] = rgb[2];
+      frame.label_image[static_cast<size_t>(v) * W + u] = label;
     }
   }
   return frame;

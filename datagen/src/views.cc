@@ -33,22 +33,28 @@ PixelTruth TruthFromLabels(const std::vector<uint32_t>& labels, int width, int h
   t.label = labels;
   // Per label (flat arrays, labels are small): pixel count and the sum of the pixel centres in
   // raster order.
+  // The sums of the centres (u + 0.5, v + 0.5) are multiples of 0.5 far below 2^52: summed as
+  // integers they are the exact doubles the raster-order sum of Vector2s gives.
   const uint32_t top = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end());
-  std::vector<int> pixels(static_cast<size_t>(top) + 1, 0);
-  std::vector<Vector2> sum(static_cast<size_t>(top) + 1, Vector2::Zero());
+  std::vector<int64_t> pixels(static_cast<size_t>(top) + 1, 0);
+  std::vector<int64_t> sum_u(pixels.size(), 0);
+  std::vector<int64_t> sum_v(pixels.size(), 0);
   for (int v = 0; v < height; ++v) {
+    const uint32_t* row = labels.data() + static_cast<size_t>(v) * width;
     for (int u = 0; u < width; ++u) {
-      const uint32_t l = labels[t.Index(u, v)];
-      if (l == 0) continue;
+      const uint32_t l = row[u];
       ++pixels[l];
-      sum[l] += Vector2(u + 0.5, v + 0.5);
+      sum_u[l] += u;
+      sum_v[l] += v;
     }
   }
   for (uint32_t l = 1; l <= top; ++l) {
     if (pixels[l] == 0) continue;
     PixelTruth::Instance& inst = t.instances[l];
-    inst.pixels = pixels[l];
-    inst.centroid_px = sum[l] / inst.pixels;
+    inst.pixels = static_cast<int>(pixels[l]);
+    const Vector2 sum(static_cast<double>(sum_u[l]) + 0.5 * static_cast<double>(pixels[l]),
+                      static_cast<double>(sum_v[l]) + 0.5 * static_cast<double>(pixels[l]));
+    inst.centroid_px = sum / inst.pixels;
   }
   return t;
 }
@@ -116,14 +122,32 @@ void HouseFloorMasks(const sim::HouseObservation& obs, const HouseCache::Entry& 
   view.floor.assign(static_cast<size_t>(w) * h, 0);
   view.navigable.assign(static_cast<size_t>(w) * h, 0);
   const uint16_t floor_category = static_cast<uint16_t>(sim::HouseSurface::kFloor);
+  // camera.NormalizedToPlane(PixelCentre(u, v, w, h), floor plane), step for step: the ray
+  // through the normalized centre, IntersectRayPlane (refused when parallel or behind).
+  const PixelRays rays(obs.camera, w, h);
+  const Plane floor{Vector3::UnitZ(), 0.0};
+  const Vector3 origin = rays.origin();
+  const double distance = floor.SignedDistance(origin);
+  const solvers::OccupancyGrid& grid = house.map->grid();
+  std::vector<double> dx(static_cast<size_t>(w)), dy(dx.size()), dz(dx.size());
   for (int v = 0; v < h; ++v) {
+    rays.Row(v, dx.data(), dy.data(), dz.data());
     for (int u = 0; u < w; ++u) {
       const size_t i = view.truth.Index(u, v);
       if (obs.category_image[i] != floor_category) continue;
       view.floor[i] = 1;
-      const Result<Vector3> p =
-          obs.camera.NormalizedToPlane(PixelCentre(u, v, w, h), Plane{Vector3::UnitZ(), 0.0});
-      if (p.ok() && house.map->IsNavigable(sim::FloorPointOf(*p))) view.navigable[i] = 1;
+      const size_t k = static_cast<size_t>(u);
+      const Vector3 d(dx[k], dy[k], dz[k]);
+      const double denom = floor.normal.dot(d);
+      if (std::abs(denom) < 1e-12) continue;
+      const double t = -distance / denom;
+      if (t < 0.0) continue;
+      const Vector3 p = origin + t * d;
+      // HouseMap::IsNavigable(FloorPointOf(p)): the free cell of OccupancyGrid::CellAt.
+      const Vector2 q = (sim::FloorPointOf(p) - grid.origin_m) / grid.resolution_m;
+      const solvers::GridCell c{static_cast<int>(std::floor(q.x())),
+                                static_cast<int>(std::floor(q.y()))};
+      if (grid.IsFree(c)) view.navigable[i] = 1;
     }
   }
 }

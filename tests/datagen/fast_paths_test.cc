@@ -138,17 +138,32 @@ TEST(DatagenFastPathsTest, PixelRaysAreTheCamerasRays) {
       const PinholeCamera camera = sim::TabletopCamera(task->scene, view, w, w * 3 / 4);
       const PixelRays rays(camera);
       int differ = 0;
+      std::vector<double> dx(static_cast<size_t>(w)), dy(dx.size()), dz(dx.size());
       for (int v = 0; v < camera.height_px(); ++v) {
+        rays.Row(v, dx.data(), dy.data(), dz.data());
         for (int u = 0; u < camera.width_px(); ++u) {
           const Ray ray = camera.RayThroughPixel(Vector2(u + 0.5, v + 0.5));
           const Vector3 d = rays.Direction(u, v);
+          const size_t i = static_cast<size_t>(u);
           if (!(d.x() == ray.direction.x() && d.y() == ray.direction.y() &&
-                d.z() == ray.direction.z() && rays.origin() == ray.origin)) {
+                d.z() == ray.direction.z() && rays.origin() == ray.origin && dx[i] == d.x() &&
+                dy[i] == d.y() && dz[i] == d.z())) {
             ++differ;
           }
         }
       }
       EXPECT_EQ(differ, 0) << w;
+      // Through the normalized centres, as NormalizedToPlane casts them.
+      const PixelRays normalized(camera, camera.width_px(), camera.height_px());
+      int differ_normalized = 0;
+      for (int v = 0; v < camera.height_px(); ++v) {
+        for (int u = 0; u < camera.width_px(); ++u) {
+          const Vector2 xy((u + 0.5) / camera.width_px(), (v + 0.5) / camera.height_px());
+          const Ray ray = camera.RayThroughNormalized(xy);
+          if (!(normalized.Direction(u, v) == ray.direction)) ++differ_normalized;
+        }
+      }
+      EXPECT_EQ(differ_normalized, 0) << w;
     }
   }
 }
