@@ -52,17 +52,29 @@ void CheckFootprint(const Footprint& f, const Pose2& pose, const std::string& wh
   }
 }
 
+// The sides of the regular polygon that replaces a disc of radius rho: the fewest (a multiple
+// of 4, at least 8, at most disc_segments) whose excess rho (1 / cos(pi / n) - 1) is at most
+// disc_error_m.
+int DiscSides(double rho, const FreeSpaceOptions& options) {
+  int n = 8;
+  while (n < options.disc_segments &&
+         rho * (1.0 / std::cos(M_PI / n) - 1.0) > options.disc_error_m) {
+    n += 4;
+  }
+  return std::min(n, options.disc_segments);
+}
+
 // The vertices of the regular polygon that replaces the disc of radius rho about the origin
 // (circumscribed or inscribed, with a relative margin far above the rounding of cos / sin).
 std::vector<Vector2> DiscPolygonVertices(double rho, const FreeSpaceOptions& options) {
-  const int n = options.disc_segments;
+  const int n = DiscSides(rho, options);
   const double half = M_PI / n;
   const double r = options.disc_polygon == DiscPolygon::kCircumscribed
                        ? rho / std::cos(half) * (1.0 + 1e-12)
                        : rho * (1.0 - 1e-12);
   std::vector<Vector2> out;
   out.reserve(n);
-  // Edges face +x, +y, -x, -y when n is a multiple of 4 (vertices at odd multiples of pi / n).
+  // Edges face +x, +y, -x, -y (vertices at odd multiples of pi / n, n a multiple of 4).
   for (int i = 0; i < n; ++i) {
     const double t = (2 * i + 1) * half;
     out.emplace_back(r * std::cos(t), r * std::sin(t));
@@ -129,10 +141,50 @@ Polygon ExactSimplePolygon(const Polygon2& polygon, const std::string& what) {
   return out;
 }
 
-// The positions p where core ⊕ disc(radius) placed at p lies inside `region`: the region minus
-// (bounding box minus region) ⊕ (-K), as the holes of that Minkowski sum.
+// A convex region eroded by the convex polygon k: each edge's half-plane moved in by k's
+// extent along the edge's outward normal (exact Sutherland-Hodgman clipping).
+PolygonSet ErodeConvex(const Polygon& region, const Polygon& k) {
+  std::vector<Point> poly(region.vertices_begin(), region.vertices_end());
+  const size_t n = region.size();
+  for (size_t e = 0; e < n && poly.size() >= 3; ++e) {
+    const Point& a = region[e];
+    const Point& b = region[(e + 1) % n];
+    const Kernel::Vector_2 normal(b.y() - a.y(), a.x() - b.x());  // outward for CCW
+    FT reach = normal * (k[0] - CGAL::ORIGIN);
+    for (size_t j = 1; j < k.size(); ++j) reach = CGAL::max(reach, normal * (k[j] - CGAL::ORIGIN));
+    const FT limit = normal * (a - CGAL::ORIGIN) - reach;
+    std::vector<Point> out;
+    out.reserve(poly.size() + 1);
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const Point& p = poly[i];
+      const Point& q = poly[(i + 1) % poly.size()];
+      const FT sp = normal * (p - CGAL::ORIGIN) - limit;
+      const FT sq = normal * (q - CGAL::ORIGIN) - limit;
+      if (sp <= 0) out.push_back(p);
+      if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) out.push_back(p + (q - p) * (sp / (sp - sq)));
+    }
+    poly = std::move(out);
+  }
+  Polygon clipped;
+  for (const Point& p : poly) {
+    if (clipped.size() > 0 && *(clipped.vertices_end() - 1) == p) continue;
+    clipped.push_back(p);
+  }
+  while (clipped.size() > 1 && *clipped.vertices_begin() == *(clipped.vertices_end() - 1)) {
+    clipped.erase(clipped.vertices_end() - 1);
+  }
+  PolygonSet out;
+  if (clipped.size() >= 3 && clipped.orientation() == CGAL::COUNTERCLOCKWISE) out.insert(clipped);
+  return out;
+}
+
+// The positions p where core ⊕ disc(radius) placed at p lies inside `region`. Convex regions:
+// ErodeConvex. Others: the holes of (bounding box minus region) ⊕ (-K).
 PolygonSet Erode(const Polygon& region, const RoundedCore& shape, double margin,
                  const FreeSpaceOptions& options) {
+  if (region.is_convex()) {
+    return ErodeConvex(region, GrownConvex(shape.core, shape.radius + margin, options));
+  }
   std::vector<Vector2> neg;
   neg.reserve(shape.core.size());
   for (const Vector2& c : shape.core) neg.push_back(-c);
@@ -222,8 +274,12 @@ void FreeSpaceOptions::Validate() const {
   if (!(edge_margin_m >= 0.0) || !std::isfinite(edge_margin_m)) {
     throw std::invalid_argument("FreeSpaceOptions::edge_margin_m must be finite and >= 0");
   }
-  if (disc_segments < 8 || disc_segments > 1024) {
-    throw std::invalid_argument("FreeSpaceOptions::disc_segments must be in [8, 1024]");
+  if (disc_segments < 8 || disc_segments > 1024 || disc_segments % 4 != 0) {
+    throw std::invalid_argument(
+        "FreeSpaceOptions::disc_segments must be a multiple of 4 in [8, 1024]");
+  }
+  if (!(disc_error_m >= 0.0) || !std::isfinite(disc_error_m)) {
+    throw std::invalid_argument("FreeSpaceOptions::disc_error_m must be finite and >= 0");
   }
   if (!(disc_tolerance_m > 0.0) || !std::isfinite(disc_tolerance_m)) {
     throw std::invalid_argument("FreeSpaceOptions::disc_tolerance_m must be finite and > 0");
@@ -312,7 +368,7 @@ std::optional<Vector2> FreeSpace::Nearest(const Vector2& p, double min_distance_
   const std::optional<Vector2> first = Nearest(p);
   if (!first || (*first - p).norm() >= min_distance_m) return first;
   Polygon2 disc;
-  for (const Vector2& v : DiscPolygonVertices(min_distance_m, FreeSpaceOptions{})) {
+  for (const Vector2& v : DiscPolygonVertices(min_distance_m, impl_->options)) {
     disc.push_back(p + v);
   }
   return SubtractCentres(disc).Nearest(p);
@@ -339,20 +395,43 @@ FreeSpace FreeSpace::IntersectCentres(const Polygon2& polygon) const {
 }
 
 FreeSpace FreeSpace::SubtractCentres(const Polygon2& polygon) const {
-  const Polygon z = ExactSimplePolygon(polygon, "polygon");
-  if (empty()) return *this;
+  return SubtractCentres(std::vector<Polygon2>{polygon});
+}
+
+FreeSpace FreeSpace::SubtractCentres(const std::vector<Polygon2>& polygons) const {
+  std::vector<Polygon> exact;
+  exact.reserve(polygons.size());
+  for (const Polygon2& p : polygons) exact.push_back(ExactSimplePolygon(p, "polygon"));
+  if (empty() || exact.empty()) return *this;
+  PolygonSet removed;
+  removed.join(exact.begin(), exact.end());
   PolygonSet s = impl_->set;
-  s.difference(z);
+  s.difference(removed);
   return FreeSpace(impl_->With(std::move(s)));
 }
 
 FreeSpace FreeSpace::Without(const PlacedFootprint& obstacle) const {
-  CheckFootprint(obstacle.footprint, obstacle.pose, "the obstacle");
-  if (empty()) return *this;
+  return Without(std::vector<PlacedFootprint>{obstacle}, impl_->options.clearance_m);
+}
+
+FreeSpace FreeSpace::Without(const std::vector<PlacedFootprint>& obstacles,
+                             double clearance_m) const {
+  if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) {
+    throw std::invalid_argument("FreeSpace::Without: clearance_m must be finite and >= 0");
+  }
+  for (const PlacedFootprint& o : obstacles) CheckFootprint(o.footprint, o.pose, "an obstacle");
+  if (empty() || obstacles.empty()) return *this;
+  const RoundedCore a = CoreOf(impl_->footprint, Pose2{0, 0, impl_->yaw_rad});
+  std::vector<Polygon> grown;
+  grown.reserve(obstacles.size());
+  for (const PlacedFootprint& o : obstacles) {
+    grown.push_back(
+        GrownObstacle(a, CoreOf(o.footprint, o.pose), clearance_m + kSafetyMargin_m, impl_->options));
+  }
+  PolygonSet blocked;
+  blocked.join(grown.begin(), grown.end());
   PolygonSet s = impl_->set;
-  s.difference(GrownObstacle(CoreOf(impl_->footprint, Pose2{0, 0, impl_->yaw_rad}),
-                             CoreOf(obstacle.footprint, obstacle.pose),
-                             impl_->options.clearance_m + kSafetyMargin_m, impl_->options));
+  s.difference(blocked);
   return FreeSpace(impl_->With(std::move(s)));
 }
 

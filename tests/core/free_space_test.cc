@@ -66,6 +66,9 @@ double FreeMargin(const Footprint& f, const Pose2& pose, const Polygon2& region,
 
 // The bound of the file comment: how much of the exact free space the circumscribed polygons
 // may miss, for the largest radius that a polygon replaces in this scene.
+double ApproximationBound(double rho, const FreeSpaceOptions& o) {
+  return std::max(o.disc_error_m, rho * (1.0 / std::cos(M_PI / o.disc_segments) - 1.0)) + 1e-7;
+}
 double ApproximationBound(const Footprint& f, const std::vector<PlacedFootprint>& obstacles,
                           const FreeSpaceOptions& o) {
   const double ra = f.shape == ShapeType::kCylinder ? f.radius_m() : 0.0;
@@ -74,7 +77,7 @@ double ApproximationBound(const Footprint& f, const std::vector<PlacedFootprint>
     const double rb = b.footprint.shape == ShapeType::kCylinder ? b.footprint.radius_m() : 0.0;
     rho = std::max(rho, ra + rb + o.clearance_m);
   }
-  return rho * (1.0 / std::cos(M_PI / o.disc_segments) - 1.0) + 1e-7;
+  return ApproximationBound(rho, o);
 }
 
 Footprint RandomFootprint(RandomGenerator& rng, double lo, double hi) {
@@ -127,6 +130,12 @@ TEST(FreeSpaceTest, OptionsAndInputsAreChecked) {
   bad = {};
   bad.disc_segments = 4;
   EXPECT_THROW(ComputeFreeSpace(table, {}, box, 0.0, bad), std::invalid_argument);
+  bad = {};
+  bad.disc_segments = 30;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  bad = {};
+  bad.disc_error_m = -1.0;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
   bad = {};
   bad.disc_tolerance_m = 0.0;
   EXPECT_THROW(bad.Validate(), std::invalid_argument);
@@ -224,7 +233,7 @@ TEST(FreeSpaceTest, DerivedSpacesRestrictTheCentres) {
   const Footprint box = Footprint::Box(0.2, 0.1);
   const FreeSpace f = ComputeFreeSpace(table, {}, box, 0.0);
   // The right half of the table with 1 cm to spare on every side: x in [0.11, 0.49], y in
-  // [-0.34, 0.34] (the 32-gon of the margin has sides along the axes).
+  // [-0.34, 0.34] (the polygon of the margin's disc has sides along the axes).
   const FreeSpace right = f.Within({{0, -0.4}, {0.6, -0.4}, {0.6, 0.4}, {0, 0.4}}, 0.01);
   EXPECT_NEAR(right.Area(), (0.49 - 0.11) * 0.68, 1e-7);
   // Centres left of x = -0.2.
@@ -241,7 +250,7 @@ TEST(FreeSpaceTest, DerivedSpacesRestrictTheCentres) {
   const auto away = f.Nearest({0.1, 0.1}, 0.05);
   ASSERT_TRUE(away.has_value());
   EXPECT_GE((*away - Vector2(0.1, 0.1)).norm(), 0.05);
-  EXPECT_LE((*away - Vector2(0.1, 0.1)).norm(), 0.05 / std::cos(M_PI / 32) + 1e-9);
+  EXPECT_LE((*away - Vector2(0.1, 0.1)).norm(), 0.05 + ApproximationBound(0.05, {}));
 }
 
 // Every position the free space contains is free by the exact signed distance (obstacles with
@@ -339,7 +348,7 @@ TEST(FreeSpaceTest, AnEmptySpaceReportsTheLargestFreeDisc) {
       best = std::max(best, r);
     }
   }
-  const double bound = (best + 0.07 + o.clearance_m) * (1.0 / std::cos(M_PI / 32) - 1.0);
+  const double bound = ApproximationBound(best + 0.07 + o.clearance_m, o);
   EXPECT_GE(disc->radius_m, best - 0.5 * o.disc_tolerance_m - bound - 1e-6);
   EXPECT_LE(disc->radius_m, best + 1e-3);  // the grid is 1 mm
   EXPECT_LT(2 * disc->radius_m, 0.16);

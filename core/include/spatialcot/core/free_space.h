@@ -6,13 +6,15 @@
 //
 // What is exact and what is approximated: boxes (any yaw) and polygons are exact. A disc — a disc
 // footprint, a disc obstacle, and the rounding that a clearance or an edge margin adds to any
-// shape — is replaced by a regular polygon with `FreeSpaceOptions::disc_segments` (n) sides.
-// By default the polygon circumscribes the disc (kCircumscribed): every position in the free space
-// is truly free, and the free space misses at most rho * (1 / cos(pi / n) - 1) of the exact one
-// along its boundary, where rho is the radius that was replaced (footprint radius + obstacle
-// radius + clearance for an obstacle, footprint radius + edge margin for the region). n = 32:
-// 0.48 % of rho, 0.73 mm for rho = 15 cm. kInscribed gives a superset instead (up to
-// rho * (1 - cos(pi / n)) too close: 0.48 % of rho for n = 32), for upper bounds only.
+// shape — is replaced by a regular polygon with n sides: the fewest (a multiple of 4, at least 8,
+// at most FreeSpaceOptions::disc_segments) whose excess over the disc, rho * (1 / cos(pi / n) -
+// 1), is at most FreeSpaceOptions::disc_error_m, where rho is the radius replaced (footprint
+// radius + obstacle radius + clearance for an obstacle, footprint radius + edge margin for the
+// region). By default (kCircumscribed) the polygon contains the disc: every position in the free
+// space is truly free, and the free space misses at most max(disc_error_m, rho * (1 / cos(pi /
+// disc_segments) - 1)) of the exact one along its boundary: 0.5 mm up to rho = 10.3 cm, 0.48 % of
+// rho beyond (0.73 mm for rho = 15 cm). kInscribed gives a superset instead (positions up to
+// rho * (1 - cos(pi / n)) too close), for upper bounds only.
 // On top of this, kSafetyMargin_m is added to the clearance and the edge margin, so that rounding
 // a position of the exact polygon set to double never makes it collide.
 #pragma once
@@ -54,8 +56,10 @@ struct FreeSpaceOptions {
   double clearance_m = 0.0;
   /// Least distance from the placed footprint to the region's boundary (inside it).
   double edge_margin_m = 0.0;
-  /// Sides of the regular polygon that replaces a disc (>= 8).
+  /// Most sides of the regular polygon that replaces a disc (a multiple of 4 in [8, 1024]).
   int disc_segments = 32;
+  /// Largest excess of that polygon over its disc wanted (>= 0; 0: always disc_segments sides).
+  double disc_error_m = 0.0005;
   DiscPolygon disc_polygon = DiscPolygon::kCircumscribed;
   /// Precision of LargestFreeDisc's bisection on the diameter (> 0).
   double disc_tolerance_m = 0.001;
@@ -80,9 +84,9 @@ class FreeSpace {
   std::optional<Vector2> Nearest(const Vector2& p) const;
   /// The free position nearest p that is at least `min_distance_m` from p (a spot that is a move
   /// away): the nearest point of the free space minus the polygon that circumscribes the disc of
-  /// that radius, so it may be up to min_distance_m * (1 / cos(pi / n) - 1) farther than the
-  /// exact answer. nullopt when there is none. Throws std::invalid_argument for a negative or
-  /// non-finite distance.
+  /// that radius (the options' disc polygon), so it may be up to that polygon's excess (see the
+  /// file comment) farther than the exact answer. nullopt when there is none. Throws
+  /// std::invalid_argument for a negative or non-finite distance or point.
   std::optional<Vector2> Nearest(const Vector2& p, double min_distance_m) const;
   /// The free positions that are also inside the footprint's placement in `zone` with
   /// `margin_m` (the footprint at least margin_m inside the simple polygon `zone`, either
@@ -93,8 +97,12 @@ class FreeSpace {
   FreeSpace IntersectCentres(const Polygon2& polygon) const;
   /// The free positions whose centre lies outside the simple polygon `polygon`.
   FreeSpace SubtractCentres(const Polygon2& polygon) const;
+  /// The free positions whose centre lies outside every one of the simple polygons.
+  FreeSpace SubtractCentres(const std::vector<Polygon2>& polygons) const;
   /// The free positions clear of one more obstacle (with the free space's clearance).
   FreeSpace Without(const PlacedFootprint& obstacle) const;
+  /// The free positions also clear of `obstacles` by `clearance_m` (finite, >= 0).
+  FreeSpace Without(const std::vector<PlacedFootprint>& obstacles, double clearance_m) const;
   /// The free positions as polygons with holes (double coordinates), for drawing and tests.
   std::vector<PolygonWithHoles2> Polygons() const;
 
