@@ -41,16 +41,20 @@ StudioFixture& Fixture() {
   return fixture;
 }
 
+// The body as the server sends it: bytes that are not UTF-8 (a request's own, quoted in an error
+// message) replaced, never thrown on.
+std::string Text(const Json& body) { return body.dump(-1, ' ', false, Json::error_handler_t::replace); }
+
 void CheckReply(const studio::Reply& r, const std::string& route) {
   static const std::set<int> kStatuses = {200, 400, 403, 404, 409, 422};
   Check(kStatuses.count(r.status) == 1,
-        route + " answered HTTP " + std::to_string(r.status) + ": " + r.body.dump());
+        route + " answered HTTP " + std::to_string(r.status) + ": " + Text(r.body));
   Check(r.body.is_object(), route + " answered no JSON object");
   if (r.status >= 400) {
     Check(r.body.contains("error") && r.body["error"].contains("code") &&
               r.body["error"].contains("message") && r.body["error"]["message"].is_string() &&
               !r.body["error"]["message"].get<std::string>().empty(),
-          route + " answered an error without code and message: " + r.body.dump());
+          route + " answered an error without code and message: " + Text(r.body));
   }
 }
 
