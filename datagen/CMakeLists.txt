@@ -10,6 +10,7 @@ spatialcot_add_module(datagen SOURCES
   src/house_frame.cc
   src/house_samples.cc
   src/image_codec.cc
+  src/jpeg_rows.cc
   src/merge.cc
   src/object_samples.cc
   src/table_render.cc

@@ -73,7 +73,7 @@ void BM_EncodeAnnotated(benchmark::State& state) {
   overlay.Point(Vector2(0.6, 0.5), {230, 40, 40}, "place");
   const ImageRgb8 drawn = overlay.Finish();
   for (auto _ : state) {
-    Result<EncodedImage> e = EncodeEditedImage(plain, rgb, drawn, 90);
+    Result<EncodedImage> e = EncodeEditedImage(plain, rgb, drawn);
     benchmark::DoNotOptimize(e->bytes.data());
   }
 }

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "dataset_io.h"
+#include "image_codec.h"
 #include "spatialcot/core/coord_text.h"
 #include "spatialcot/core/image.h"
 #include "spatialcot/core/random.h"
@@ -532,7 +533,8 @@ Result<ImageRgb8> DecodeImage(const std::string& bytes) {
 
 // The image file must be the view its truth record describes. A PNG file must decode to the
 // rebuilt view's pixels (lossless, whatever encoder wrote it); a JPEG file must be the bytes the
-// rebuilt view encodes to (the encoder is deterministic) at the recorded quality.
+// rebuilt view encodes to with the recorded encoder and quality (both encoders are
+// deterministic).
 Verdict CheckImage(const DataSet& d, const Json& first, const Result<Rebuilt>& r) {
   if (!r.ok()) return "the view cannot be rebuilt: " + r.status().message();
   const std::string name = first.at("image").get<std::string>();
@@ -548,7 +550,18 @@ Verdict CheckImage(const DataSet& d, const Json& first, const Result<Rebuilt>& r
     }
     return std::nullopt;
   }
-  const Result<std::vector<uint8_t>> again = EncodeJpeg(r->rgb, d.options.value("jpeg_quality", 90));
+  // The recorded encoder: datagen's rows with restart markers, or (data sets without
+  // "jpeg_encoder") core's EncodeJpeg.
+  const int quality = d.options.value("jpeg_quality", 90);
+  Result<std::vector<uint8_t>> again = std::vector<uint8_t>();
+  if (d.options.value("jpeg_encoder", "") == internal::kJpegEncoder) {
+    Result<internal::EncodedImage> e =
+        internal::EncodeImageParts(ImageFormat::kJpeg, quality, r->rgb);
+    again = e.ok() ? Result<std::vector<uint8_t>>(std::move(e->bytes))
+                   : Result<std::vector<uint8_t>>(e.status());
+  } else {
+    again = EncodeJpeg(r->rgb, quality);
+  }
   if (!again.ok() || std::string(again->begin(), again->end()) != *file) {
     return "'" + name + "' is not the rendered view";
   }

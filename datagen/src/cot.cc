@@ -303,7 +303,7 @@ class ViewImage {
   Status AddDrawn(const ImageRgb8& drawn, const std::string& name, ViewResult& out) {
     SPATIALCOT_ASSIGN_OR_RETURN(const internal::EncodedImage* plain, Plain());
     SPATIALCOT_ASSIGN_OR_RETURN(internal::EncodedImage e,
-                                internal::EncodeEditedImage(*plain, rgb_, drawn, o_.jpeg_quality));
+                                internal::EncodeEditedImage(*plain, rgb_, drawn));
     out.images.emplace_back(name, std::move(e.bytes));
     return Status();
   }
@@ -430,7 +430,10 @@ Json OptionsJson(const CotOptions& o) {
     j["houses"] = std::filesystem::absolute(o.houses).lexically_normal().string();
     j["assets"] = std::filesystem::absolute(o.assets).lexically_normal().string();
   }
-  if (o.image_format == ImageFormat::kJpeg) j["jpeg_quality"] = o.jpeg_quality;
+  if (o.image_format == ImageFormat::kJpeg) {
+    j["jpeg_quality"] = o.jpeg_quality;
+    j["jpeg_encoder"] = internal::kJpegEncoder;
+  }
   if (o.image_format == ImageFormat::kPng) j["png_encoder"] = internal::kPngEncoder;
   if (o.rationale && o.rationale_source == RationaleSource::kOpenAi) {
     j["rationale_model"] = o.rationale_model;

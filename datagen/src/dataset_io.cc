@@ -56,7 +56,10 @@ Json OptionsJson(const AlignmentOptions& o) {
          {"min_object_pixels", o.min_object_pixels},
          {"point_margin_px", o.point_margin_px},
          {"decision_margin_m", o.decision_margin_m}};
-  if (o.image_format == ImageFormat::kJpeg) j["jpeg_quality"] = o.jpeg_quality;
+  if (o.image_format == ImageFormat::kJpeg) {
+    j["jpeg_quality"] = o.jpeg_quality;
+    j["jpeg_encoder"] = kJpegEncoder;
+  }
   if (o.image_format == ImageFormat::kPng) j["png_encoder"] = kPngEncoder;
   if (o.world == DataWorld::kHouse) {
     // Absolute, so that `datagen check` finds them from any folder (the same bytes for the same
@@ -129,7 +132,8 @@ Json AlignmentTable(const Counts& counts) {
 
 Json AlignmentPrompts(const Json& options_json) {
   Json prompts = Json::object();
-  for (const std::string& f : options_json.at("forms")) {
+  for (const Json& name : options_json.at("forms")) {
+    const std::string f = name.get<std::string>();
     const Result<Form> form = ParseForm(f);
     if (form.ok()) prompts[f] = vlm::PromptKey(vlm::GetPrompt(PromptIdOf(*form)));
   }

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <string>
+
+#include "jpeg_rows.h"
 
 namespace spatialcot::datagen::internal {
 namespace {
@@ -151,41 +154,65 @@ Result<EncodedImage> EncodePngParts(const ImageRgb8& image) {
   return e;
 }
 
-}  // namespace
-
-Result<EncodedImage> EncodeImageParts(ImageFormat format, int jpeg_quality, const ImageRgb8& image) {
-  if (!SizeMatches(image)) return InvalidArgumentError("EncodeImage: image size and data do not match");
-  if (format == ImageFormat::kPng) return EncodePngParts(image);
-  SPATIALCOT_ASSIGN_OR_RETURN(std::vector<uint8_t> jpeg, EncodeJpeg(image, jpeg_quality));
+Result<EncodedImage> EncodeJpegParts(const ImageRgb8& image, int quality) {
+  if (quality < 1 || quality > 100) {
+    return InvalidArgumentError("EncodeImage: JPEG quality " + std::to_string(quality) +
+                                " is outside 1..100");
+  }
   EncodedImage e;
   e.format = ImageFormat::kJpeg;
   e.width = image.width;
   e.height = image.height;
-  e.bytes = std::move(jpeg);
+  e.jpeg_quality = quality;
+  e.jpeg_header = JpegHeader(image.width, image.height, quality);
+  e.bands.resize(static_cast<size_t>(JpegMcuRows(image.height, quality)));
+  for (size_t m = 0; m < e.bands.size(); ++m) {
+    JpegMcuRow(image, quality, static_cast<int>(m), e.bands[m]);
+  }
+  e.bytes = JpegAssemble(e.jpeg_header, e.bands);
   return e;
 }
 
+}  // namespace
+
+Result<EncodedImage> EncodeImageParts(ImageFormat format, int jpeg_quality, const ImageRgb8& image) {
+  if (!SizeMatches(image)) {
+    return InvalidArgumentError("EncodeImage: image size and data do not match");
+  }
+  if (format == ImageFormat::kPng) return EncodePngParts(image);
+  return EncodeJpegParts(image, jpeg_quality);
+}
+
 Result<EncodedImage> EncodeEditedImage(const EncodedImage& base, const ImageRgb8& base_image,
-                                       const ImageRgb8& edited, int jpeg_quality) {
-  if (base.format != ImageFormat::kPng) return EncodeImageParts(base.format, jpeg_quality, edited);
+                                       const ImageRgb8& edited) {
   if (!SizeMatches(edited) || edited.width != base_image.width ||
       edited.height != base_image.height || base.width != edited.width ||
       base.height != edited.height) {
     return InvalidArgumentError("EncodeEditedImage: the edited image is not the base's size");
   }
+  const bool png = base.format == ImageFormat::kPng;
+  // Rows per band; a PNG row's filter also reads the row above, so a changed row changes the
+  // band of the row below it too.
+  const int band_rows = png ? kBandRows : JpegMcuHeight(base.jpeg_quality);
   EncodedImage e = base;
   const size_t stride = static_cast<size_t>(edited.width) * 3;
-  // A changed row changes its band and, through the Paeth filter of the row below, that row's.
   std::vector<uint8_t> redo(e.bands.size(), 0);
   for (int r = 0; r < edited.height; ++r) {
     if (std::memcmp(edited.data.data() + r * stride, base_image.data.data() + r * stride, stride) ==
         0) {
       continue;
     }
-    redo[static_cast<size_t>(r / kBandRows)] = 1;
-    if (r + 1 < edited.height) redo[static_cast<size_t>((r + 1) / kBandRows)] = 1;
+    redo[static_cast<size_t>(r / band_rows)] = 1;
+    if (png && r + 1 < edited.height) redo[static_cast<size_t>((r + 1) / band_rows)] = 1;
   }
   if (std::find(redo.begin(), redo.end(), 1) == redo.end()) return e;
+  if (!png) {
+    for (size_t m = 0; m < redo.size(); ++m) {
+      if (redo[m]) JpegMcuRow(edited, base.jpeg_quality, static_cast<int>(m), e.bands[m]);
+    }
+    e.bytes = JpegAssemble(e.jpeg_header, e.bands);
+    return e;
+  }
   BandCompressor z;
   for (size_t b = 0; b < redo.size(); ++b) {
     if (!redo[b]) continue;

@@ -249,15 +249,46 @@ TEST(DatagenFastPathsTest, AnEditedImageEncodesToTheBytesOfEncodingItWhole) {
   rows.at(7, 36)[2] = 3;
   for (const ImageRgb8& edited : {dot.Finish(), arrow.Finish(), rows, base}) {
     const Result<EncodedImage> whole = EncodeImageParts(ImageFormat::kPng, 90, edited);
-    const Result<EncodedImage> banded = EncodeEditedImage(*plain, base, edited, 90);
+    const Result<EncodedImage> banded = EncodeEditedImage(*plain, base, edited);
     ASSERT_TRUE(whole.ok() && banded.ok());
     EXPECT_EQ(banded->bytes, whole->bytes);
     EXPECT_EQ(Decode(banded->bytes).data, edited.data);
   }
-  // JPEG is encoded whole: the same bytes as core's encoder.
-  const Result<EncodedImage> jpeg = EncodeImageParts(ImageFormat::kJpeg, 85, base);
-  ASSERT_TRUE(jpeg.ok());
-  EXPECT_EQ(jpeg->bytes, *EncodeJpeg(base, 85));
+}
+
+TEST(DatagenFastPathsTest, JpegRowsDecodeToStbsPixelsAndEditsEncodeAsWholes) {
+  // A rendered view (the quality stb subsamples at, and one it does not), 37 rows high in
+  // one case (the last MCU row is short, padded with the last row).
+  sim::GeneratorOptions g;
+  g.level = 3;
+  const Result<TabletopTask> task = sim::GenerateTask(g);
+  ASSERT_TRUE(task.ok());
+  for (const int w : {320, 53}) {
+    const PinholeCamera camera =
+        sim::TabletopCamera(task->scene, sim::CameraView::kOblique, w, w == 53 ? 37 : 240);
+    const ImageRgb8 base = RenderTable(task->scene, camera).rgb;
+    for (const int quality : {90, 95, 40}) {
+      const Result<EncodedImage> plain = EncodeImageParts(ImageFormat::kJpeg, quality, base);
+      ASSERT_TRUE(plain.ok()) << plain.status().message();
+      // The same coefficients as stb's file: both decode to the same pixels.
+      const ImageRgb8 ours = Decode(plain->bytes);
+      const ImageRgb8 stb = Decode(*EncodeJpeg(base, quality));
+      ASSERT_EQ(ours.width, base.width);
+      ASSERT_EQ(ours.height, base.height);
+      EXPECT_EQ(ours.data, stb.data) << w << " q" << quality;
+      sim::Overlay arrow(base);
+      arrow.Arrow(Vector2(0.2, 0.3), Vector2(0.7, 0.6), {230, 40, 40});
+      sim::Overlay dot(base);
+      dot.Point(Vector2(0.5, 0.98), {230, 40, 40}, "subgoal");
+      for (const ImageRgb8& edited : {arrow.Finish(), dot.Finish(), base}) {
+        const Result<EncodedImage> whole = EncodeImageParts(ImageFormat::kJpeg, quality, edited);
+        const Result<EncodedImage> rows = EncodeEditedImage(*plain, base, edited);
+        ASSERT_TRUE(whole.ok() && rows.ok());
+        EXPECT_EQ(rows->bytes, whole->bytes) << w << " q" << quality;
+        EXPECT_EQ(Decode(rows->bytes).data, Decode(*EncodeJpeg(edited, quality)).data);
+      }
+    }
+  }
 }
 
 }  // namespace
