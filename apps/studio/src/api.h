@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "files.h"
 #include "jobs.h"
@@ -34,7 +35,9 @@ class HouseCache {
  private:
   std::mutex mutex_;
   std::map<std::string, std::shared_ptr<const std::vector<sim::House>>> files_;
+  static constexpr size_t kMaxWorlds = 16;
   std::map<std::pair<std::string, int>, std::shared_ptr<const planner::NavWorld>> worlds_;
+  std::vector<std::pair<std::string, int>> order_;
 };
 
 struct ApiContext {

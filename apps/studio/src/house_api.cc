@@ -37,7 +37,14 @@ Result<std::shared_ptr<const planner::NavWorld>> HouseCache::Get(const std::file
   for (const sim::House& h : *houses) {
     if (h.index != index) continue;
     auto world = std::make_shared<const planner::NavWorld>(planner::NavWorld::Build(h));
+    // At most kMaxWorlds built houses are kept (the oldest built goes first; a job that holds
+    // one keeps it alive until it ends).
+    if (order_.size() >= kMaxWorlds) {
+      worlds_.erase(order_.front());
+      order_.erase(order_.begin());
+    }
     worlds_[key] = world;
+    order_.push_back(key);
     return world;
   }
   return NotFoundError("no house " + std::to_string(index) + " in " + file.string());

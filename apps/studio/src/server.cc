@@ -12,6 +12,7 @@
 
 #include "api.h"
 #include "assets.h"
+#include "spatialcot/core/version.h"
 #include "spatialcot/sim/generator.h"
 #include "spatialcot/studio/studio.h"
 
@@ -41,7 +42,7 @@ Reply Info(const ApiContext& ctx) {
   }
   Json data = Json::array();
   for (const auto& root : ctx.folders.roots()) data.push_back(root.string());
-  return Reply::Ok(Json{{"version", "0.1.0"},
+  return Reply::Ok(Json{{"version", Version()},
                         {"families", families},
                         {"reasoners", {"heuristic", "openai", "replay"}},
                         {"solvers", {"auto", "fast", "ceres", "ipopt"}},
