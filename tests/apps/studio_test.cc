@@ -183,6 +183,8 @@ TEST(Studio, BadRequestsAreJsonErrorsWithTheirStatus) {
   Running s(o);
   httplib::Client c = s.Client();
   ExpectError(Post(c, "/api/table/task", std::string("{\"level\": 2,")), 400, "invalid_argument");
+  // A number too large for a double (nlohmann's out_of_range, not a parse error; found by fuzzing).
+  ExpectError(Post(c, "/api/table/task", std::string("{\"seed\": 2e2222222}")), 400, "invalid_argument");
   ExpectError(Post(c, "/api/table/task", std::string(5000, ' ')), 413, "payload_too_large");
   ExpectError(Post(c, "/api/table/task", Json{{"family", "juggling"}}), 404, "not_found");
   ExpectError(Post(c, "/api/table/task", Json{{"level", 7}}), 400, "invalid_argument");

@@ -55,11 +55,15 @@ std::string ErrorCodeOfHttpStatus(int status) {
 }
 
 Reply ParseBody(const std::string& text, Json* out) {
-  try {
-    *out = text.empty() ? Json::object() : Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    return Reply::Error(400, "invalid_argument", std::string("malformed JSON: ") + e.what());
+  if (text.empty()) {
+    *out = Json::object();
+    return Reply::Ok(Json::object());
   }
+  // core's ParseJson: every nlohmann error (a number too large for a double is out_of_range
+  // 406, not a parse_error: found by fuzzing) is a Status.
+  Result<Json> parsed = ParseJson(text, "the request body");
+  if (!parsed.ok()) return Reply::Error(400, "invalid_argument", "malformed JSON: " + parsed.status().message());
+  *out = std::move(parsed).value();
   return Reply::Ok(Json::object());
 }
 
