@@ -1,8 +1,11 @@
 #include "driver.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <mutex>
 #include <thread>
 
 #include "image_codec.h"
@@ -87,6 +90,19 @@ Status WriteSamples(const DriverSpec& spec, const std::filesystem::path& staging
   return w.Close();
 }
 
+// Every view allocates and frees images of a megabyte or more on each thread. glibc gives the
+// freed top of a heap (and every freed mmap chunk) back to the kernel and then faults the same
+// pages in again, zeroed, for the next view: a quarter of the table's stage-2 time on the
+// project's machine. Keep freed memory in the process (it is reused by the next view; the peak
+// is unchanged) and take large buffers from the heaps. Process-wide and idempotent.
+void KeepFreedMemory() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // the largest glibc takes (HEAP_MAX_SIZE / 2)
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  });
+}
+
 }  // namespace
 
 Result<std::vector<uint8_t>> EncodeImage(ImageFormat format, int jpeg_quality,
@@ -98,6 +114,7 @@ Result<std::vector<uint8_t>> EncodeImage(ImageFormat format, int jpeg_quality,
 Result<DatasetSummary> RunDriver(const DriverSpec& spec, const std::filesystem::path& out_dir,
                                  const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
+  KeepFreedMemory();
   SPATIALCOT_RETURN_IF_ERROR(CheckOutputFolder(out_dir));
   SPATIALCOT_ASSIGN_OR_RETURN(const std::filesystem::path staging, MakeStagingFolder(out_dir));
   Counts counts;
