@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <future>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "image_codec.h"
@@ -47,16 +50,29 @@ struct Writers {
   }
 };
 
-// Writes one view's images and lines; counts them.
+// A file of the staging folder, written in place: the folder is renamed into place whole at the
+// end, so no file needs a rename of its own.
+Status WriteStagedFile(const std::filesystem::path& path, const std::vector<uint8_t>& bytes) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) return IoError("cannot open '" + path.string() + "' for writing");
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  if (std::fclose(f) != 0 || !ok) return IoError("cannot write '" + path.string() + "'");
+  return Status();
+}
+
+// Writes one view's images and lines; counts them. `folders`: the folders made so far.
 Status WriteView(const ViewResult& r, const std::filesystem::path& staging, Writers& w,
-                 Counts& counts, DatasetSummary& summary) {
+                 Counts& counts, DatasetSummary& summary, std::set<std::filesystem::path>& folders) {
   SPATIALCOT_RETURN_IF_ERROR(r.status);
   for (const auto& [form, n] : r.refused) counts.refused_by_form[form] += n;
   for (const auto& [reason, n] : r.leakage) counts.leakage_by_reason[reason] += n;
   for (const auto& [name, bytes] : r.images) {
-    std::error_code ec;
-    std::filesystem::create_directories((staging / name).parent_path(), ec);
-    SPATIALCOT_RETURN_IF_ERROR(WriteFileAtomic(staging / name, bytes));
+    const std::filesystem::path path = staging / name;
+    if (folders.insert(path.parent_path()).second) {
+      std::error_code ec;
+      std::filesystem::create_directories(path.parent_path(), ec);
+    }
+    SPATIALCOT_RETURN_IF_ERROR(WriteStagedFile(path, bytes));
     summary.bytes += static_cast<int64_t>(bytes.size());
   }
   for (const SampleRecord& s : r.samples) {
@@ -68,6 +84,8 @@ Status WriteView(const ViewResult& r, const std::filesystem::path& staging, Writ
   return Status();
 }
 
+// Batch after batch, each batch's views made in parallel; a batch is written (in sample order)
+// by one thread while the next batch is being made, so that no core waits for the disk.
 Status WriteSamples(const DriverSpec& spec, const std::filesystem::path& staging,
                     const ProgressFn& progress, Counts& counts, DatasetSummary& summary) {
   const int threads = spec.threads > 0
@@ -77,15 +95,30 @@ Status WriteSamples(const DriverSpec& spec, const std::filesystem::path& staging
   const int64_t end = spec.shard.End(spec.n);
   const int64_t k = spec.samples_per_view;
   Writers w(staging);
+  std::set<std::filesystem::path> folders;
   const int64_t v_first = begin / k;
   const int64_t v_end = end > begin ? (end - 1) / k + 1 : v_first;
+  std::future<Status> writing;
+  int64_t written = 0;  // samples of the batches whose writing has finished
+  auto finish_writing = [&]() -> Status {
+    if (!writing.valid()) return Status();
+    SPATIALCOT_RETURN_IF_ERROR(writing.get());
+    if (progress) progress(written, end - begin);
+    return Status();
+  };
   for (int64_t v0 = v_first; v0 < v_end; v0 += kViewsPerBatch) {
     const int64_t v1 = std::min(v_end, v0 + kViewsPerBatch);
-    for (const ViewResult& r : RunBatch(spec, v0, v1, begin, end, threads)) {
-      SPATIALCOT_RETURN_IF_ERROR(WriteView(r, staging, w, counts, summary));
-    }
-    if (progress) progress(std::min(end, v1 * k) - begin, end - begin);
+    std::vector<ViewResult> batch = RunBatch(spec, v0, v1, begin, end, threads);
+    SPATIALCOT_RETURN_IF_ERROR(finish_writing());
+    written = std::min(end, v1 * k) - begin;
+    writing = std::async(std::launch::async, [&, batch = std::move(batch)]() -> Status {
+      for (const ViewResult& r : batch) {
+        SPATIALCOT_RETURN_IF_ERROR(WriteView(r, staging, w, counts, summary, folders));
+      }
+      return Status();
+    });
   }
+  SPATIALCOT_RETURN_IF_ERROR(finish_writing());
   summary.bytes += w.bytes();
   return w.Close();
 }
