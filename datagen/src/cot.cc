@@ -116,6 +116,9 @@ struct ViewMemo {
   std::vector<std::pair<Vector2, Vector2>> floor_points;
   std::map<int, int> visible_pixels;
   std::map<std::string, std::optional<Optimal>> best;
+  // The grid cells the geodesic distances of the robot and the candidates read: a field needs
+  // to be exact there only.
+  std::vector<solvers::GridCell> read_cells;
 
   ViewMemo(const View& view, TargetCache& cache) : targets(&cache.Of(*view.house)) {
     const planner::objectnav::CandidateGridOptions grid;
@@ -124,6 +127,10 @@ struct ViewMemo {
               planner::objectnav::ExactFloorPointAt(*view.observation, xy)) {
         floor_points.emplace_back(xy, *p);
       }
+    }
+    internal::CellsGeodesicAtReads(*view.house->map, view.pose.p_F, grid.snap_m, read_cells);
+    for (const auto& [xy, p] : floor_points) {
+      internal::CellsGeodesicAtReads(*view.house->map, p, grid.snap_m, read_cells);
     }
     // sim::VisibleObjectPixels(scene, observation), from the labels already counted.
     for (const auto& [label, inst] : view.truth.instances) {
@@ -137,7 +144,8 @@ struct ViewMemo {
 std::optional<Optimal> FindOptimalSubgoal(const View& view, const std::string& target,
                                           const ViewMemo& memo, const CotOptions& o) {
   const planner::objectnav::CandidateGridOptions grid;
-  const internal::DistanceField field(*memo.targets->moves, memo.targets->goals.at(target));
+  const internal::DistanceField field(*memo.targets->moves, memo.targets->goals.at(target),
+                                      &memo.read_cells);
   const std::optional<double> here =
       internal::GeodesicAt(*view.house->map, field, view.pose.p_F, grid.snap_m);
   if (!here) return std::nullopt;

@@ -40,7 +40,8 @@ DistanceField::Moves::Moves(const solvers::OccupancyGrid& grid)
   }
 }
 
-DistanceField::DistanceField(const Moves& moves, const std::vector<solvers::GridCell>& sources)
+DistanceField::DistanceField(const Moves& moves, const std::vector<solvers::GridCell>& sources,
+                             const std::vector<solvers::GridCell>* needed)
     : width_(moves.width_),
       height_(moves.height_),
       resolution_m_(moves.resolution_m_),
@@ -64,14 +65,31 @@ DistanceField::DistanceField(const Moves& moves, const std::vector<solvers::Grid
     cells_[static_cast<size_t>(idx)] = 0.0;
     buckets[0].push_back(idx);
   }
+  // done: 1 when final; 2 for a needed cell not final yet (`waiting` of them).
   std::vector<uint8_t> done(cells_.size(), 0);
+  int64_t waiting = -1;  // no limit
+  if (needed) {
+    waiting = 0;
+    for (const solvers::GridCell& c : *needed) {
+      if (c.col < 0 || c.row < 0 || c.col >= width_ || c.row >= height_) continue;
+      const size_t i = static_cast<size_t>((c.row + 1) * pw + c.col + 1);
+      if (moves.free_[i] && done[i] == 0) done[i] = 2, ++waiting;
+    }
+    if (waiting == 0) return;
+  }
   for (size_t b = 0; !buckets[b % 3].empty() || !buckets[(b + 1) % 3].empty() ||
                      !buckets[(b + 2) % 3].empty();
        ++b) {
     std::vector<int>& cells = buckets[b % 3];
     for (const int idx : cells) {
-      if (done[static_cast<size_t>(idx)]) continue;
-      done[static_cast<size_t>(idx)] = 1;
+      uint8_t& state = done[static_cast<size_t>(idx)];
+      if (state == 1) continue;
+      if (state == 2 && --waiting == 0) {
+        // The last needed cell is final; the ones still in the buckets are not needed.
+        state = 1;
+        return;
+      }
+      state = 1;
       const double d = cells_[static_cast<size_t>(idx)];
       const unsigned bits = moves.allowed_[static_cast<size_t>(idx)];
       for (int k = 0; k < 8; ++k) {
@@ -85,6 +103,15 @@ DistanceField::DistanceField(const Moves& moves, const std::vector<solvers::Grid
       }
     }
     cells.clear();
+  }
+}
+
+void CellsGeodesicAtReads(const sim::HouseMap& map, const Vector2& p_F, double snap_m,
+                          std::vector<solvers::GridCell>& cells) {
+  const solvers::GridCell c = map.CellAt(p_F);
+  const int r = static_cast<int>(std::ceil(snap_m / map.grid().resolution_m));
+  for (int dr = -r; dr <= r; ++dr) {
+    for (int dc = -r; dc <= r; ++dc) cells.push_back({c.col + dc, c.row + dr});
   }
 }
 

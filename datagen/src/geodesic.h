@@ -39,8 +39,11 @@ class DistanceField {
     std::vector<uint8_t> free_;
   };
 
-  /// Throws std::invalid_argument when a source is out of bounds.
-  DistanceField(const Moves& moves, const std::vector<solvers::GridCell>& sources);
+  /// Throws std::invalid_argument when a source is out of bounds. With `needed`, the expansion
+  /// stops once every free cell of it is final: the distance is then exact at those cells (and
+  /// at the blocked ones: infinity), not at the others.
+  DistanceField(const Moves& moves, const std::vector<solvers::GridCell>& sources,
+                const std::vector<solvers::GridCell>* needed = nullptr);
   DistanceField(const solvers::OccupancyGrid& grid, const std::vector<solvers::GridCell>& sources)
       : DistanceField(Moves(grid), sources) {}
 
@@ -68,5 +71,9 @@ class DistanceField {
 /// navigable and reachable, else at the nearest such cell within snap_m (nullopt when none).
 std::optional<double> GeodesicAt(const sim::HouseMap& map, const DistanceField& field,
                                  const Vector2& p_F, double snap_m);
+
+/// The cells GeodesicAt(map, field, p_F, snap_m) reads, appended to `cells`.
+void CellsGeodesicAtReads(const sim::HouseMap& map, const Vector2& p_F, double snap_m,
+                          std::vector<solvers::GridCell>& cells);
 
 }  // namespace spatialcot::datagen::internal

@@ -57,6 +57,15 @@ TEST(DatagenFastPathsTest, FastFieldEqualsTheSolversField) {
         }
       }
       EXPECT_EQ(differ, 0) << "house " << house.index << " " << type;
+      // Stopped once the needed cells are final: exact there.
+      std::vector<solvers::GridCell> needed;
+      for (int k = 0; k < 40; ++k) {
+        needed.push_back({(k * 37) % map.width(), (k * 53) % map.height()});
+      }
+      const DistanceField part(moves, goals, &needed);
+      for (const solvers::GridCell& c : needed) {
+        EXPECT_TRUE(slow.Distance(c) == part.Distance(c)) << "house " << house.index << " " << type;
+      }
     }
   }
   EXPECT_GT(fields, 20);
