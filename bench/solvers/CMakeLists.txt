@@ -5,3 +5,7 @@ spatialcot_set_warnings(solvers_placement_bench)
 add_executable(solvers_path_bench path_bench.cc)
 target_link_libraries(solvers_path_bench PRIVATE spatialcot::solvers)
 spatialcot_set_warnings(solvers_path_bench)
+
+add_executable(solvers_sequencer_bench sequencer_bench.cc)
+target_link_libraries(solvers_sequencer_bench PRIVATE spatialcot::solvers)
+spatialcot_set_warnings(solvers_sequencer_bench)

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "spatialcot/core/free_space.h"
 #include "spatialcot/solvers/placement.h"
 
 namespace spatialcot::solvers {
@@ -218,50 +219,48 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     return p;
   };
   // A table spot for `id` away from the other table-level objects and (when possible) from the
-  // targets of the objects still to be placed: the free cell of a 1 cm grid over the table
-  // nearest to its current position, checked exactly. (A search, not a solve: with one free
-  // object it is exact and bounded, where a failing Refine per start took seconds on a full
-  // table.)
+  // targets of the objects still to be placed: the position of its exact free space (core
+  // free_space.h) nearest its current position and at least position_tolerance_m from it. (A
+  // free space, not a solve: with one free object it is exact, where a failing Refine per start
+  // took seconds on a full table.)
   auto buffer_spot = [&](const std::string& id,
                          const std::optional<std::string>& freeing) -> Result<Pose2> {
     const TableObject& obj = state.Get(id);
-    const Footprint fp = obj.footprint();
-    const auto [lo, hi] = PolygonBounds(state.table.polygon_T);
-    constexpr double kCell = 0.01;
-    std::vector<Vector2> cells;
-    for (double y = lo.y() + 0.5 * kCell; y < hi.y(); y += kCell)
-      for (double x = lo.x() + 0.5 * kCell; x < hi.x(); x += kCell) cells.emplace_back(x, y);
-    std::stable_sort(cells.begin(), cells.end(), [&](const Vector2& a, const Vector2& b) {
-      return (a - obj.pose.p()).squaredNorm() < (b - obj.pose.p()).squaredNorm();
-    });
-    std::vector<std::pair<Footprint, Pose2>> obstacles;
+    std::vector<PlacedFootprint> obstacles;
     for (const auto& o : state.objects) {
-      if (o.id != id && !o.on) obstacles.emplace_back(o.footprint(), o.pose);
+      if (o.id != id && !o.on) obstacles.push_back({o.footprint(), o.pose});
     }
     // The target the move must free stays reserved in every pass (else the object could land
     // back in its way); the other pending targets only in the first.
     if (freeing && !goal.Get(*freeing).on) {
-      obstacles.emplace_back(goal.Get(*freeing).footprint(), goal.Get(*freeing).pose);
+      obstacles.push_back({goal.Get(*freeing).footprint(), goal.Get(*freeing).pose});
     }
     const size_t required = obstacles.size();
     for (const auto& p : pending()) {
       const TableObject& g = goal.Get(p);
-      if (p != id && p != freeing && !g.on) obstacles.emplace_back(g.footprint(), g.pose);
+      if (p != id && p != freeing && !g.on) obstacles.push_back({g.footprint(), g.pose});
     }
+    FreeSpaceOptions free_options;
+    free_options.clearance_m = c + 1e-4;
     for (const size_t n : {obstacles.size(), required}) {  // with reservations, then without
-      for (const Vector2& cell : cells) {
-        // A spot where the object already is would be no move at all.
-        if ((cell - obj.pose.p()).norm() <= options.position_tolerance_m) continue;
-        const Pose2 pose{cell.x(), cell.y(), obj.pose.yaw_rad};
-        if (FootprintExcursion(fp, pose, state.table.polygon_T) > 0.0) continue;
-        bool free = true;
-        for (size_t k = 0; k < n && free; ++k) {
-          free = !FootprintsOverlap(fp, pose, obstacles[k].first, obstacles[k].second, c + 1e-4);
-        }
-        if (free) return pose;
+      const std::vector<PlacedFootprint> now(obstacles.begin(), obstacles.begin() + n);
+      const FreeSpace free = ComputeFreeSpace(state.table.polygon_T, now, obj.footprint(),
+                                              obj.pose.yaw_rad, free_options);
+      // A spot where the object already is would be no move at all.
+      if (const auto p = free.Nearest(obj.pose.p(), options.position_tolerance_m)) {
+        return Pose2{p->x(), p->y(), obj.pose.yaw_rad};
       }
     }
-    return InfeasibleError("no buffer spot on the table for " + id);
+    // An empty free space is an answer: how much room there is (to the centimetre).
+    const std::vector<PlacedFootprint> now(obstacles.begin(), obstacles.begin() + required);
+    free_options.disc_tolerance_m = 0.005;
+    const auto disc = LargestFreeDisc(state.table.polygon_T, now, free_options);
+    std::ostringstream os;
+    os << "no buffer spot on the table for " << id << " ("
+       << (obj.category.empty() ? std::string() : obj.category + ", ")
+       << std::round(obj.footprint().BoundingRadius() * 200.0) << " cm across): largest free disc "
+       << (disc ? std::round(disc->radius_m * 200.0) : 0.0) << " cm";
+    return InfeasibleError(os.str());
   };
   auto top_of = [&](std::string id) {
     for (size_t guard = 0; guard <= state.objects.size(); ++guard) {

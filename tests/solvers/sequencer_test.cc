@@ -88,6 +88,23 @@ TEST(Sequencer, SwapOnAFullTableIsInfeasible) {
   ASSERT_FALSE(moves.ok());
   EXPECT_EQ(moves.status().code(), StatusCode::kInfeasible) << moves.status();
   EXPECT_NE(moves.status().message().find("no buffer spot"), std::string::npos) << moves.status();
+  // An empty free space is an answer: how much room is left (2 cm between the boxes, 1 cm at
+  // the edges, less the clearance on both sides).
+  EXPECT_NE(moves.status().message().find("largest free disc 0 cm"), std::string::npos)
+      << moves.status();
+  // With a wider gap the message gives its size.
+  // With an 18 cm gap between the boxes the message gives its size (less the clearance).
+  for (int k = 0; k < 2; ++k) {
+    cur.objects[k].size_m.x() = 0.5;
+    cur.objects[k].pose.x = k == 0 ? -0.34 : 0.34;
+  }
+  tgt = cur;
+  tgt.Get("a").pose = {0.34, 0, 0};
+  tgt.Get("b").pose = {-0.34, 0, 0};
+  const auto wider = SequenceRearrangement(cur, tgt, options);
+  ASSERT_FALSE(wider.ok());
+  EXPECT_NE(wider.status().message().find("largest free disc 16 cm"), std::string::npos)
+      << wider.status();
 }
 
 // The buffer spot is the free spot nearest to the object, clear of the others by the clearance.
@@ -103,11 +120,12 @@ TEST(Sequencer, BufferSpotIsTheNearestFreeSpot) {
   ASSERT_TRUE(moves.ok()) << moves.status();
   ASSERT_EQ(moves->size(), 3u);
   ExpectValidPlan(cur, tgt, *moves);
-  // The buffer move goes in front (y < 0), where the table is free, and no farther than needed:
-  // within 0.24 m of where the object was (its own size plus the clearance, on a 1 cm grid).
+  // The buffer move goes no farther than needed: b steps right, just clear of a's target at
+  // (0.2, 0) by the clearance (+ 0.1 mm), 0.2101 m (a 1 cm grid search gave up to 0.24 m).
   const PlannedMove& buffer = moves->front();
   EXPECT_NE(buffer.reason.find("buffer"), std::string::npos) << buffer.reason;
-  EXPECT_LT((buffer.to.p() - buffer.from.p()).norm(), 0.24);
+  EXPECT_EQ(buffer.object_id, "b");
+  EXPECT_NEAR((buffer.to.p() - buffer.from.p()).norm(), 0.2101, 1e-6);
 }
 
 TEST(Sequencer, AnOverhangIntoATallNeighbourIsAnInfeasibleTarget) {
