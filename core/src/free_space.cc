@@ -141,40 +141,53 @@ Polygon ExactSimplePolygon(const Polygon2& polygon, const std::string& what) {
   return out;
 }
 
+Vector2 ToVector(const Point& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
+
+Polygon2 ToPolygon2(const Polygon& p) {
+  Polygon2 out;
+  out.reserve(p.size());
+  for (auto v = p.vertices_begin(); v != p.vertices_end(); ++v) out.push_back(ToVector(*v));
+  return out;
+}
+
 // A convex region eroded by the convex polygon k: each edge's half-plane moved in by k's
-// extent along the edge's outward normal (exact Sutherland-Hodgman clipping).
-PolygonSet ErodeConvex(const Polygon& region, const Polygon& k) {
-  std::vector<Point> poly(region.vertices_begin(), region.vertices_end());
+// extent along the edge's outward normal (Sutherland-Hodgman clipping). Computed in double with
+// the lines moved in by 1e-11 m more than the rounding can take, so the polygon is inside the
+// exact erosion and has no constructed (lazy) vertices: later Boolean operations compare input
+// points only, which the interval filter decides without exact arithmetic.
+PolygonSet ErodeConvex(const Polygon2& region, const std::vector<Vector2>& k) {
+  Polygon2 poly = region;
   const size_t n = region.size();
   for (size_t e = 0; e < n && poly.size() >= 3; ++e) {
-    const Point& a = region[e];
-    const Point& b = region[(e + 1) % n];
-    const Kernel::Vector_2 normal(b.y() - a.y(), a.x() - b.x());  // outward for CCW
-    FT reach = normal * (k[0] - CGAL::ORIGIN);
-    for (size_t j = 1; j < k.size(); ++j) reach = CGAL::max(reach, normal * (k[j] - CGAL::ORIGIN));
-    const FT limit = normal * (a - CGAL::ORIGIN) - reach;
-    std::vector<Point> out;
+    const Vector2& a = region[e];
+    const Vector2& b = region[(e + 1) % n];
+    const Vector2 d = b - a;
+    if (d.norm() < 1e-15) continue;
+    const Vector2 normal = Vector2(d.y(), -d.x()) / d.norm();  // outward for CCW
+    double reach = -kInf;
+    for (const Vector2& v : k) reach = std::max(reach, normal.dot(v));
+    const double limit = normal.dot(a) - reach - 1e-11;
+    Polygon2 out;
     out.reserve(poly.size() + 1);
     for (size_t i = 0; i < poly.size(); ++i) {
-      const Point& p = poly[i];
-      const Point& q = poly[(i + 1) % poly.size()];
-      const FT sp = normal * (p - CGAL::ORIGIN) - limit;
-      const FT sq = normal * (q - CGAL::ORIGIN) - limit;
+      const Vector2& p = poly[i];
+      const Vector2& q = poly[(i + 1) % poly.size()];
+      const double sp = normal.dot(p) - limit, sq = normal.dot(q) - limit;
       if (sp <= 0) out.push_back(p);
       if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) out.push_back(p + (q - p) * (sp / (sp - sq)));
     }
     poly = std::move(out);
   }
   Polygon clipped;
-  for (const Point& p : poly) {
-    if (clipped.size() > 0 && *(clipped.vertices_end() - 1) == p) continue;
-    clipped.push_back(p);
-  }
-  while (clipped.size() > 1 && *clipped.vertices_begin() == *(clipped.vertices_end() - 1)) {
-    clipped.erase(clipped.vertices_end() - 1);
+  for (size_t i = 0; i < poly.size(); ++i) {
+    if ((poly[i] - poly[(i + 1) % poly.size()]).norm() < 1e-12) continue;  // repeated
+    clipped.push_back(Point(poly[i].x(), poly[i].y()));
   }
   PolygonSet out;
-  if (clipped.size() >= 3 && clipped.orientation() == CGAL::COUNTERCLOCKWISE) out.insert(clipped);
+  if (clipped.size() >= 3 && clipped.is_simple() &&
+      clipped.orientation() == CGAL::COUNTERCLOCKWISE) {
+    out.insert(clipped);
+  }
   return out;
 }
 
@@ -183,7 +196,11 @@ PolygonSet ErodeConvex(const Polygon& region, const Polygon& k) {
 PolygonSet Erode(const Polygon& region, const RoundedCore& shape, double margin,
                  const FreeSpaceOptions& options) {
   if (region.is_convex()) {
-    return ErodeConvex(region, GrownConvex(shape.core, shape.radius + margin, options));
+    const Polygon k = GrownConvex(shape.core, shape.radius + margin, options);
+    std::vector<Vector2> kd;
+    kd.reserve(k.size());
+    for (auto v = k.vertices_begin(); v != k.vertices_end(); ++v) kd.push_back(ToVector(*v));
+    return ErodeConvex(ToPolygon2(region), kd);
   }
   std::vector<Vector2> neg;
   neg.reserve(shape.core.size());
@@ -212,14 +229,6 @@ PolygonSet Erode(const Polygon& region, const RoundedCore& shape, double margin,
   return out;
 }
 
-Vector2 ToVector(const Point& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
-
-Polygon2 ToPolygon2(const Polygon& p) {
-  Polygon2 out;
-  out.reserve(p.size());
-  for (auto v = p.vertices_begin(); v != p.vertices_end(); ++v) out.push_back(ToVector(*v));
-  return out;
-}
 
 // The point of segment ab nearest q, exactly.
 Point NearestOnSegment(const Point& a, const Point& b, const Point& q) {
@@ -483,8 +492,12 @@ std::optional<Circle> LargestFreeDisc(const Polygon2& region,
   };
   FreeSpace best = space(0.0);
   if (best.empty()) return std::nullopt;
+  // Every point of a disc that fits is a free position of a point: the disc's area is at most
+  // the point's free area, which bounds the diameter from above (as do the region's bounds).
   const auto [lo_p, hi_p] = PolygonBounds(region);
-  double lo = 0.0, hi = (hi_p - lo_p).minCoeff() + options.disc_tolerance_m;
+  const double by_area = 2.0 * std::sqrt(best.Area() / M_PI);
+  double lo = 0.0,
+         hi = std::min((hi_p - lo_p).minCoeff(), by_area) + options.disc_tolerance_m;
   while (hi - lo > options.disc_tolerance_m) {
     const double mid = 0.5 * (lo + hi);
     FreeSpace s = space(mid);
