@@ -4,6 +4,7 @@ spatialcot_add_module(core SOURCES
   src/footprint.cc
   src/free_space.cc
   src/geometry.cc
+  src/geometry_cgal.cc
   src/image.cc
   src/io.cc
   src/random.cc
@@ -17,7 +18,8 @@ spatialcot_add_module(core SOURCES
 target_link_libraries(spatialcot_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::STB ZLIB::ZLIB
-          # CGAL (exact free space) in src/free_space.cc only: no CGAL type in a header.
+          # CGAL in src/free_space.cc (exact free space) and src/geometry_cgal.cc (hulls)
+          # only: no CGAL type in a header.
           CGAL::CGAL)
 target_compile_definitions(spatialcot_core PRIVATE
   SPATIALCOT_VERSION_STRING="${PROJECT_VERSION}"

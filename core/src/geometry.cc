@@ -177,28 +177,7 @@ double ConvexPolygonSeparation(const Polygon2& a, const Polygon2& b) {
   return max_sep;
 }
 
-Polygon2 ConvexHull(std::vector<Vector2> pts) {
-  std::sort(pts.begin(), pts.end(), [](const Vector2& a, const Vector2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  auto cross = [](const Vector2& o, const Vector2& a, const Vector2& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Vector2> h(2 * pts.size());
-  size_t k = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
-    h[k++] = pts[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
+// ConvexHull: geometry_cgal.cc (CGAL's convex_hull_2).
 
 OrientedRectangle MinAreaRectangle(const Polygon2& hull) {
   OrientedRectangle r;

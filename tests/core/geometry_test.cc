@@ -257,6 +257,81 @@ TEST(FitCoveringCircle, CoversAnOutlineThatIsNotRound) {
   EXPECT_THROW(FitCoveringCircle(pts, -1.0), std::invalid_argument);
 }
 
+// The monotone-chain hull core had before ConvexHull became CGAL's convex_hull_2 (2026-12-22),
+// kept as the reference the CGAL one is checked against.
+Polygon2 MonotoneChainHull(std::vector<Vector2> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Vector2& a, const Vector2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  auto cross = [](const Vector2& o, const Vector2& a, const Vector2& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Vector2> h(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// CGAL's hull gives the monotone chain's vertices in the same order on generic points, on grids
+// (collinear points exactly representable), circles, duplicates and sets of 0-3 points; on
+// points collinear up to rounding (where the chain's double cross products may keep or drop a
+// point) it contains every point and has the same area to 1e-12.
+TEST(ConvexHull, EqualsTheMonotoneChainItReplaced) {
+  RandomGenerator rng(11);
+  auto expect_same = [](const std::vector<Vector2>& pts, const std::string& what) {
+    const Polygon2 a = ConvexHull(pts), b = MonotoneChainHull(pts);
+    ASSERT_EQ(a.size(), b.size()) << what;
+    for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << what << " vertex " << i;
+  };
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<Vector2> pts;
+    const int n = static_cast<int>(rng.UniformInt(0, 200));
+    const int kind = trial % 4;
+    for (int i = 0; i < n; ++i) {
+      if (kind == 0) {
+        pts.emplace_back(rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+      } else if (kind == 1) {  // a 1 cm grid: many exactly collinear points
+        pts.emplace_back(0.01 * static_cast<double>(rng.UniformInt(-10, 10)),
+                         0.01 * static_cast<double>(rng.UniformInt(-5, 5)));
+      } else if (kind == 2) {  // a circle
+        const double t = rng.Uniform(0, 2 * M_PI);
+        pts.emplace_back(std::cos(t), std::sin(t));
+      } else {  // a noisy footprint outline, with repeats
+        const double t = rng.Uniform(-1, 1);
+        pts.emplace_back(0.05 * t + rng.Normal(0, 0.001), (i % 2 ? 0.02 : -0.02) + rng.Normal(0, 0.001));
+        if (i % 5 == 0) pts.push_back(pts.back());
+      }
+    }
+    expect_same(pts, "trial " + std::to_string(trial));
+  }
+  expect_same({}, "empty");
+  expect_same({{1, 2}}, "one point");
+  expect_same({{1, 2}, {1, 2}, {0, 0}}, "two distinct points");
+  expect_same({{0, 0}, {1, 1}, {2, 2}, {3, 3}}, "collinear");
+  // Collinear up to rounding: a line at an angle through points that are not exactly on it.
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<Vector2> pts;
+    for (int i = 0; i < 40; ++i) {
+      const double t = rng.Uniform(0, 1);
+      pts.emplace_back(0.1 + 0.3 * t, 0.7 + 0.9 * t);
+    }
+    pts.emplace_back(0.5, 0.0);  // one point off the line
+    const Polygon2 a = ConvexHull(pts), b = MonotoneChainHull(pts);
+    for (const Vector2& p : pts) EXPECT_TRUE(PolygonContains(a, p, 1e-12)) << "trial " << trial;
+    EXPECT_NEAR(std::abs(SignedArea(a)), std::abs(SignedArea(b)), 1e-12);
+  }
+}
+
 // The hull of dense points scattered about the edges of a 0.10 x 0.04 box: the enclosing
 // rectangle reaches the farthest outliers, the fitted one the median of the hull's vertices.
 TEST(FitRectangleToOutline, MovesSidesTowardsTheTrueEdges) {
