@@ -574,6 +574,26 @@ TEST(HeuristicTabletop, UnstackPutsEverythingOnTheTable) {
   EXPECT_LT(cup_at, plate_at);
 }
 
+// No room is an answer that says how much room there is: a bowl stacked on a cutting board
+// that covers most of a small table has nowhere to go.
+TEST(HeuristicTabletop, NoRoomOnTheTableSaysHowMuchRoomIsLeft) {
+  SceneBuilder b(0.45, 0.36);
+  const int board = b.Add("cutting board", 0.0, 0.0, std::nullopt, 1.2);
+  b.Add("bowl", 0.0, 0.0, board);
+  auto plan = PlanTabletop("Unstack everything and put all objects on the table.", b.graph());
+  ASSERT_FALSE(plan.ok());
+  EXPECT_EQ(plan.status().code(), StatusCode::kInfeasible);
+  // The board (42 x 28.8 cm) leaves 1.5 cm to the sides and 3.6 cm front and back, less the
+  // clearance: a disc of about 3 cm fits, the 16 cm bowl does not.
+  EXPECT_NE(plan.status().message().find("no free spot on the table for the bowl"),
+            std::string::npos)
+      << plan.status();
+  EXPECT_NE(plan.status().message().find("16 cm across): largest free disc 3 cm"),
+            std::string::npos)
+      << plan.status();
+  std::cout << plan.status().message() << "\n";
+}
+
 TEST(HeuristicTabletop, PutOnClearsTheSupportFirst) {
   SceneBuilder b;
   const int saucer = b.Add("saucer", 0.2, 0.1);

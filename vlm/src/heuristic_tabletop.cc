@@ -236,6 +236,10 @@ bool InsideRegion(const Item& it, const Pose2& pose, const Polygon2& region, dou
   return region.size() >= 3 && FootprintExcursion(it.fp, pose, region) <= -margin;
 }
 
+std::string Centimetres(double m) {
+  return std::to_string(static_cast<int>(std::lround(100.0 * m))) + " cm";
+}
+
 // A polygon with an inside (a zone the free space can be cut with).
 bool IsZone(const Polygon2& p) { return p.size() >= 3 && std::abs(SignedArea(p)) > 1e-9; }
 
@@ -431,10 +435,8 @@ class Layout {
       return space;
     };
     const std::vector<std::pair<double, double>> levels = Levels();
-    // The least clearance and edge margin of all levels: when nothing fits there, nothing fits
-    // at any level.
-    std::pair<double, double> least = levels.front();
-    for (const auto& l : levels) least = {std::min(least.first, l.first), std::min(least.second, l.second)};
+    // When nothing fits at the least clearance and edge margin, nothing fits at any level.
+    const std::pair<double, double> least = LeastLevel();
     std::optional<FreeSpace> relaxed;
     for (size_t k = 0; k < levels.size(); ++k) {
       const auto& [clearance, edge] = levels[k];
@@ -461,6 +463,13 @@ class Layout {
             {0.5 * c0, 0.5 * opt_->edge_margin_m},
             {std::min(c0, 0.008), std::min(opt_->edge_margin_m, 0.004)},
             {0.002, 0.001}};
+  }
+
+  // The least clearance and the least edge margin of the levels.
+  std::pair<double, double> LeastLevel() const {
+    std::pair<double, double> least = Levels().front();
+    for (const auto& [c, e] : Levels()) least = {std::min(least.first, c), std::min(least.second, e)};
+    return least;
   }
 
   // Whether `desired` itself is a spot at the strictest level, seen by the camera when there is
@@ -528,6 +537,19 @@ class Layout {
     return out;
   }
 
+  // How much room the table has left for a move of `exclude` (for the message when nothing
+  // fits): the largest free disc at the least clearance.
+  std::string RoomLeft(int exclude) const {
+    std::vector<PlacedFootprint> placed;
+    for (const Obstacle& o : Obstacles(exclude)) placed.push_back({o.fp, o.pose});
+    FreeSpaceOptions o;
+    std::tie(o.clearance_m, o.edge_margin_m) = LeastLevel();
+    o.disc_tolerance_m = 0.005;
+    const std::optional<Circle> disc = LargestFreeDisc(w_->hull, placed, o);
+    return disc ? "largest free disc " + Centimetres(2 * disc->radius_m)
+                : "no free place at all";
+  }
+
   // Places `id` on the table at the spot nearest `desired`; error when none is found.
   Status PlaceOnTable(int id, const Vector2& desired, const std::string& reason,
                       const SpotRule& rule = {}, const Polygon2* region = nullptr) {
@@ -535,7 +557,8 @@ class Layout {
     const auto spot = FindSpot(it, desired, rule, region);
     if (!spot) {
       return InfeasibleError("heuristic: no free spot on the table for the " + Name(it) + " (id " +
-                             std::to_string(id) + ")");
+                             std::to_string(id) + ", " + Centimetres(2 * it.fp.BoundingRadius()) +
+                             " across): " + RoomLeft(it.id));
     }
     SetTarget(id, {*spot, std::nullopt, reason});
     return Status::Ok();
