@@ -189,6 +189,11 @@ TEST(Studio, BadRequestsAreJsonErrorsWithTheirStatus) {
   ExpectError(Post(c, "/api/table/task", Json{{"family", "juggling"}}), 404, "not_found");
   ExpectError(Post(c, "/api/table/task", Json{{"level", 7}}), 400, "invalid_argument");
   ExpectError(Post(c, "/api/table/task", Json{{"level", "two"}}), 400, "invalid_argument");
+  // Beyond int's range, as a float or an integer (999E9 was a float-cast overflow; fuzzing).
+  ExpectError(Post(c, "/api/table/task", std::string("{\"level\": 999E9}")), 400, "invalid_argument");
+  ExpectError(Post(c, "/api/table/task", std::string("{\"seed\": 99999999999999}")), 400,
+              "invalid_argument");
+  ExpectError(Post(c, "/api/table/task", std::string("{\"level\": 2.5}")), 400, "invalid_argument");
   ExpectError(Post(c, "/api/table/task", Json{{"path", "/etc/passwd"}}), 403, "permission_denied");
   ExpectError(Post(c, "/api/table/task", Json{{"path", "../../../../etc/passwd"}}), 403,
               "permission_denied");

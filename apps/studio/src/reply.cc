@@ -1,5 +1,9 @@
 #include "reply.h"
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
 namespace spatialcot::studio {
 
 Reply Reply::Error(int status, const std::string& code, const std::string& message) {
@@ -75,7 +79,8 @@ Result<T> Field(const Json& body, const std::string& name, T fallback, Check is_
   if (!body.is_object() || !body.contains(name) || body.at(name).is_null()) return fallback;
   const Json& v = body.at(name);
   if (!is_type(v)) {
-    return InvalidArgumentError("field '" + name + "': expected " + expected + ", got " + v.dump());
+    return InvalidArgumentError("field '" + name + "': expected " + expected + ", got " +
+                                v.dump(-1, ' ', false, Json::error_handler_t::replace));
   }
   return v.get<T>();
 }
@@ -83,13 +88,32 @@ Result<T> Field(const Json& body, const std::string& name, T fallback, Check is_
 }  // namespace
 
 Result<int> IntField(const Json& body, const std::string& name, int fallback) {
-  return Field<int>(
-      body, name, fallback,
-      [](const Json& v) {
-        return v.is_number_integer() ||
-               (v.is_number_float() && v.get<double>() == static_cast<int>(v.get<double>()));
-      },
-      "an integer");
+  if (!body.is_object() || !body.contains(name) || body.at(name).is_null()) return fallback;
+  const Json& v = body.at(name);
+  // A whole number within int's range: 7, 7.0 or -3 (999E9 is out of range, not a cast: found by
+  // fuzzing, UBSan's float-cast-overflow).
+  constexpr double kMin = std::numeric_limits<int>::min(), kMax = std::numeric_limits<int>::max();
+  double d = std::numeric_limits<double>::quiet_NaN();
+  if (v.is_number_unsigned()) {
+    d = v.get<uint64_t>() > uint64_t{std::numeric_limits<int>::max()} ? kMax + 1.0 : double(v.get<uint64_t>());
+  } else if (v.is_number_integer()) {
+    const int64_t i = v.get<int64_t>();
+    d = i < int64_t{std::numeric_limits<int>::min()} ? kMin - 1.0
+        : i > int64_t{std::numeric_limits<int>::max()} ? kMax + 1.0
+                                                       : double(i);
+  } else if (v.is_number_float()) {
+    d = v.get<double>();
+  } else {
+    return InvalidArgumentError("field '" + name + "': expected an integer, got " +
+                                v.dump(-1, ' ', false, Json::error_handler_t::replace));
+  }
+  if (!(d >= kMin && d <= kMax) || d != std::floor(d)) {
+    return InvalidArgumentError("field '" + name + "': expected an integer in [" +
+                                std::to_string(std::numeric_limits<int>::min()) + ", " +
+                                std::to_string(std::numeric_limits<int>::max()) + "], got " +
+                                v.dump(-1, ' ', false, Json::error_handler_t::replace));
+  }
+  return static_cast<int>(d);
 }
 
 Result<double> NumberField(const Json& body, const std::string& name, double fallback) {
