@@ -22,3 +22,6 @@ target_link_libraries(spatialcot_datagen
   PUBLIC spatialcot::core
   PRIVATE spatialcot::sim spatialcot::solvers spatialcot::vlm spatialcot::planner Threads::Threads
           PkgConfig::STB ZLIB::ZLIB)
+# The rays' square roots never see a negative: without errno to set, the loops over a row
+# vectorize (the values are the same, IEEE square roots are correctly rounded).
+set_source_files_properties(src/table_render.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)

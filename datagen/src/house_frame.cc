@@ -17,21 +17,12 @@ using Rgb = std::array<uint8_t, 3>;
 // sim/src/house_render_frame.cc's sky.
 constexpr Rgb kBackgroundRgb{176, 204, 228};
 
-// std::lround for 0 <= x < 2^52: the integer part plus one from a fraction of at least a half
-// (x - trunc(x) is exact).
-inline uint8_t RoundChannel(double x) {
-  const int64_t i = static_cast<int64_t>(x);
-  return static_cast<uint8_t>(i + ((x - static_cast<double>(i)) >= 0.5 ? 1 : 0));
-}
-
-Rgb Shade(const Rgb& rgb, const Vector3& normal_W, const Vector3& view_W) {
+// sim's Shade(rgb, n, view) is std::lround(rgb[i] * ShadeFactor(n, view)) per channel.
+double ShadeFactor(const Vector3& normal_W, const Vector3& view_W) {
   static const Vector3 light = Vector3(0.45, 0.25, 1.0).normalized();
   const double sun = std::max(0.0, normal_W.dot(light));
   const double head = std::max(0.0, -normal_W.dot(view_W));
-  const double k = std::min(1.0, 0.22 + 0.45 * sun + 0.40 * head);
-  Rgb out;
-  for (int i = 0; i < 3; ++i) out[i] = RoundChannel(rgb[i] * k);
-  return out;
+  return std::min(1.0, 0.22 + 0.45 * sun + 0.40 * head);
 }
 
 }  // namespace
@@ -55,6 +46,9 @@ sim::HouseObservation RenderHouseFrame(const sim::HouseScene& scene,
   const PixelRays pixel_rays(camera);
   std::vector<Ray> rays(static_cast<size_t>(W));
   std::vector<double> dx(rays.size()), dy(rays.size()), dz(rays.size());
+  // Per channel of the row: the palette colour and the shading (1 for the sky: not shaded).
+  std::vector<uint8_t> base(rays.size() * 3);
+  std::vector<double> factor(base.size());
   for (int v = 0; v < H; ++v) {
     pixel_rays.Row(v, dx.data(), dy.data(), dz.data());
     for (size_t u = 0; u < rays.size(); ++u) {
@@ -65,16 +59,20 @@ sim::HouseObservation RenderHouseFrame(const sim::HouseScene& scene,
     for (int u = 0; u < W; ++u) {
       const size_t idx = static_cast<size_t>(v) * W + u;
       const std::optional<sim::HouseHit>& hit = hits[static_cast<size_t>(u)];
-      uint8_t* px = obs.rgb.at(u, v);
+      uint8_t* px = base.data() + static_cast<size_t>(u) * 3;
+      double* k = factor.data() + static_cast<size_t>(u) * 3;
       if (!hit) {
         px[0] = kBackgroundRgb[0], px[1] = kBackgroundRgb[1], px[2] = kBackgroundRgb[2];
+        k[0] = k[1] = k[2] = 1.0;  // x * 1.0 is x
         continue;
       }
-      const Rgb rgb = Shade(palette[hit->label], hit->normal_W, rays[static_cast<size_t>(u)].direction);
+      const Rgb& rgb = palette[hit->label];
       px[0] = rgb[0], px[1] = rgb[1], px[2] = rgb[2];
+      k[0] = k[1] = k[2] = ShadeFactor(hit->normal_W, rays[static_cast<size_t>(u)].direction);
       obs.label_image[idx] = hit->label;
       obs.category_image[idx] = instances[hit->label - 1].category;
     }
+    ShadeRow(base.data(), factor.data(), obs.rgb.at(0, v), base.size());
   }
   return obs;
 }

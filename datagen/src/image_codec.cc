@@ -23,7 +23,8 @@ bool SizeMatches(const ImageRgb8& image) {
 // Row `row` filtered with Paeth (PNG's filter type 4; the row above the first is zeros) into
 // out[0 .. 1 + 3 * width): the filter byte, then the bytes. Written without branches, so that
 // the compiler vectorizes it.
-void PaethRow(const ImageRgb8& image, int row, uint8_t* out) {
+__attribute__((target_clones("avx2", "default"))) void PaethRow(const ImageRgb8& image, int row,
+                                                                 uint8_t* out) {
   const size_t stride = static_cast<size_t>(image.width) * 3;
   const uint8_t* cur = image.data.data() + row * stride;
   out[0] = kPaeth;

@@ -104,21 +104,18 @@ LocalHit HitCylinder(const Vector3& o, const Vector3& d, double r, double h) {
   return hit;
 }
 
-// lround for the shaded channels (0 <= x < 2^52): the integer part plus one from a fraction of
-// at least a half (x - trunc(x) is exact). std::lround, inlined.
-inline uint8_t RoundChannel(double x) {
-  const int64_t i = static_cast<int64_t>(x);
-  return static_cast<uint8_t>(i + ((x - static_cast<double>(i)) >= 0.5 ? 1 : 0));
-}
-
-std::array<uint8_t, 3> Shade(std::array<uint8_t, 3> rgb, const Vector3& n, const Vector3& view) {
+// sim's Shade(rgb, n, view) is RoundChannel(rgb[i] * ShadeFactor(n, view)) per channel.
+double ShadeFactor(const Vector3& n, const Vector3& view) {
   static const Vector3 light = Vector3(-0.35, -0.45, 1.0).normalized();
   const double diffuse = std::max(0.0, n.dot(light));
   const double facing = std::max(0.0, -n.dot(view));
-  const double k = std::min(1.0, 0.30 + 0.60 * diffuse + 0.15 * facing);
-  std::array<uint8_t, 3> out;
-  for (int i = 0; i < 3; ++i) out[i] = RoundChannel(rgb[i] * k);
-  return out;
+  return std::min(1.0, 0.30 + 0.60 * diffuse + 0.15 * facing);
+}
+
+// std::floor for |x| < 2^31, exactly, without a call.
+inline int FloorToInt(double x) {
+  const int i = static_cast<int>(x);
+  return static_cast<double>(i) > x ? i - 1 : i;
 }
 
 bool InsidePolygon(const Polygon2& poly, const Vector2& p) {
@@ -185,6 +182,18 @@ bool Overlaps(const PixelBox& b, int u0, int v0, int u1, int v1) {
 
 }  // namespace
 
+__attribute__((target_clones("avx2", "default"))) void ShadeRow(
+    const uint8_t* __restrict base, const double* __restrict factor, uint8_t* __restrict out,
+    size_t n) {
+  for (size_t j = 0; j < n; ++j) {
+    // std::lround(x) for 0 <= x < 2^31: the integer part plus one from a fraction of at least
+    // a half (x - trunc(x) is exact).
+    const double x = base[j] * factor[j];
+    const int i = static_cast<int>(x);
+    out[j] = static_cast<uint8_t>(i + ((x - static_cast<double>(i)) >= 0.5 ? 1 : 0));
+  }
+}
+
 namespace {
 
 std::vector<double> Centres(int n) {
@@ -228,8 +237,11 @@ PixelRays::PixelRays(const PinholeCamera& camera, const std::vector<double>& u_p
   for (int i = 0; i < 3; ++i) last_[i] = R(i, 2) * 1.0;
 }
 
-void PixelRays::Row(int v, double* __restrict dx, double* __restrict dy,
-                    double* __restrict dz) const {
+// Built also for AVX2 (chosen at run time where the processor has it): 4 divisions at a time
+// instead of 2. Divisions, square roots and sums are correctly rounded either way, and ISO C++
+// contracts nothing into FMAs: the same doubles.
+__attribute__((target_clones("avx2", "default"))) void PixelRays::Row(
+    int v, double* __restrict dx, double* __restrict dy, double* __restrict dz) const {
   const size_t r = static_cast<size_t>(v) * 3;
   const double ry = row_[r], ry1 = row_[r + 1], ry2 = row_[r + 2];
   const double l0 = last_[0], l1 = last_[1], l2 = last_[2];
@@ -318,6 +330,10 @@ TableFrame RenderTable(const TabletopScene& scene, const PinholeCamera& camera, 
   // pixel of the row in vectorized loops (the same operations as per pixel), then each pixel.
   std::vector<double> dir_x(static_cast<size_t>(W)), dir_y(dir_x.size()), dir_z(dir_x.size());
   std::vector<double> floor_t(dir_x.size()), top_t(dir_x.size());
+  // Per channel of the row: the colour before shading and the shading factor (1 for the
+  // background, which is not shaded).
+  std::vector<uint8_t> base(dir_x.size() * 3);
+  std::vector<double> factor(base.size());
   const Vector3 origin = rays.origin();
   const double floor_num = -scene.table.height_m - origin.z();
   const double top_num = -origin.z();
@@ -419,9 +435,11 @@ TableFrame RenderTable(const TabletopScene& scene, const PinholeCamera& camera, 
           normal_W = Vector3::UnitZ();
         }
       }
-      uint8_t* px = frame.rgb.at(u, v);
+      uint8_t* px = base.data() + static_cast<size_t>(u) * 3;
+      double* k = factor.data() + static_cast<size_t>(u) * 3;
       if (!hit) {
         px[0] = kBackgroundRgb[0], px[1] = kBackgroundRgb[1], px[2] = kBackgroundRgb[2];
+        k[0] = k[1] = k[2] = 1.0;  // x * 1.0 is x: the background as it is
         continue;
       }
       std::array<uint8_t, 3> rgb = kTableRgb;
@@ -430,16 +448,17 @@ TableFrame RenderTable(const TabletopScene& scene, const PinholeCamera& camera, 
         rgb = colours[static_cast<size_t>(object)];
         label = static_cast<uint32_t>(object + 1);
       } else if (kind == 2) {
-        const int tx = static_cast<int>(std::floor(p_W.x() / 0.5));
-        const int ty = static_cast<int>(std::floor(p_W.y() / 0.5));
+        const int tx = FloorToInt(p_W.x() / 0.5);
+        const int ty = FloorToInt(p_W.y() / 0.5);
         rgb = kFloorRgb;
         if ((tx + ty) % 2 != 0)
           for (auto& ch : rgb) ch = static_cast<uint8_t>(ch - 10);
       }
-      rgb = Shade(rgb, normal_W, ray.direction);
       px[0] = rgb[0], px[1] = rgb[1], px[2] = rgb[2];
+      k[0] = k[1] = k[2] = ShadeFactor(normal_W, ray.direction);
       frame.label_image[static_cast<size_t>(v) * W + u] = label;
     }
+    ShadeRow(base.data(), factor.data(), frame.rgb.at(0, v), base.size());
   }
   return frame;
 }

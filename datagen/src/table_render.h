@@ -50,6 +50,11 @@ class PixelRays {
   double last_[3];                 // R(i, 2) * 1
 };
 
+/// The shaded channels of a row of pixels: out[j] = std::lround(base[j] * factor[j]) (the
+/// renderers' rounding of a palette channel times its shading, 0 <= the product < 2^31), in a
+/// loop the compiler vectorizes.
+void ShadeRow(const uint8_t* base, const double* factor, uint8_t* out, size_t n);
+
 struct TableFrame {
   ImageRgb8 rgb;
   /// sim::Observation::label_image: index in scene.objects + 1, 0 for the table or nothing.
