@@ -202,17 +202,9 @@ Reply TableRun(const ApiContext& ctx, const Json& body) {
           StepStream stream(j);
           loop.observer = &stream;
           const planner::EpisodeRecord e = planner::RunTabletopEpisode(task, *shared_reasoner, loop);
-          Json done{{"success", e.success},
-                    {"said_done", e.said_done},
-                    {"success_with_done", e.success_with_done()},
-                    {"collided", e.collided},
-                    {"steps", e.steps},
-                    {"moves", e.moves},
-                    {"invalid_actions", e.invalid_actions},
-                    {"reasoner_errors", e.reasoner_errors},
-                    {"message", e.message},
-                    {"goal", e.goal_summary},
-                    {"episode", planner::ToJson(e)}};
+          // The record's own fields (success, moves, goal, ...) and the whole record with its log.
+          Json done = planner::ToJson(e, /*with_log=*/false);
+          done["episode"] = planner::ToJson(e);
           if (j.cancelled()) {
             j.Finish(JobState::kCancelled, "cancelled", done);
           } else {
