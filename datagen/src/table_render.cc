@@ -112,8 +112,10 @@ double ShadeFactor(const Vector3& n, const Vector3& view) {
   return std::min(1.0, 0.30 + 0.60 * diffuse + 0.15 * facing);
 }
 
-// std::floor for |x| < 2^31, exactly, without a call.
+// static_cast<int>(std::floor(x)), without a call where |x| < 2^31 (the floor tiles near the
+// table; sim's expression for the rest).
 inline int FloorToInt(double x) {
+  if (!(std::abs(x) < 2147483647.0)) return static_cast<int>(std::floor(x));
   const int i = static_cast<int>(x);
   return static_cast<double>(i) > x ? i - 1 : i;
 }
