@@ -22,6 +22,12 @@ target_link_libraries(spatialcot_datagen
   PUBLIC spatialcot::core
   PRIVATE spatialcot::sim spatialcot::solvers spatialcot::vlm spatialcot::planner Threads::Threads
           PkgConfig::STB ZLIB::ZLIB)
+# The renderers' copies of sim's arithmetic and the JPEG encoder's DCT: never fused into FMAs
+# (GCC contracts a * b + c in C++ whenever the target has FMA, e.g. -march=native), so that
+# their doubles and bytes do not depend on the target; sim's own build has no FMA (no -march).
 # The rays' square roots never see a negative: without errno to set, the loops over a row
 # vectorize (the values are the same, IEEE square roots are correctly rounded).
-set_source_files_properties(src/table_render.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(src/table_render.cc PROPERTIES
+    COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
+set_source_files_properties(src/house_frame.cc src/jpeg_rows.cc src/image_codec.cc
+    PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
