@@ -70,15 +70,16 @@ bool Job::cancelled() const {
   return cancel_;
 }
 
-bool Job::paused() const {
-  std::lock_guard lock(mutex_);
-  return paused_;
-}
-
-GateDecision Job::Wait() {
+GateDecision Job::Wait(Json view) {
   std::unique_lock lock(mutex_);
-  if (!paused_ && !cancel_) return {};
+  view["waiting"] = paused_ && !cancel_;
+  events_.push_back({"view", view.dump(-1, ' ', false, Json::error_handler_t::replace)});
+  if (!paused_ && !cancel_) {
+    changed_.notify_all();
+    return {};
+  }
   state_ = JobState::kWaiting;
+  changed_.notify_all();
   changed_.wait(lock, [&] { return cancel_ || !paused_ || permits_ > 0 || goto_.has_value(); });
   state_ = JobState::kRunning;
   if (cancel_) return {GateDecision::Kind::kCancel, Vector2::Zero()};

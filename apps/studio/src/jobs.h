@@ -54,11 +54,11 @@ class Job {
   // --- cancel and the step gate ---
   void Cancel();
   bool cancelled() const;
-  /// In step mode (or paused): the next Wait() waits for a control.
-  bool paused() const;
-  /// Called by the episode before a reasoning step: returns at once in play mode; in step mode
-  /// waits (state kWaiting) for Control.
-  GateDecision Wait();
+  /// Called by the episode before a reasoning step: emits `view` (a "view" event; its "waiting"
+  /// set to whether the job will wait) and, in step mode, waits (state kWaiting, set with the
+  /// event, so a control that answers the event finds the job waiting) for Control; in play mode
+  /// returns at once.
+  GateDecision Wait(Json view);
   /// "step", "play", "pause" or "goto" with a point. 409 when the job is over, or for "goto"
   /// when it is not waiting.
   Reply Control(const std::string& action, const std::optional<Vector2>& point);

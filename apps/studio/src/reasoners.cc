@@ -65,12 +65,10 @@ GatedReasoner::GatedReasoner(std::unique_ptr<vlm::Reasoner> inner, Job& job)
 std::string GatedReasoner::name() const { return inner_->name(); }
 
 Result<vlm::ReasonerOutput> GatedReasoner::Propose(const vlm::ReasonerInput& input) {
-  // "waiting": the job waits here for the page's control (step mode); in play mode it answers
-  // at once.
-  Json view{{"step", input.step}, {"waiting", job_.paused()}};
+  // The view the answer is for; the job waits with it for the page's control in step mode.
+  Json view{{"step", input.step}};
   view["image"] = input.image != nullptr ? PngDataUrl(*input.image) : "";
-  job_.Emit("view", view);
-  const GateDecision decision = job_.Wait();
+  const GateDecision decision = job_.Wait(std::move(view));
   switch (decision.kind) {
     case GateDecision::Kind::kCancel:
       return UnavailableError("cancelled");
