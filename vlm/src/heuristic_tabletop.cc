@@ -136,18 +136,6 @@ Result<World> MakeWorld(const SceneGraph& graph) {
                                    std::to_string(graph.support.hull_S.size()) + " points)");
   }
   w.hull = MakeCounterClockwise(graph.support.hull_S);
-  // Spots are searched in the outline's free space: it needs an inside and no crossing edges.
-  const size_t nh = w.hull.size();
-  bool crossing = false;
-  for (size_t i = 0; i < nh && !crossing; ++i)
-    for (size_t j = i + 2; j < nh && !crossing; ++j)
-      if (!(i == 0 && j == nh - 1))
-        crossing = SegmentsCrossProperly(w.hull[i], w.hull[(i + 1) % nh], w.hull[j],
-                                         w.hull[(j + 1) % nh]);
-  if (crossing || std::abs(SignedArea(w.hull)) < 1e-6) {
-    return FailedPreconditionError(
-        "the scene graph's table outline (support.hull_S) has no area or crosses itself");
-  }
   std::tie(w.lo, w.hi) = PolygonBounds(w.hull);
   for (const SceneObject& o : graph.objects) {
     Item it;
@@ -243,62 +231,16 @@ std::string Centimetres(double m) {
 // A polygon with an inside (a zone the free space can be cut with).
 bool IsZone(const Polygon2& p) { return p.size() >= 3 && std::abs(SignedArea(p)) > 1e-9; }
 
-constexpr double kZoneMargin = 0.003;  // how far inside a zone a placed footprint keeps
-constexpr double kSightDepth = 0.002;  // a ray this deep into a footprint is blocked
-
-// Where a spot may be besides free: zones its centre must lie in, footprints it must not
-// overlap (touching allowed).
-struct SpotRule {
-  std::vector<Polygon2> centre_zones;
-  std::vector<PlacedFootprint> keep_clear;
-  bool impossible = false;  // a zone with no inside: no spot at all
-  void AddZone(Polygon2 zone) {
-    if (IsZone(zone)) {
-      centre_zones.push_back(std::move(zone));
-    } else {
-      impossible = true;
-    }
-  }
-};
-
-// The centres p of `a` (at pose yaw `yaw`) for which RelationHolds(r, a at p, b at pb, margin,
-// max_m) holds, as a zone around the table: a half-plane for left/right/front/behind (moved in
-// by 1e-9 m against rounding), the polygon inscribed in the disc of radius max_m about b for
-// near (a subset: 0.5 % of max_m of the disc is lost). Other relations: no zone.
-void AddRelationZone(Relation r, const Item& a, double yaw, const Item& b, const Pose2& pb,
-                     double margin, double max_m, const World& w, SpotRule* rule) {
-  const Vector2 ha = HalfExtents(a.fp, yaw);
-  const Box2 eb = Extents(b, pb);
-  const double far = 1.0 + (w.hi - w.lo).norm();
-  const Vector2 lo = w.lo - Vector2::Constant(far), hi = w.hi + Vector2::Constant(far);
-  auto box = [](double x0, double y0, double x1, double y1) {
-    return Polygon2{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  };
-  constexpr double kIn = 1e-9;
-  switch (r) {
-    case Relation::kLeftOf:
-      rule->AddZone(box(lo.x(), lo.y(), eb.lo.x() - margin - ha.x() - kIn, hi.y()));
-      break;
-    case Relation::kRightOf:
-      rule->AddZone(box(eb.hi.x() + margin + ha.x() + kIn, lo.y(), hi.x(), hi.y()));
-      break;
-    case Relation::kInFrontOf:
-      rule->AddZone(box(lo.x(), lo.y(), hi.x(), eb.lo.y() - margin - ha.y() - kIn));
-      break;
-    case Relation::kBehind:
-      rule->AddZone(box(lo.x(), eb.hi.y() + margin + ha.y() + kIn, hi.x(), hi.y()));
-      break;
-    default:
-      break;
-  }
-  const bool near = r == Relation::kNear;
-  if ((near || std::isfinite(max_m)) && max_m < 1e3) {
-    if (max_m <= 0.0) {
-      rule->impossible = true;
-      return;
-    }
-    rule->AddZone(FootprintOutline(Footprint::Disc(2.0 * (max_m - kIn)), pb, 32));
-  }
+// A zone whose edges do not cross.
+bool IsSimpleZone(const Polygon2& p) {
+  if (!IsZone(p)) return false;
+  const size_t n = p.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 2; j < n; ++j)
+      if (!(i == 0 && j == n - 1) &&
+          SegmentsCrossProperly(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]))
+        return false;
+  return true;
 }
 
 std::string Describe(const World& w, const Item& it) {
@@ -341,7 +283,7 @@ struct Obstacle {
 class Layout {
  public:
   Layout(const World& world, const HeuristicOptions& options)
-      : w_(&world), opt_(&options), rng_(options.seed) {}
+      : w_(&world), opt_(&options), rng_(options.seed), hull_valid_(IsSimpleZone(world.hull)) {}
 
   const World& world() const { return *w_; }
   const HeuristicOptions& options() const { return *opt_; }
@@ -405,156 +347,122 @@ class Layout {
     return all;
   }
 
-  // The free positions FindSpot chooses from for `item` (keeping its yaw): its exact free space
-  // (core free_space.h) inside the table by the edge margin, inside `region` when given, in
-  // rule's centre zones and clear of its footprints, keeping the clearance from the obstacles —
-  // relaxed step by step when nothing fits; at each clearance the part the camera sees comes
-  // first. nullopt when nothing fits at any clearance. The choice does not depend on where the
-  // object should go, so one space serves many desired points.
-  std::optional<FreeSpace> SpotSpace(const Item& item, const SpotRule& rule = {},
-                                     const Polygon2* region = nullptr,
-                                     const std::vector<Obstacle>* extra = nullptr) const {
-    if (rule.impossible || (region && !IsZone(*region))) return std::nullopt;
-    std::vector<Obstacle> obstacles = Obstacles(item.id);
-    if (extra) obstacles.insert(obstacles.end(), extra->begin(), extra->end());
-    std::vector<PlacedFootprint> placed;
-    placed.reserve(obstacles.size());
-    for (const Obstacle& o : obstacles) placed.push_back({o.fp, o.pose});
-    const std::vector<Polygon2> shadows =
-        eye_S_ ? Shadows(SightBlockers(obstacles, item.id)) : std::vector<Polygon2>{};
-    auto space_at = [&](double clearance, double edge) {
-      FreeSpaceOptions o;
-      o.clearance_m = clearance;
-      o.edge_margin_m = edge;
-      FreeSpace space = ComputeFreeSpace(w_->hull, placed, item.fp, item.pose.yaw_rad, o);
-      if (region && !space.empty()) space = space.Within(*region, kZoneMargin);
-      for (const Polygon2& zone : rule.centre_zones) {
-        if (!space.empty()) space = space.IntersectCentres(zone);
+  // Whether the camera sees the table at `p`: the ray to it passes through none of `blockers`
+  // (SightBlockers). True when no eye is set.
+  bool SeesTable(const Vector2& p, const std::vector<Obstacle>& blockers) const {
+    if (!eye_S_ || eye_S_->z() <= 0.0) return true;
+    const Vector3& e = *eye_S_;
+    for (const Obstacle& o : blockers) {
+      if (o.top_m <= 0.0) continue;
+      // The stretch of the ray below the obstacle's top, sampled every ~5 mm.
+      const double t0 = std::clamp((e.z() - o.top_m) / e.z(), 0.0, 1.0);
+      const Vector2 a = e.head<2>() + t0 * (p - e.head<2>());
+      const int n = 1 + static_cast<int>((p - a).norm() / 0.005);
+      for (int k = 0; k < n; ++k) {
+        const Vector2 q = a + (static_cast<double>(k) / n) * (p - a);
+        if (FootprintPointSignedDistance(o.fp, o.pose, q) < -0.002) return false;
       }
-      if (!rule.keep_clear.empty() && !space.empty()) space = space.Without(rule.keep_clear, 0.0);
-      return space;
-    };
-    const std::vector<std::pair<double, double>> levels = Levels();
-    // When nothing fits at the least clearance and edge margin, nothing fits at any level.
-    const std::pair<double, double> least = LeastLevel();
-    std::optional<FreeSpace> relaxed;
-    for (size_t k = 0; k < levels.size(); ++k) {
-      const auto& [clearance, edge] = levels[k];
-      if (k == (extra ? 0 : 1)) {  // parking searches (extra obstacles) fail often: first
-        relaxed = space_at(least.first, least.second);
-        if (relaxed->empty()) return std::nullopt;
-      }
-      FreeSpace space =
-          relaxed && levels[k] == least ? *relaxed : space_at(clearance, edge);
-      if (space.empty()) continue;
-      if (!shadows.empty()) {
-        FreeSpace seen = space.SubtractCentres(shadows);
-        if (!seen.empty()) return seen;
-      }
-      return space;
-    }
-    return std::nullopt;
-  }
-
-  // The clearances and edge margins SpotSpace tries, strictest first.
-  std::vector<std::pair<double, double>> Levels() const {
-    const double c0 = opt_->clearance_m;
-    return {{c0, opt_->edge_margin_m},
-            {0.5 * c0, 0.5 * opt_->edge_margin_m},
-            {std::min(c0, 0.008), std::min(opt_->edge_margin_m, 0.004)},
-            {0.002, 0.001}};
-  }
-
-  // The least clearance and the least edge margin of the levels.
-  std::pair<double, double> LeastLevel() const {
-    std::pair<double, double> least = Levels().front();
-    for (const auto& [c, e] : Levels()) least = {std::min(least.first, c), std::min(least.second, e)};
-    return least;
-  }
-
-  // Whether `desired` itself is a spot at the strictest level, seen by the camera when there is
-  // one (the exact footprint tests; what SpotSpace's first level would return for it).
-  bool IsSpot(const Item& item, const Pose2& pose, const SpotRule& rule, const Polygon2* region,
-              const std::vector<Obstacle>& obstacles, const std::vector<Polygon2>& shadows) const {
-    const auto [clearance, edge] = Levels().front();
-    if (rule.impossible || (region && !IsZone(*region))) return false;
-    if (FootprintExcursion(item.fp, pose, w_->hull) > -(edge + kSafetyMargin_m)) return false;
-    if (region && !InsideRegion(item, pose, *region, kZoneMargin + kSafetyMargin_m)) return false;
-    for (const Polygon2& zone : rule.centre_zones) {
-      if (!PolygonContains(zone, pose.p())) return false;
-    }
-    for (const PlacedFootprint& k : rule.keep_clear) {
-      if (FootprintSignedDistance(item.fp, pose, k.footprint, k.pose) < kSafetyMargin_m) return false;
-    }
-    for (const Obstacle& o : obstacles) {
-      if (FootprintsOverlap(item.fp, pose, o.fp, o.pose, clearance + kSafetyMargin_m)) return false;
-    }
-    for (const Polygon2& s : shadows) {
-      if (PolygonContains(s, pose.p())) return false;
     }
     return true;
   }
 
-  // The free table spot nearest `desired` for `item` (SpotSpace), keeping its yaw.
+  // The free table spot nearest `desired` for `item` (keeping its yaw) that is inside the table,
+  // inside `region` when given, satisfies `accept`, and keeps the clearance from the obstacles
+  // (relaxed step by step when nothing fits).
   std::optional<Pose2> FindSpot(const Item& item, const Vector2& desired,
-                                const SpotRule& rule = {}, const Polygon2* region = nullptr,
+                                const std::function<bool(const Pose2&)>& accept = nullptr,
+                                const Polygon2* region = nullptr,
                                 const std::vector<Obstacle>* extra = nullptr) const {
-    // The desired point itself when it is a spot (no free space needed), else the nearest.
+    const std::vector<Obstacle> obstacles = [&] {
+      std::vector<Obstacle> o = Obstacles(item.id);
+      if (extra) o.insert(o.end(), extra->begin(), extra->end());
+      return o;
+    }();
+    const std::vector<Obstacle> blockers =
+        eye_S_ ? SightBlockers(obstacles, item.id) : std::vector<Obstacle>{};
+    const double c0 = opt_->clearance_m;
+    const std::vector<std::pair<double, double>> levels = {
+        {c0, opt_->edge_margin_m},
+        {0.5 * c0, 0.5 * opt_->edge_margin_m},
+        {std::min(c0, 0.008), std::min(opt_->edge_margin_m, 0.004)},
+        {0.002, 0.001}};
+    // The search's first candidate is `desired` at the strictest level: when it is a spot, the
+    // grid need not be built.
     const Pose2 at{desired.x(), desired.y(), item.pose.yaw_rad};
-    std::vector<Obstacle> obstacles = Obstacles(item.id);
-    if (extra) obstacles.insert(obstacles.end(), extra->begin(), extra->end());
-    const std::vector<Polygon2> shadows =
-        eye_S_ ? Shadows(SightBlockers(obstacles, item.id)) : std::vector<Polygon2>{};
-    if (IsSpot(item, at, rule, region, obstacles, shadows)) return at;
-    const std::optional<FreeSpace> space = SpotSpace(item, rule, region, extra);
-    if (!space) return std::nullopt;
-    const Vector2 p = *space->Nearest(desired);
-    return Pose2{p.x(), p.y(), item.pose.yaw_rad};
+    if (IsSpot(item, at, accept, region, obstacles, levels.front()) &&
+        (!eye_S_ || SeesTable(desired, blockers))) {
+      return at;
+    }
+    const Vector2 h = HalfExtents(item.fp, item.pose.yaw_rad);
+    std::vector<Vector2> candidates = {desired};
+    const double step = opt_->grid_step_m;
+    for (double x = w_->lo.x() + h.x(); x <= w_->hi.x() - h.x() + 1e-9; x += step)
+      for (double y = w_->lo.y() + h.y(); y <= w_->hi.y() - h.y() + 1e-9; y += step)
+        candidates.emplace_back(x, y);
+    // Tiny seeded jitter breaks ties between equally distant cells reproducibly.
+    RandomGenerator rng = rng_.Fork(static_cast<uint64_t>(item.id) + 1);
+    std::vector<std::pair<double, Vector2>> scored;
+    scored.reserve(candidates.size());
+    for (const auto& c : candidates) {
+      scored.emplace_back((c - desired).norm() + 1e-7 * rng.Uniform(), c);
+    }
+    scored[0].first = -1.0;
+    std::sort(scored.begin(), scored.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    // At each clearance, a spot the camera sees first, then any.
+    for (const auto& [clearance, edge] : levels) {
+      for (const bool seen : {true, false}) {
+        if (!seen && !eye_S_) break;
+        for (const auto& [score, p] : scored) {
+          (void)score;
+          const Pose2 pose{p.x(), p.y(), item.pose.yaw_rad};
+          // The sight test samples every blocker along the ray: last, on clear spots only.
+          if (IsSpot(item, pose, accept, region, obstacles, {clearance, edge}) &&
+              (!seen || SeesTable(p, blockers))) {
+            return pose;
+          }
+        }
+      }
+    }
+    return std::nullopt;
   }
 
-  // Where the camera cannot see the table past `blockers`: for each, the positions p whose ray
-  // from the eye passes more than 2 mm deep into its footprint below its top. The ray's stretch
-  // below the top height is the segment from e + t0 (p - e) to p (t0 = (eye height - top) / eye
-  // height), so the shadow of a convex footprint C is the union of C scaled about the eye by 1
-  // to 1 / t0, the convex hull of C and its copy scaled by 1 / t0.
-  std::vector<Polygon2> Shadows(const std::vector<Obstacle>& blockers) const {
-    std::vector<Polygon2> out;
-    if (!eye_S_ || eye_S_->z() <= 0.0) return out;
-    const Vector3& e = *eye_S_;
-    const Vector2 e2 = e.head<2>();
-    for (const Obstacle& o : blockers) {
-      if (o.top_m <= 0.0) continue;
-      Footprint inner = o.fp;
-      inner.size_m -= Vector2::Constant(2 * kSightDepth);
-      if (inner.size_m.minCoeff() <= 1e-4) continue;
-      const double t0 = std::clamp((e.z() - o.top_m) / e.z(), 0.02, 1.0);
-      const Polygon2 c = FootprintOutline(inner, o.pose, 24);
-      std::vector<Vector2> pts = c;
-      for (const Vector2& v : c) pts.push_back(e2 + (v - e2) / t0);
-      Polygon2 hull = ConvexHull(std::move(pts));
-      if (IsZone(hull)) out.push_back(std::move(hull));
+  // Whether `pose` is a spot at one level (clearance, edge margin): inside the table by the
+  // margin, inside `region` by 3 mm, accepted, and the clearance from every obstacle.
+  bool IsSpot(const Item& item, const Pose2& pose,
+              const std::function<bool(const Pose2&)>& accept, const Polygon2* region,
+              const std::vector<Obstacle>& obstacles,
+              const std::pair<double, double>& level) const {
+    const auto [clearance, edge] = level;
+    if (FootprintExcursion(item.fp, pose, w_->hull) > -edge) return false;
+    if (region && !InsideRegion(item, pose, *region, 0.003)) return false;
+    if (accept && !accept(pose)) return false;
+    for (const auto& o : obstacles) {
+      if (FootprintsOverlap(item.fp, pose, o.fp, o.pose, clearance)) return false;
     }
-    return out;
+    return true;
   }
 
   // How much room the table has left for a move of `exclude` (for the message when nothing
   // fits): the largest free disc at the least clearance.
   std::string RoomLeft(int exclude) const {
+    if (!hull_valid_) return "the table outline has no inside";
     std::vector<PlacedFootprint> placed;
     for (const Obstacle& o : Obstacles(exclude)) placed.push_back({o.fp, o.pose});
     FreeSpaceOptions o;
-    std::tie(o.clearance_m, o.edge_margin_m) = LeastLevel();
+    o.clearance_m = std::min(0.002, 0.5 * opt_->clearance_m);
+    o.edge_margin_m = std::min(0.001, 0.5 * opt_->edge_margin_m);
     o.disc_tolerance_m = 0.005;
     const std::optional<Circle> disc = LargestFreeDisc(w_->hull, placed, o);
-    return disc ? "largest free disc " + Centimetres(2 * disc->radius_m)
-                : "no free place at all";
+    return disc ? "largest free disc " + Centimetres(2 * disc->radius_m) : "no free place at all";
   }
 
   // Places `id` on the table at the spot nearest `desired`; error when none is found.
   Status PlaceOnTable(int id, const Vector2& desired, const std::string& reason,
-                      const SpotRule& rule = {}, const Polygon2* region = nullptr) {
+                      const std::function<bool(const Pose2&)>& accept = nullptr,
+                      const Polygon2* region = nullptr) {
     const Item& it = w_->Get(id);
-    const auto spot = FindSpot(it, desired, rule, region);
+    const auto spot = FindSpot(it, desired, accept, region);
     if (!spot) {
       return InfeasibleError("heuristic: no free spot on the table for the " + Name(it) + " (id " +
                              std::to_string(id) + ", " + Centimetres(2 * it.fp.BoundingRadius()) +
@@ -625,6 +533,7 @@ class Layout {
   std::vector<int> order_;
   std::set<int> pending_;
   std::vector<Obstacle> reserved_;
+  bool hull_valid_ = false;  // the outline is a polygon the free space can be computed for
 };
 
 std::vector<const Item*> OfCategory(const World& w, const std::string& category) {
@@ -1035,18 +944,17 @@ Status DiningLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
       const double y =
           front ? w.lo.y() + edge + gap - o.box.lo.y() : w.hi.y() - edge - gap - o.box.hi.y();
       const Vector2 slot(x - centre_off.x(), y);
-      // The nearest fitting plate position to the slot: the setting's box in its exact free
-      // space (inside the table by min(edge, gap), gap from the other settings).
-      std::vector<PlacedFootprint> others;
-      for (const auto& c : clusters) others.push_back({c.fp, c.pose});
-      FreeSpaceOptions fo;
-      fo.clearance_m = gap;
-      fo.edge_margin_m = std::min(edge, gap);
-      const FreeSpace space = ComputeFreeSpace(w.hull, others, cluster.fp, 0.0, fo);
-      if (const auto c = space.Nearest(slot + centre_off)) {
-        chosen = *c - centre_off;
-        break;
+      // The nearest fitting plate position around the slot.
+      double best_d = 1e9;
+      const double step = std::max(0.01, L.options().grid_step_m);
+      for (double px = w.lo.x(); px <= w.hi.x(); px += step) {
+        for (double py = w.lo.y(); py <= w.hi.y(); py += step) {
+          const Vector2 p(px, py);
+          const double d = (p - slot).norm();
+          if (d < best_d && fits_at(p)) best_d = d, chosen = p;
+        }
       }
+      if (chosen) break;
     }
     if (!chosen) {
       return InfeasibleError("heuristic: the place setting for seat " + std::to_string(k + 1) +
@@ -1152,15 +1060,16 @@ Status DiningLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
       for (const Item& other : w.items) {
         if (L.IsPending(other.id)) probe.MarkPending(other.id);
       }
-      // Where `holds` holds, clear of the other seats' boxes.
-      SpotRule rule;
-      AddRelationZone(r.rel, it, it.pose.yaw_rad, ref, L.FinalPose(ref.id),
-                      kRelationMargin + 0.005, std::isfinite(r.max_m) ? r.max_m - 0.01 : inf, w,
-                      &rule);
-      for (size_t j = 0; j < clusters.size(); ++j) {
-        if (j != k) rule.keep_clear.push_back({clusters[j].fp, clusters[j].pose});
-      }
-      const std::optional<Pose2> spot = probe.FindSpot(it, desired, rule);
+      auto accept = [&](const Pose2& pose) {
+        if (!holds(pose)) return false;
+        for (size_t j = 0; j < clusters.size(); ++j) {
+          if (j != k && FootprintsOverlap(it.fp, pose, clusters[j].fp, clusters[j].pose, 0.0)) {
+            return false;
+          }
+        }
+        return true;
+      };
+      const std::optional<Pose2> spot = probe.FindSpot(it, desired, accept);
       if (!spot) {
         return InfeasibleError("heuristic: no spot for the " + Name(it) + " " + r.why + " at " +
                                seat);
@@ -1253,7 +1162,7 @@ Status TidyLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
                                               Capital(The(*it)) + " is not a " + in.category_a +
                                                   " and is " + Describe(w, *it) +
                                                   ", so it goes to the back of the desk.",
-                                              {}, &back));
+                                              nullptr, &back));
   }
   return Status::Ok();
 }
@@ -1296,7 +1205,7 @@ Status SortLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
         it->id, {x, it->pose.y},
         Capital(The(*it)) + " is " + what + " and belongs on the " + (to_left ? "left" : "right") +
             "; it is now " + Describe(w, *it) + ", so I move it.",
-        {}, &zone));
+        nullptr, &zone));
   }
   return Status::Ok();
 }
@@ -1489,20 +1398,13 @@ Status SingleRelationLayout(const TabletopInstruction& in, Layout& L, Plan& plan
   }
   const Pose2 bp = L.FinalPose(b->id);
   // The relation with a little room, for where the object stands now and for a new spot.
-  auto holds_at = [&](const Pose2& ref_pose, const Pose2& pose) {
-    return RelationHolds(in.relation, *a, pose, *b, ref_pose, kRelationMargin + 0.005,
-                         near_max - 0.01);
+  auto accept_at = [&](const Pose2& ref_pose) {
+    return [&, ref_pose](const Pose2& pose) {
+      return RelationHolds(in.relation, *a, pose, *b, ref_pose, kRelationMargin + 0.005,
+                           near_max - 0.01);
+    };
   };
-  // The same as a zone of a's centre (RelationHolds reads the near bound only for near).
-  auto rule_at = [&](const Pose2& ref_pose) {
-    SpotRule rule;
-    AddRelationZone(in.relation, *a, a->pose.yaw_rad, *b, ref_pose, kRelationMargin + 0.005,
-                    in.relation == Relation::kNear ? near_max - 0.01
-                                                   : std::numeric_limits<double>::infinity(),
-                    w, &rule);
-    return rule;
-  };
-  if (!a->on && holds_at(bp, a->pose)) return Status::Ok();
+  if (!a->on && accept_at(bp)(a->pose)) return Status::Ok();
   const Vector2 ha = HalfExtents(a->fp, a->pose.yaw_rad);
   const Vector2 hb = HalfExtents(b->fp, b->pose.yaw_rad);
   const double g = L.options().clearance_m;
@@ -1529,7 +1431,7 @@ Status SingleRelationLayout(const TabletopInstruction& in, Layout& L, Plan& plan
   const std::string reason = "The " + in.category_a + " has to be " + rel_words + " the " +
                              in.category_b + "; it is now " + Describe(w, *a) +
                              ", so I move it there.";
-  if (L.PlaceOnTable(a->id, desired, reason, rule_at(bp)).ok()) return Status::Ok();
+  if (L.PlaceOnTable(a->id, desired, reason, accept_at(bp)).ok()) return Status::Ok();
   // No room on that side of the reference: move the reference too, to the nearest spot that
   // leaves room (coarse search around it).
   if (L.HasTarget(b->id)) {
@@ -1543,21 +1445,17 @@ Status SingleRelationLayout(const TabletopInstruction& in, Layout& L, Plan& plan
   std::sort(spots.begin(), spots.end(),
             [](const auto& p, const auto& q) { return p.first < q.first; });
   L.MarkPending(a->id);
-  // Where b may go (one free space for all the spots tried).
-  const std::optional<FreeSpace> b_space = L.SpotSpace(*b);
   for (const auto& [d, p] : spots) {
     (void)d;
-    if (!b_space) break;
-    const Vector2 q = *b_space->Nearest(p);
-    if ((q - p).norm() > 0.03) continue;
-    const std::optional<Pose2> b_spot = Pose2{q.x(), q.y(), b->pose.yaw_rad};
+    const auto b_spot = L.FindSpot(*b, p);
+    if (!b_spot || (b_spot->p() - p).norm() > 0.03) continue;
     Layout trial = L;
     trial.SetTarget(b->id,
                     {*b_spot, std::nullopt,
                      "There is no room " + rel_words + " the " + in.category_b +
                          " where it is, so I first move the " + in.category_b + " to make room."});
     const Vector2 d_ab = desired - bp.p();
-    if (trial.PlaceOnTable(a->id, b_spot->p() + d_ab, reason, rule_at(*b_spot)).ok()) {
+    if (trial.PlaceOnTable(a->id, b_spot->p() + d_ab, reason, accept_at(*b_spot)).ok()) {
       L = trial;
       return Status::Ok();
     }
@@ -1664,7 +1562,7 @@ Result<std::vector<HeuristicMove>> Sequence(const World& start, const Layout& L)
           }
         }
         const Item& it = sim.Get(c);
-        if (auto spot = probe.FindSpot(it, it.pose.p(), {}, nullptr, &extra)) {
+        if (auto spot = probe.FindSpot(it, it.pose.p(), nullptr, nullptr, &extra)) {
           choice = std::make_pair(c, *spot);
           break;
         }
