@@ -25,3 +25,9 @@ target_compile_definitions(spatialcot_core PRIVATE
   SPATIALCOT_VERSION_STRING="${PROJECT_VERSION}"
   SPATIALCOT_DEFAULT_SHARED_DATA_DIR="${SPATIALCOT_SHARED_DATA_DIR}"
   SPATIALCOT_REPOSITORY_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# CGAL's arrangements (Boolean operations of the free space) downcast their DCEL records in a way
+# UBSan's vptr check reports ("downcast of address ... which does not point to an object of type
+# 'Face'", Arrangement_2_iterators.h): CGAL's design, not ours; the other checks stay on.
+if(SPATIALCOT_SANITIZE OR SPATIALCOT_BUILD_FUZZERS)
+  set_source_files_properties(src/free_space.cc PROPERTIES COMPILE_OPTIONS "-fno-sanitize=vptr")
+endif()
