@@ -199,16 +199,7 @@ Reply HouseRun(const ApiContext& ctx, const Json& body) {
                                            episode.start.yaw_rad})},
                      {"map", MapJson(*world)}};
           j.Emit("start", start);
-          // The gate owns no reasoner: it forwards to the shared one.
-          struct Forward : vlm::Reasoner {
-            explicit Forward(std::shared_ptr<vlm::Reasoner> r) : r_(std::move(r)) {}
-            Result<vlm::ReasonerOutput> Propose(const vlm::ReasonerInput& in) override {
-              return r_->Propose(in);
-            }
-            std::string name() const override { return r_->name(); }
-            std::shared_ptr<vlm::Reasoner> r_;
-          };
-          GatedReasoner gated(std::make_unique<Forward>(shared_inner), j);
+          GatedReasoner gated(shared_inner, j);
           NavStream stream(j);
           loop.observer = &stream;
           planner::NavEpisodeRecord e = planner::RunObjectNavEpisode(episode, *world, &gated, loop);

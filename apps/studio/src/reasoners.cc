@@ -59,7 +59,7 @@ Reply MakeReasoner(const Json& spec, double noise_sigma, const DataFolders& fold
   return Reply::Ok(Json::object());
 }
 
-GatedReasoner::GatedReasoner(std::unique_ptr<vlm::Reasoner> inner, Job& job)
+GatedReasoner::GatedReasoner(std::shared_ptr<vlm::Reasoner> inner, Job& job)
     : inner_(std::move(inner)), job_(job) {}
 
 std::string GatedReasoner::name() const { return inner_->name(); }

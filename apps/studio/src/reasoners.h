@@ -20,12 +20,12 @@ Reply MakeReasoner(const Json& spec, double noise_sigma, const DataFolders& fold
 /// gate, then lets the inner reasoner answer, or answers "go to" the page's point, or "cancelled".
 class GatedReasoner : public vlm::Reasoner {
  public:
-  GatedReasoner(std::unique_ptr<vlm::Reasoner> inner, Job& job);
+  GatedReasoner(std::shared_ptr<vlm::Reasoner> inner, Job& job);
   Result<vlm::ReasonerOutput> Propose(const vlm::ReasonerInput& input) override;
   std::string name() const override;
 
  private:
-  std::unique_ptr<vlm::Reasoner> inner_;
+  std::shared_ptr<vlm::Reasoner> inner_;
   Job& job_;
 };
 
