@@ -8,6 +8,7 @@ spatialcot_add_module(core SOURCES
   src/image.cc
   src/io.cc
   src/random.cc
+  src/relations.cc
   src/scene_graph.cc
   src/shard.cc
   src/status.cc

@@ -15,7 +15,7 @@ endfunction()
 
 spatialcot_add_test(core_test
   SOURCES core/camera_test.cc core/coord_text_test.cc core/footprint_test.cc core/free_space_test.cc core/geometry_test.cc core/io_test.cc
-          core/random_test.cc core/scene_graph_test.cc core/shard_test.cc core/status_test.cc core/tabletop_test.cc
+          core/random_test.cc core/relations_test.cc core/scene_graph_test.cc core/shard_test.cc core/status_test.cc core/tabletop_test.cc
           core/words_test.cc
   LIBS spatialcot::core)
 

@@ -141,6 +141,8 @@ constexpr std::pair<Relation, const char*> kRelationNames[] = {
     {Relation::kAligned, "aligned"},
     {Relation::kWithinTable, "within_table"},
     {Relation::kNoOverlap, "no_overlap"},
+    {Relation::kParallel, "parallel"},
+    {Relation::kFacing, "facing"},
 };
 
 Json PolygonToJson(const Polygon2& polygon) {
@@ -239,6 +241,9 @@ Json ToJson(const Predicate& p) {
   if (p.relation == Relation::kAligned) {
     j["axis"] = p.axis;
     j["tolerance_m"] = p.tolerance_m;
+  }
+  if (p.relation == Relation::kParallel || p.relation == Relation::kFacing) {
+    j["tolerance_rad"] = p.tolerance_rad;
   }
   return j;
 }
@@ -358,6 +363,12 @@ Result<Predicate> PredicateFromJson(const Json& j) {
   }
   if (p.axis != "x" && p.axis != "y" && p.axis != "any") {
     return InvalidArgumentError(where + ".axis: expected \"x\", \"y\" or \"any\"");
+  }
+  if (j.contains("tolerance_rad")) {
+    SPATIALCOT_ASSIGN_OR_RETURN(p.tolerance_rad, NumberField(j, "tolerance_rad", where));
+    if (!(p.tolerance_rad >= 0.0) || p.tolerance_rad > 3.14159265358979323846) {
+      return InvalidArgumentError(where + ".tolerance_rad: expected an angle in [0, pi]");
+    }
   }
   return p;
 }

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "spatialcot/core/relations.h"
+
 namespace spatialcot::sim {
 namespace {
 
@@ -32,44 +34,31 @@ struct PairResult {
 
 PairResult CheckPair(const Predicate& p, const TableObject& s, const TableObject& r) {
   PairResult out;
-  const Vector2 hs = FootprintHalfExtentsT(s);
-  const Vector2 hr = FootprintHalfExtentsT(r);
-  double gap = 0.0;
-  switch (p.relation) {
-    case Relation::kLeftOf:
-      gap = (r.pose.x - hr.x()) - (s.pose.x + hs.x());
-      break;
-    case Relation::kRightOf:
-      gap = (s.pose.x - hs.x()) - (r.pose.x + hr.x());
-      break;
-    case Relation::kInFrontOf:
-      gap = (r.pose.y - hr.y()) - (s.pose.y + hs.y());
-      break;
-    case Relation::kBehind:
-      gap = (s.pose.y - hs.y()) - (r.pose.y + hr.y());
-      break;
-    case Relation::kNear: {
-      const double d = (s.pose.p() - r.pose.p()).norm();
-      out.holds = d >= p.min_m && d <= p.max_m;
-      out.violation_m = std::max({0.0, d - p.max_m, p.min_m - d});
-      out.detail = s.id + " near " + r.id + ": distance " + Fmt(d) + " m in [" + Fmt(p.min_m) +
-                   ", " + Fmt(p.max_m) + "]";
-      return out;
-    }
-    case Relation::kOn: {
-      out.holds = s.on.has_value() && *s.on == r.id;
-      out.violation_m = out.holds ? 0.0 : std::max(1e-3, (s.pose.p() - r.pose.p()).norm());
-      out.detail = s.id + " on " + r.id + ": stands on " + (s.on ? *s.on : std::string("table"));
-      return out;
-    }
-    default:
-      out.detail = "not a binary relation";
-      return out;
+  if (p.relation == Relation::kOn) {
+    out.holds = s.on.has_value() && *s.on == r.id;
+    out.violation_m = out.holds ? 0.0 : std::max(1e-3, (s.pose.p() - r.pose.p()).norm());
+    out.detail = s.id + " on " + r.id + ": stands on " + (s.on ? *s.on : std::string("table"));
+    return out;
   }
-  out.holds = gap >= p.margin_m;
-  out.violation_m = std::max(0.0, p.margin_m - gap);
-  out.detail = s.id + " " + RelationName(p.relation) + " " + r.id + ": gap " + Fmt(gap) +
-               " m >= " + Fmt(p.margin_m) + " m";
+  if (!IsPairRelation(p.relation)) {
+    out.detail = "not a binary relation";
+    return out;
+  }
+  // The one meaning of the relation (core/relations.h).
+  const double value = PairRelationValue(p, s.footprint(), s.pose, r.footprint(), r.pose);
+  out.holds = value >= 0.0;
+  out.violation_m = std::max(0.0, -value);
+  const std::string head = s.id + " " + RelationName(p.relation) + " " + r.id;
+  if (p.relation == Relation::kNear) {
+    const double d = (s.pose.p() - r.pose.p()).norm();
+    out.detail = s.id + " near " + r.id + ": distance " + Fmt(d) + " m in [" + Fmt(p.min_m) + ", " +
+                 Fmt(p.max_m) + "]";
+  } else if (IsAngularRelation(p.relation)) {
+    out.detail = head + ": angle " + Fmt(p.tolerance_rad - value) +
+                 " rad <= " + Fmt(p.tolerance_rad) + " rad";
+  } else {
+    out.detail = head + ": gap " + Fmt(value + p.margin_m) + " m >= " + Fmt(p.margin_m) + " m";
+  }
   return out;
 }
 
@@ -144,6 +133,8 @@ PredicateCheck CheckPredicate(const Predicate& p, const TabletopScene& scene) {
     case Relation::kInFrontOf:
     case Relation::kBehind:
     case Relation::kNear:
+    case Relation::kParallel:
+    case Relation::kFacing:
     case Relation::kOn: {
       if (p.subjects.empty()) {
         out.detail = name + ": no subjects";
@@ -241,34 +232,10 @@ PredicateCheck CheckPredicate(const Predicate& p, const TabletopScene& scene) {
       if (!missing.empty()) return fail_missing(missing);
       std::vector<Vector2> c;
       for (const TableObject* s : subjects) c.push_back(s->pose.p());
-      auto half_width = [&](const Vector2& normal) {
-        double lo = 1e300, hi = -1e300;
-        for (const auto& q : c) {
-          lo = std::min(lo, q.dot(normal));
-          hi = std::max(hi, q.dot(normal));
-        }
-        return 0.5 * (hi - lo);
-      };
-      double hw = 0.0;
-      if (c.size() >= 2) {
-        if (p.axis == "x") {
-          hw = half_width(Vector2::UnitY());
-        } else if (p.axis == "y") {
-          hw = half_width(Vector2::UnitX());
-        } else {
-          // The narrowest strip has one side along a hull edge: try every pair's direction.
-          hw = std::numeric_limits<double>::infinity();
-          for (size_t i = 0; i < c.size(); ++i)
-            for (size_t j = i + 1; j < c.size(); ++j) {
-              const Vector2 d = c[j] - c[i];
-              if (d.norm() < 1e-12) continue;
-              hw = std::min(hw, half_width(Vector2(-d.y(), d.x()).normalized()));
-            }
-          if (!std::isfinite(hw)) hw = 0.0;
-        }
-      }
-      out.holds = hw <= p.tolerance_m;
-      out.violation_m = std::max(0.0, hw - p.tolerance_m);
+      const double value = AlignedValue(c, p.axis, p.tolerance_m);
+      const double hw = p.tolerance_m - value;
+      out.holds = value >= 0.0;
+      out.violation_m = std::max(0.0, -value);
       out.detail = Join(p.subjects) + " aligned along " + p.axis + ": half-width " + Fmt(hw) +
                    " m <= " + Fmt(p.tolerance_m) + " m";
       return out;

@@ -152,7 +152,7 @@ TEST(TabletopTest, PredicateIdListsAreCheckedByName) {
 namespace spatialcot {
 namespace {
 TEST(TabletopTest, EveryRelationNameRoundTrips) {
-  for (int r = 0; r <= static_cast<int>(Relation::kNoOverlap); ++r) {
+  for (int r = 0; r <= static_cast<int>(Relation::kFacing); ++r) {
     const auto rel = static_cast<Relation>(r);
     const std::string name = RelationName(rel);
     EXPECT_NE(name, "unknown");

@@ -175,6 +175,41 @@ TEST(PredicateTest, AlignedRows) {
   EXPECT_FALSE(CheckPredicate(MakeAligned({"a", "b", "c"}, "x", 0.03), d).holds);
 }
 
+// parallel / facing (core/relations.h): angles, with a violation in radians and a one-to-one
+// matching like the other pair relations.
+TEST(PredicateTest, ParallelAndFacing) {
+  const double deg = M_PI / 180.0;
+  // A knife (long along its y) right of a plate; a second one turned 30 degrees.
+  const TabletopScene s = Scene({Disc("plate", 0.0, 0.0, 0.26), Box("knife", 0.2, 0.0, 0.02, 0.2),
+                                 Box("turned", -0.2, 0.0, 0.02, 0.2, 30 * deg)});
+  Predicate par = MakeBinary(Relation::kParallel, "knife", "plate");
+  par.tolerance_rad = 10 * deg;
+  EXPECT_TRUE(CheckPredicate(par, s).holds);
+  par.subjects = {"turned"};
+  const PredicateCheck c = CheckPredicate(par, s);
+  EXPECT_FALSE(c.holds);
+  EXPECT_NEAR(c.violation_m, 20 * deg, 1e-9);
+  EXPECT_NE(c.detail.find("angle"), std::string::npos) << c.detail;
+  par.tolerance_rad = 31 * deg;
+  EXPECT_TRUE(CheckPredicate(par, s).holds);
+  // Facing: the knife's +x points at the plate only when turned to 180 degrees.
+  Predicate face = MakeBinary(Relation::kFacing, "knife", "plate");
+  EXPECT_FALSE(CheckPredicate(face, s).holds);
+  TabletopScene t = s;
+  t.Get("knife").pose.yaw_rad = M_PI - 5 * deg;
+  EXPECT_TRUE(CheckPredicate(face, t).holds);
+  // Matched: each of the two knives parallel to a distinct plate.
+  const TabletopScene m =
+      Scene({Disc("p1", -0.3, 0.0, 0.26), Disc("p2", 0.3, 0.0, 0.26),
+             Box("k1", -0.1, 0.0, 0.02, 0.2), Box("k2", 0.3, 0.2, 0.02, 0.2, M_PI / 2)});
+  Predicate mp = MakeMatched(Relation::kParallel, {"k1", "k2"}, {"p1", "p2"});
+  EXPECT_TRUE(CheckPredicate(mp, m).holds) << CheckPredicate(mp, m).detail;
+  // Both knives beside p1 only: one of them has no plate of its own.
+  TabletopScene m1 = m;
+  m1.Get("k2").pose = {-0.3, 0.2, M_PI / 2};
+  EXPECT_FALSE(CheckPredicate(MakeMatched(Relation::kParallel, {"k1", "k2"}, {"p1"}), m1).holds);
+}
+
 TEST(PredicateTest, WithinTableAndNoOverlap) {
   // Table half-width 0.7: a 0.1 box at x = 0.65 touches the edge.
   EXPECT_TRUE(

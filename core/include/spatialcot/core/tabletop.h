@@ -64,6 +64,9 @@ struct TabletopScene {
   Status Validate() const;
 };
 
+/// A goal relation. The signed value of each geometric one (what "holds" means, in metres or
+/// radians) is defined once in core/relations.h; the world's check, the solvers and the reasoners
+/// call it.
 enum class Relation {
   kLeftOf,  // every subject left of reference by at least margin (x gap between extents)
   kRightOf,
@@ -73,9 +76,11 @@ enum class Relation {
   kOn,           // subject stands (directly) on reference; reference "table": on the table
   kInside,       // subject footprint inside region_T
   kOutside,      // subject footprint entirely outside region_T (subjects empty = all objects)
-  kAligned,      // subjects' centres on one line along `axis` within tolerance_m
+  kAligned,      // subjects' centres in a strip along `axis` of half-width <= tolerance_m
   kWithinTable,  // subject footprints inside the table
   kNoOverlap,    // no two objects at the same level overlap
+  kParallel,     // subject's long axis parallel to the reference's nearest edge (tolerance_rad)
+  kFacing,       // subject's front (+x of its yaw) points at the reference (tolerance_rad)
 };
 
 std::string RelationName(Relation relation);
@@ -99,6 +104,11 @@ struct Predicate {
   /// For kAligned: "x" (a row left-right), "y" (a column front-back) or "any".
   std::string axis = "x";
   double tolerance_m = 0.02;
+  /// For kParallel / kFacing: the angle allowed, radians. Default 10 degrees: a utensil laid by
+  /// hand beside a plate is within a few degrees of its edge; 10 leaves room for perceived yaw.
+  double tolerance_rad = kDefaultAngleToleranceRad;
+
+  static constexpr double kDefaultAngleToleranceRad = 10.0 * 3.14159265358979323846 / 180.0;
 };
 
 /// The objects that placing `id` at `pose` on `on` (nullopt: the table) would run into: those on
