@@ -179,38 +179,7 @@ double ConvexPolygonSeparation(const Polygon2& a, const Polygon2& b) {
 
 // ConvexHull: geometry_cgal.cc (CGAL's convex_hull_2).
 
-OrientedRectangle MinAreaRectangle(const Polygon2& hull) {
-  OrientedRectangle r;
-  if (hull.empty()) return r;
-  double best_area = std::numeric_limits<double>::infinity();
-  const size_t n = hull.size();
-  for (size_t i = 0; i < std::max<size_t>(n, 1); ++i) {
-    Vector2 e = n >= 2 ? Vector2(hull[(i + 1) % n] - hull[i]) : Vector2(1, 0);
-    if (e.norm() < 1e-12) e = Vector2(1, 0);
-    e.normalize();
-    const Vector2 f(-e.y(), e.x());
-    double a0 = 1e300, a1 = -1e300, b0 = 1e300, b1 = -1e300;
-    for (const auto& p : hull) {
-      a0 = std::min(a0, p.dot(e));
-      a1 = std::max(a1, p.dot(e));
-      b0 = std::min(b0, p.dot(f));
-      b1 = std::max(b1, p.dot(f));
-    }
-    const double area = (a1 - a0) * (b1 - b0);
-    if (area < best_area - 1e-15) {
-      best_area = area;
-      const Vector2 c = e * (0.5 * (a0 + a1)) + f * (0.5 * (b0 + b1));
-      double yaw = std::atan2(e.y(), e.x());
-      Vector2 size(a1 - a0, b1 - b0);
-      // Canonical: yaw in (-pi/2, pi/2].
-      while (yaw > M_PI / 2) yaw -= M_PI;
-      while (yaw <= -M_PI / 2) yaw += M_PI;
-      r.pose = Pose2{c.x(), c.y(), yaw};
-      r.size_m = size;
-    }
-  }
-  return r;
-}
+// MinAreaRectangle: geometry_cgal.cc (CGAL's min_rectangle_2).
 
 OrientedRectangle FitRectangleToOutline(const Polygon2& outline, const OrientedRectangle& rect,
                                         double band_m, double max_inset_m) {

@@ -308,7 +308,8 @@ TEST(ConvexHull, EqualsTheMonotoneChainItReplaced) {
         pts.emplace_back(std::cos(t), std::sin(t));
       } else {  // a noisy footprint outline, with repeats
         const double t = rng.Uniform(-1, 1);
-        pts.emplace_back(0.05 * t + rng.Normal(0, 0.001), (i % 2 ? 0.02 : -0.02) + rng.Normal(0, 0.001));
+        pts.emplace_back(0.05 * t + rng.Normal(0, 0.001),
+                         (i % 2 ? 0.02 : -0.02) + rng.Normal(0, 0.001));
         if (i % 5 == 0) pts.push_back(pts.back());
       }
     }
@@ -330,6 +331,107 @@ TEST(ConvexHull, EqualsTheMonotoneChainItReplaced) {
     for (const Vector2& p : pts) EXPECT_TRUE(PolygonContains(a, p, 1e-12)) << "trial " << trial;
     EXPECT_NEAR(std::abs(SignedArea(a)), std::abs(SignedArea(b)), 1e-12);
   }
+}
+
+// The edge-by-edge search MinAreaRectangle had before it became CGAL's min_rectangle_2
+// (2026-12-22), kept as the reference the CGAL one is checked against: every edge direction of
+// the (convex) polygon, the first of least area.
+OrientedRectangle EdgeByEdgeMinAreaRectangle(const Polygon2& hull) {
+  OrientedRectangle r;
+  if (hull.empty()) return r;
+  double best_area = std::numeric_limits<double>::infinity();
+  const size_t n = hull.size();
+  for (size_t i = 0; i < n; ++i) {
+    Vector2 e = n >= 2 ? Vector2(hull[(i + 1) % n] - hull[i]) : Vector2(1, 0);
+    if (e.norm() < 1e-12) e = Vector2(1, 0);
+    e.normalize();
+    const Vector2 f(-e.y(), e.x());
+    double a0 = 1e300, a1 = -1e300, b0 = 1e300, b1 = -1e300;
+    for (const auto& p : hull) {
+      a0 = std::min(a0, p.dot(e));
+      a1 = std::max(a1, p.dot(e));
+      b0 = std::min(b0, p.dot(f));
+      b1 = std::max(b1, p.dot(f));
+    }
+    const double area = (a1 - a0) * (b1 - b0);
+    if (area < best_area - 1e-15) {
+      best_area = area;
+      const Vector2 c = e * (0.5 * (a0 + a1)) + f * (0.5 * (b0 + b1));
+      double yaw = std::atan2(e.y(), e.x());
+      while (yaw > M_PI / 2) yaw -= M_PI;
+      while (yaw <= -M_PI / 2) yaw += M_PI;
+      r.pose = Pose2{c.x(), c.y(), yaw};
+      r.size_m = Vector2(a1 - a0, b1 - b0);
+    }
+  }
+  return r;
+}
+
+// On convex polygons where the least-area rectangle is unique (noisy hulls of boxes, rectangles'
+// own corners in any order and orientation, 0-2 points) CGAL's rectangle is the edge-by-edge one:
+// the same centre, and the same sides along the same axes to 1e-9 m, or the same rectangle read
+// from its other side. Which side is the first axis differed on about 1 in 2000 rectangles: the
+// edge-by-edge search took the first edge of least area by a 1e-15 margin, so rounding decided
+// between a rectangle's two equal readings; now a rectangle's first corner edge is always its
+// first axis, so its own pose comes back. Where different rectangles tie (regular polygons)
+// the area is the same and every vertex is inside.
+TEST(MinAreaRectangle, EqualsTheEdgeByEdgeSearchItReplaced) {
+  RandomGenerator rng(23);
+  // The same rectangle: its pose and sides, or read from the other side (yaw a quarter turn
+  // away, sides swapped).
+  auto expect_same = [](const Polygon2& poly, const std::string& what) {
+    const OrientedRectangle a = MinAreaRectangle(poly), b = EdgeByEdgeMinAreaRectangle(poly);
+    EXPECT_NEAR(a.pose.x, b.pose.x, 1e-9) << what;
+    EXPECT_NEAR(a.pose.y, b.pose.y, 1e-9) << what;
+    const double turn = std::remainder(a.pose.yaw_rad - b.pose.yaw_rad, M_PI);
+    const bool swapped = std::abs(std::abs(turn) - M_PI / 2) < 1e-9;
+    EXPECT_TRUE(swapped || std::abs(turn) < 1e-9)
+        << what << ": yaw " << a.pose.yaw_rad << " vs " << b.pose.yaw_rad;
+    const Vector2 b_size = swapped ? Vector2(b.size_m.y(), b.size_m.x()) : b.size_m;
+    EXPECT_NEAR(a.size_m.x(), b_size.x(), 1e-9) << what;
+    EXPECT_NEAR(a.size_m.y(), b_size.y(), 1e-9) << what;
+    return a;
+  };
+  for (int trial = 0; trial < 3000; ++trial) {
+    const std::string what = "trial " + std::to_string(trial);
+    if (trial % 3 == 0) {
+      // A rectangle's corners, starting at any corner, either orientation.
+      const Pose2 pose{rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-M_PI, M_PI)};
+      Polygon2 corners =
+          RectangleCorners(pose, Vector2(rng.Uniform(0.02, 0.5), rng.Uniform(0.02, 0.5)));
+      std::rotate(corners.begin(), corners.begin() + rng.UniformInt(0, 3), corners.end());
+      if (rng.Bernoulli(0.5)) std::reverse(corners.begin(), corners.end());
+      const OrientedRectangle a = expect_same(corners, what);
+      const Vector2 first = corners[1] - corners[0];
+      EXPECT_NEAR(std::remainder(a.pose.yaw_rad - std::atan2(first.y(), first.x()), M_PI), 0.0,
+                  1e-9)
+          << what;
+      EXPECT_NEAR(a.size_m.x(), first.norm(), 1e-9) << what;
+    } else if (trial % 3 == 1) {
+      // A noisy hull of points about a box's edges (what perception passes).
+      std::vector<Vector2> pts;
+      const double hx = rng.Uniform(0.02, 0.2), hy = rng.Uniform(0.02, 0.2);
+      const double yaw = rng.Uniform(-M_PI, M_PI), c = std::cos(yaw), s = std::sin(yaw);
+      for (int k = 0; k < 80; ++k) {
+        const double t = rng.Uniform(-1, 1);
+        const Vector2 q = k % 2 ? Vector2(t * hx, (k % 4 == 1 ? hy : -hy) + rng.Normal(0, 0.002))
+                                : Vector2((k % 4 == 0 ? hx : -hx) + rng.Normal(0, 0.002), t * hy);
+        pts.emplace_back(c * q.x() - s * q.y(), s * q.x() + c * q.y());
+      }
+      expect_same(ConvexHull(pts), what);
+    } else {
+      const Polygon2 poly = RandomConvex(rng, 0.3, 1.0);
+      const OrientedRectangle a = MinAreaRectangle(poly), b = EdgeByEdgeMinAreaRectangle(poly);
+      EXPECT_NEAR(a.size_m.prod(), b.size_m.prod(), 1e-12) << what;
+      // Every vertex inside CGAL's rectangle.
+      for (const Vector2& p : poly) {
+        EXPECT_TRUE(PolygonContains(RectangleCorners(a.pose, a.size_m), p, 1e-9)) << what;
+      }
+    }
+  }
+  expect_same({}, "empty");
+  expect_same({{0.3, -0.2}}, "one point");
+  expect_same({{0.0, 0.0}, {0.3, 0.4}}, "two points");
 }
 
 // The hull of dense points scattered about the edges of a 0.10 x 0.04 box: the enclosing

@@ -88,9 +88,13 @@ struct OrientedRectangle {
   Vector2 size_m = Vector2::Zero();
 };
 
-/// Minimum-area enclosing rectangle of a convex polygon (one of its sides lies on a hull edge);
-/// the empty polygon gives a zero rectangle.
-OrientedRectangle MinAreaRectangle(const Polygon2& convex_hull);
+/// Minimum-area enclosing rectangle of a polygon's vertices (CGAL's min_rectangle_2 on their
+/// convex hull: one side lies on a hull edge). The first axis is the direction of the first edge
+/// of `polygon`, in its order, that lies on a side, so a rectangle's corners give back its own
+/// pose (yaw canonical in (-pi/2, pi/2]) and sides; when different rectangles tie in area (a
+/// regular polygon), which one comes back is CGAL's choice. One or two distinct points give a
+/// zero-width rectangle along them; the empty polygon a zero rectangle.
+OrientedRectangle MinAreaRectangle(const Polygon2& polygon);
 
 /// `rect` (a rectangle enclosing `outline`, e.g. MinAreaRectangle) with each side moved to the
 /// median offset of the outline vertices nearest to it and within `band_m` of it. The vertices
