@@ -123,7 +123,8 @@ Polygon GrownObstacle(const RoundedCore& a, const RoundedCore& b, double gap,
 Polygon ExactSimplePolygon(const Polygon2& polygon, const std::string& what) {
   Polygon out;
   for (const Vector2& v : polygon) {
-    if (!v.allFinite()) throw std::invalid_argument("free space: " + what + " has a non-finite vertex");
+    if (!v.allFinite())
+      throw std::invalid_argument("free space: " + what + " has a non-finite vertex");
     const Point p(v.x(), v.y());
     if (out.size() > 0 && *(out.vertices_end() - 1) == p) continue;
     out.push_back(p);
@@ -166,17 +167,7 @@ PolygonSet ErodeConvex(const Polygon2& region, const std::vector<Vector2>& k) {
     const Vector2 normal = Vector2(d.y(), -d.x()) / d.norm();  // outward for CCW
     double reach = -kInf;
     for (const Vector2& v : k) reach = std::max(reach, normal.dot(v));
-    const double limit = normal.dot(a) - reach - 1e-11;
-    Polygon2 out;
-    out.reserve(poly.size() + 1);
-    for (size_t i = 0; i < poly.size(); ++i) {
-      const Vector2& p = poly[i];
-      const Vector2& q = poly[(i + 1) % poly.size()];
-      const double sp = normal.dot(p) - limit, sq = normal.dot(q) - limit;
-      if (sp <= 0) out.push_back(p);
-      if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) out.push_back(p + (q - p) * (sp / (sp - sq)));
-    }
-    poly = std::move(out);
+    poly = ClipToHalfPlane(poly, normal, normal.dot(a) - reach - 1e-11);
   }
   Polygon clipped;
   for (size_t i = 0; i < poly.size(); ++i) {
@@ -228,7 +219,6 @@ PolygonSet Erode(const Polygon& region, const RoundedCore& shape, double margin,
   }
   return out;
 }
-
 
 // The point of segment ab nearest q, exactly.
 Point NearestOnSegment(const Point& a, const Point& b, const Point& q) {
@@ -434,8 +424,8 @@ FreeSpace FreeSpace::Without(const std::vector<PlacedFootprint>& obstacles,
   std::vector<Polygon> grown;
   grown.reserve(obstacles.size());
   for (const PlacedFootprint& o : obstacles) {
-    grown.push_back(
-        GrownObstacle(a, CoreOf(o.footprint, o.pose), clearance_m + kSafetyMargin_m, impl_->options));
+    grown.push_back(GrownObstacle(a, CoreOf(o.footprint, o.pose), clearance_m + kSafetyMargin_m,
+                                  impl_->options));
   }
   PolygonSet blocked;
   blocked.join(grown.begin(), grown.end());
@@ -496,8 +486,7 @@ std::optional<Circle> LargestFreeDisc(const Polygon2& region,
   // the point's free area, which bounds the diameter from above (as do the region's bounds).
   const auto [lo_p, hi_p] = PolygonBounds(region);
   const double by_area = 2.0 * std::sqrt(best.Area() / M_PI);
-  double lo = 0.0,
-         hi = std::min((hi_p - lo_p).minCoeff(), by_area) + options.disc_tolerance_m;
+  double lo = 0.0, hi = std::min((hi_p - lo_p).minCoeff(), by_area) + options.disc_tolerance_m;
   while (hi - lo > options.disc_tolerance_m) {
     const double mid = 0.5 * (lo + hi);
     FreeSpace s = space(mid);

@@ -177,6 +177,19 @@ double ConvexPolygonSeparation(const Polygon2& a, const Polygon2& b) {
   return max_sep;
 }
 
+Polygon2 ClipToHalfPlane(const Polygon2& polygon, const Vector2& normal, double offset) {
+  Polygon2 out;
+  out.reserve(polygon.size() + 1);
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Vector2& a = polygon[i];
+    const Vector2& b = polygon[(i + 1) % polygon.size()];
+    const double da = normal.dot(a) - offset, db = normal.dot(b) - offset;
+    if (da <= 0) out.push_back(a);
+    if ((da < 0 && db > 0) || (da > 0 && db < 0)) out.push_back(a + (b - a) * (da / (da - db)));
+  }
+  return out;
+}
+
 // ConvexHull: geometry_cgal.cc (CGAL's convex_hull_2).
 
 // MinAreaRectangle: geometry_cgal.cc (CGAL's min_rectangle_2).

@@ -257,6 +257,39 @@ TEST(FitCoveringCircle, CoversAnOutlineThatIsNotRound) {
   EXPECT_THROW(FitCoveringCircle(pts, -1.0), std::invalid_argument);
 }
 
+// A convex polygon clipped by a half-plane: the result is convex, inside both, and holds every
+// sample point of the polygon on the kept side (its area is the polygon's share there).
+TEST(ClipToHalfPlane, KeepsExactlyThePolygonsPartOnTheKeptSide) {
+  RandomGenerator rng(31);
+  for (int trial = 0; trial < 200; ++trial) {
+    Polygon2 poly = RandomConvex(rng, 0.3, 0.2);
+    if (SignedArea(poly) < 0) std::reverse(poly.begin(), poly.end());
+    const double t = rng.Uniform(-M_PI, M_PI);
+    const Vector2 n(std::cos(t), std::sin(t));
+    const double d = rng.Uniform(-0.3, 0.3);
+    const Polygon2 clipped = ClipToHalfPlane(poly, n, d);
+    const std::string what = "trial " + std::to_string(trial);
+    for (const Vector2& p : clipped) {
+      EXPECT_LE(n.dot(p), d + 1e-12) << what;
+      EXPECT_TRUE(PolygonContains(poly, p, 1e-12)) << what;
+    }
+    for (const Vector2& p : SampleInside(poly, 0.01)) {
+      if (n.dot(p) < d - 1e-9) {
+        EXPECT_TRUE(clipped.size() >= 3 && PolygonContains(clipped, p, 1e-12)) << what;
+      } else if (n.dot(p) > d + 1e-9 && clipped.size() >= 3) {
+        EXPECT_FALSE(PolygonContains(clipped, p)) << what;
+      }
+    }
+    if (clipped.size() >= 3) EXPECT_TRUE(IsConvexPolygon(clipped)) << what;
+  }
+  // The whole polygon on the kept side comes back unchanged; none of it, nothing.
+  const Polygon2 square = RectangleCorners(Pose2{0, 0, 0}, Vector2(1, 1));
+  EXPECT_EQ(ClipToHalfPlane(square, Vector2(1, 0), 2.0), square);
+  EXPECT_TRUE(ClipToHalfPlane(square, Vector2(1, 0), -2.0).empty());
+  EXPECT_NEAR(SignedArea(ClipToHalfPlane(square, Vector2(1, 0), 0.0)), 0.5 * SignedArea(square),
+              1e-15);
+}
+
 // The monotone-chain hull core had before ConvexHull became CGAL's convex_hull_2 (2026-12-22),
 // kept as the reference the CGAL one is checked against.
 Polygon2 MonotoneChainHull(std::vector<Vector2> pts) {

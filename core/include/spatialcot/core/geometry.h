@@ -78,6 +78,12 @@ double SeparationAlongAxis(const Polygon2& a, const Polygon2& b, const Vector2& 
 /// when they overlap. -infinity when neither polygon has an edge.
 double ConvexPolygonSeparation(const Polygon2& a, const Polygon2& b);
 
+/// The part of `polygon` where normal . p <= offset (one Sutherland-Hodgman step): the vertices
+/// on the kept side, in order, and where an edge crosses the line, the crossing. Exact for a
+/// convex polygon; a non-convex one may come back with edges along the line. Fewer than 3
+/// vertices kept means nothing of area is left.
+Polygon2 ClipToHalfPlane(const Polygon2& polygon, const Vector2& normal, double offset);
+
 /// Convex hull (CCW, no repeated vertex) of 2-D points (Andrew's monotone chain); fewer than 3
 /// distinct points give what there is.
 Polygon2 ConvexHull(std::vector<Vector2> points);
