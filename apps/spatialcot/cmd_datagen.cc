@@ -19,23 +19,31 @@ constexpr int kBadInput = 2;
 // A data set that fails its check exits with this code.
 constexpr int kWrongSamples = 3;
 
-struct AlignmentArgs {
-  std::string world = "tabletop";
+// The options both generators share.
+struct DataArgs {
+  std::string world;
   int64_t n = 1000;
   uint64_t seed = 0;
   std::string out;
-  std::vector<std::string> types;
-  std::vector<std::string> directions;
   std::string image_format = "png";
   int jpeg_quality = 90;
   int width = 640;
   int height = 480;
-  int samples_per_view = 8;
-  int min_object_pixels = 200;
+  int samples_per_view = 0;
   std::string houses;
   std::string assets;
   int threads = 0;
   std::string shard;
+};
+
+struct AlignmentArgs : DataArgs {
+  AlignmentArgs() {
+    world = "tabletop";
+    samples_per_view = 8;
+  }
+  std::vector<std::string> types;
+  std::vector<std::string> directions;
+  int min_object_pixels = 200;
   std::string check;
 };
 
@@ -91,34 +99,68 @@ void RunCheck(const std::string& dir, int64_t max_samples, int threads) {
   if (r.wrong > 0) throw CommandFailed{kWrongSamples};
 }
 
-datagen::AlignmentOptions ToOptions(const AlignmentArgs& a) {
-  datagen::AlignmentOptions o;
+// The shared options into either generator's options (their fields have the same names).
+template <class Options>
+void ApplyDataArgs(const DataArgs& a, Options& o) {
   o.world = ValueOrFail(datagen::ParseDataWorld(a.world), kBadInput);
   o.n = a.n;
   o.seed = a.seed;
-  for (const std::string& t : a.types) {
-    o.types.push_back(ValueOrFail(datagen::ParseSampleType(t), kBadInput));
-  }
-  for (const std::string& d : a.directions) {
-    o.directions.push_back(ValueOrFail(datagen::ParseDirection(d), kBadInput));
-  }
   o.image_format = ValueOrFail(datagen::ParseImageFormat(a.image_format), kBadInput);
   o.jpeg_quality = a.jpeg_quality;
   o.width_px = a.width;
   o.height_px = a.height;
   o.samples_per_view = a.samples_per_view;
-  o.min_object_pixels = a.min_object_pixels;
   o.houses = a.houses;
   o.assets = a.assets.empty() && o.world == datagen::DataWorld::kHouse
                  ? sim::DefaultAssetDatabasePath()
                  : std::filesystem::path(a.assets);
   o.threads = a.threads;
   if (!a.shard.empty()) o.shard = ValueOrFail(ParseShard(a.shard), kBadInput);
+}
+
+// Options::Validate's exception as the command's bad-input failure.
+template <class Options>
+void ValidateOrFail(const Options& o) {
   try {
     o.Validate();
   } catch (const std::invalid_argument& e) {
     Fail(InvalidArgumentError(e.what()), kBadInput);
   }
+}
+
+// The shared options on a generator's command line; `world_help` and `view_help` say what the
+// world and a view's samples are for that generator.
+void AddDataOptions(CLI::App* cmd, DataArgs& a, const std::string& world_help,
+                    const std::string& view_help) {
+  cmd->add_option("--world", a.world, world_help)->capture_default_str();
+  cmd->add_option("--n", a.n, "samples of the whole data set (all shards)")->capture_default_str();
+  cmd->add_option("--seed", a.seed, "seed: the same seed gives the same bytes")
+      ->capture_default_str();
+  cmd->add_option("--image-format", a.image_format, "png | jpeg")->capture_default_str();
+  cmd->add_option("--jpeg-quality", a.jpeg_quality, "1..100")->capture_default_str();
+  cmd->add_option("--width", a.width, "image width (pixels)")->capture_default_str();
+  cmd->add_option("--height", a.height, "image height (pixels)")->capture_default_str();
+  cmd->add_option("--samples-per-view", a.samples_per_view, view_help)->capture_default_str();
+  cmd->add_option("--houses", a.houses,
+                  "house world: ProcTHOR houses (.jsonl[.gz]); use training houses");
+  cmd->add_option("--assets", a.assets,
+                  "house world: the asset database (default: the repository's)");
+  cmd->add_option("--threads", a.threads, "worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--shard", a.shard,
+                  "i/n: write shard i (from 0) of n; join them with `datagen merge`");
+}
+
+datagen::AlignmentOptions ToOptions(const AlignmentArgs& a) {
+  datagen::AlignmentOptions o;
+  ApplyDataArgs(a, o);
+  for (const std::string& t : a.types) {
+    o.types.push_back(ValueOrFail(datagen::ParseSampleType(t), kBadInput));
+  }
+  for (const std::string& d : a.directions) {
+    o.directions.push_back(ValueOrFail(datagen::ParseDirection(d), kBadInput));
+  }
+  o.min_object_pixels = a.min_object_pixels;
+  ValidateOrFail(o);
   return o;
 }
 
@@ -128,10 +170,7 @@ void RegisterAlignment(CLI::App& datagen) {
       "alignment",
       "stage-1 data: object, affordance, relation and compatibility samples, both "
       "directions, answers from the world's ground truth (docs/datagen.md)");
-  cmd->add_option("--world", a->world, "tabletop | house")->capture_default_str();
-  cmd->add_option("--n", a->n, "samples of the whole data set (all shards)")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "seed: the same seed gives the same bytes")
-      ->capture_default_str();
+  AddDataOptions(cmd, *a, "tabletop | house", "consecutive samples that share one rendered view");
   cmd->add_option("--out", a->out, "output folder (must not exist or be empty)");
   cmd->add_option("--types", a->types,
                   "object, affordance, relation, compatibility (default: all "
@@ -139,24 +178,10 @@ void RegisterAlignment(CLI::App& datagen) {
       ->delimiter(',');
   cmd->add_option("--directions", a->directions, "understanding, generation (default: both)")
       ->delimiter(',');
-  cmd->add_option("--image-format", a->image_format, "png | jpeg")->capture_default_str();
-  cmd->add_option("--jpeg-quality", a->jpeg_quality, "1..100")->capture_default_str();
-  cmd->add_option("--width", a->width, "image width (pixels)")->capture_default_str();
-  cmd->add_option("--height", a->height, "image height (pixels)")->capture_default_str();
-  cmd->add_option("--samples-per-view", a->samples_per_view,
-                  "consecutive samples that share one rendered view")
-      ->capture_default_str();
   cmd->add_option("--min-object-pixels", a->min_object_pixels,
                   "visible pixels an object needs to be asked about (scale it with the image "
                   "area: 200 at 640 x 480)")
       ->capture_default_str();
-  cmd->add_option("--houses", a->houses,
-                  "house world: ProcTHOR houses (.jsonl[.gz]); use training houses");
-  cmd->add_option("--assets", a->assets,
-                  "house world: the asset database (default: the repository's)");
-  cmd->add_option("--threads", a->threads, "worker threads (0: all cores)")->capture_default_str();
-  cmd->add_option("--shard", a->shard,
-                  "i/n: write shard i (from 0) of n; join them with `datagen merge`");
   cmd->add_option("--check", a->check,
                   "instead of generating: re-verify the data set in this folder");
   cmd->callback([a] {
@@ -174,35 +199,24 @@ void RegisterAlignment(CLI::App& datagen) {
   });
 }
 
-struct CotArgs {
-  std::string world = "house";
-  int64_t n = 1000;
-  uint64_t seed = 0;
-  std::string out;
+struct CotArgs : DataArgs {
+  CotArgs() {
+    world = "house";
+    samples_per_view = 4;
+  }
   std::string rationale = "on";
   std::string rationale_source = "heuristic";
   std::string rationale_model;
   std::string rationale_base_url = "http://127.0.0.1:8000/v1";
   std::string rationale_api_key_env = "OPENAI_API_KEY";
   double rationale_timeout_s = 60.0;
-  std::string image_format = "png";
-  int jpeg_quality = 90;
-  int width = 640;
-  int height = 480;
-  int samples_per_view = 4;
   double min_progress_m = 0.5;
   bool no_annotated = false;
-  std::string houses;
-  std::string assets;
-  int threads = 0;
-  std::string shard;
 };
 
 datagen::CotOptions ToCotOptions(const CotArgs& a) {
   datagen::CotOptions o;
-  o.world = ValueOrFail(datagen::ParseDataWorld(a.world), kBadInput);
-  o.n = a.n;
-  o.seed = a.seed;
+  ApplyDataArgs(a, o);
   if (a.rationale != "on" && a.rationale != "off") {
     Fail(InvalidArgumentError("--rationale must be on or off, not '" + a.rationale + "'"),
          kBadInput);
@@ -213,24 +227,9 @@ datagen::CotOptions ToCotOptions(const CotArgs& a) {
   o.rationale_base_url = a.rationale_base_url;
   o.rationale_api_key_env = a.rationale_api_key_env;
   o.rationale_timeout_s = a.rationale_timeout_s;
-  o.image_format = ValueOrFail(datagen::ParseImageFormat(a.image_format), kBadInput);
-  o.jpeg_quality = a.jpeg_quality;
-  o.width_px = a.width;
-  o.height_px = a.height;
-  o.samples_per_view = a.samples_per_view;
   o.min_progress_m = a.min_progress_m;
   o.annotated_images = !a.no_annotated;
-  o.houses = a.houses;
-  o.assets = a.assets.empty() && o.world == datagen::DataWorld::kHouse
-                 ? sim::DefaultAssetDatabasePath()
-                 : std::filesystem::path(a.assets);
-  o.threads = a.threads;
-  if (!a.shard.empty()) o.shard = ValueOrFail(ParseShard(a.shard), kBadInput);
-  try {
-    o.Validate();
-  } catch (const std::invalid_argument& e) {
-    Fail(InvalidArgumentError(e.what()), kBadInput);
-  }
+  ValidateOrFail(o);
   return o;
 }
 
@@ -240,11 +239,8 @@ void RegisterCot(CLI::App& datagen) {
       "cot",
       "stage-2 data: object-goal navigation views, the rule-optimal subgoal (ground truth), "
       "drawn on the image, with or without a rationale (docs/datagen.md, Stage 2)");
-  cmd->add_option("--world", a->world, "house (navigation) | tabletop (rearrangement)")
-      ->capture_default_str();
-  cmd->add_option("--n", a->n, "samples of the whole data set (all shards)")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "seed: the same seed gives the same bytes")
-      ->capture_default_str();
+  AddDataOptions(cmd, *a, "house (navigation) | tabletop (rearrangement)",
+                 "consecutive samples that share one view, each for another target");
   cmd->add_option("--out", a->out, "output folder (must not exist or be empty)")->required();
   cmd->add_option("--rationale", a->rationale, "on (Thought: ... Action: ...) | off")
       ->capture_default_str();
@@ -261,24 +257,11 @@ void RegisterCot(CLI::App& datagen) {
   cmd->add_option("--rationale-timeout", a->rationale_timeout_s,
                   "openai source: seconds per request")
       ->capture_default_str();
-  cmd->add_option("--image-format", a->image_format, "png | jpeg")->capture_default_str();
-  cmd->add_option("--jpeg-quality", a->jpeg_quality, "1..100")->capture_default_str();
-  cmd->add_option("--width", a->width, "image width (pixels)")->capture_default_str();
-  cmd->add_option("--height", a->height, "image height (pixels)")->capture_default_str();
-  cmd->add_option("--samples-per-view", a->samples_per_view,
-                  "consecutive samples that share one view, each for another target")
-      ->capture_default_str();
   cmd->add_option("--min-progress", a->min_progress_m,
                   "metres by path the optimal subgoal must gain over where the robot stands")
       ->capture_default_str();
   cmd->add_flag("--no-annotated", a->no_annotated,
                 "do not write images/annotated/ (the subgoal drawn on the view)");
-  cmd->add_option("--houses", a->houses,
-                  "house world: ProcTHOR houses (.jsonl[.gz]); use training houses");
-  cmd->add_option("--assets", a->assets, "the asset database (default: the repository's)");
-  cmd->add_option("--threads", a->threads, "worker threads (0: all cores)")->capture_default_str();
-  cmd->add_option("--shard", a->shard,
-                  "i/n: write shard i (from 0) of n; join them with `datagen merge`");
   cmd->callback([a] {
     const datagen::CotOptions o = ToCotOptions(*a);
     const datagen::DatasetSummary s =
@@ -315,7 +298,8 @@ void RegisterCheck(CLI::App& datagen) {
       "re-verify a data set against the worlds with code independent of the generator; "
       "exits 3 when a sample is wrong");
   cmd->add_option("dir", *dir, "the data set's folder")->required();
-  cmd->add_option("--max-samples", *max_samples, "check at most this many, a seeded random subset (0: all)")
+  cmd->add_option("--max-samples", *max_samples,
+                  "check at most this many, a seeded random subset (0: all)")
       ->capture_default_str();
   cmd->add_option("--threads", *threads, "worker threads (0: all cores)")->capture_default_str();
   cmd->callback([dir, max_samples, threads] { RunCheck(*dir, *max_samples, *threads); });
