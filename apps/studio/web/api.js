@@ -87,6 +87,26 @@ export function followJob(eventsUrl, onEvent, onLost) {
   };
 }
 
+/**
+ * Starts a job (POST `path` with `body`) and follows its events with followJob. Resolves to
+ * `{ id, stream }` (the job's id, the stream to close) once the server has taken the job; rejects
+ * with the ApiError of a refused start.
+ */
+export async function startJob(path, body, onEvent, onLost) {
+  const r = await api(path, body);
+  return { id: r.job, stream: followJob(r.events, onEvent, onLost) };
+}
+
+/** Asks the server to cancel job `id`. */
+export function cancelJob(id) {
+  return api(`/api/jobs/${encodeURIComponent(id)}/cancel`, {});
+}
+
+/** Sends a control message (`{action: 'step' | 'play' | 'pause' | 'goto', ...}`) to job `id`. */
+export function controlJob(id, body) {
+  return api(`/api/jobs/${encodeURIComponent(id)}/control`, body);
+}
+
 /** Offers `data` (an object, written as JSON) as a download named `name`. */
 export function download(name, data) {
   const blob = new Blob([JSON.stringify(data, null, 2) + '\n'], { type: 'application/json' });

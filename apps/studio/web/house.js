@@ -1,7 +1,7 @@
 // The House view: pick a house file, a house and an episode; watch the object-goal episode on the
 // top-down map and in the egocentric view; step, play, pause, cancel, or click the view to give the
 // subgoal yourself.
-import { api, followJob } from './api.js';
+import { api, startJob, cancelJob, controlJob } from './api.js';
 import { el, svg, fill, field, select, setOptions, errorBox, num, pt, reasonerControls, badge } from './ui.js';
 
 export function createHouseView(root, info) {
@@ -164,16 +164,16 @@ export function createHouseView(root, info) {
     Object.assign(s, { job: null, startEv: null, view: null, steps: [], done: null, waiting: false, selected: -1, click: null });
     setState('starting');
     try {
-      const r = await api('/api/house/run', {
+      const r = await startJob('/api/house/run', {
         path: fileSel.value, index: Number(houseSel.value), episode, reasoner: reasoner.value(),
         noise: Number(noise.value) || 0, rationale: rationale.checked, mode: mode.value,
-      });
-      s.job = r.job;
-      setState('running');
-      s.stream = followJob(r.events, onEvent, (msg) => {
+      }, onEvent, (msg) => {
         setState('failed');
         error.show(new Error(msg));
       });
+      s.job = r.id;
+      s.stream = r.stream;
+      setState('running');
     } catch (e) {
       setState('idle');
       error.show(e);
@@ -190,7 +190,7 @@ export function createHouseView(root, info) {
     if (!s.job) return;
     error.clear();
     try {
-      await api(`/api/jobs/${encodeURIComponent(s.job)}/control`, body);
+      await controlJob(s.job, body);
       if (body.action !== 'pause') {
         s.waiting = false;
         setState('running');
@@ -204,7 +204,7 @@ export function createHouseView(root, info) {
   async function cancel() {
     if (!s.job) return;
     try {
-      await api(`/api/jobs/${encodeURIComponent(s.job)}/cancel`, {});
+      await cancelJob(s.job);
     } catch (e) {
       error.show(e);
     }

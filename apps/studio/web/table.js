@@ -1,6 +1,6 @@
 // The Table view: pick or load a task, see the observation and its scene graph, run a reasoner,
 // step through the episode's moves, check the goal, drag objects on the top view, export.
-import { api, followJob, download } from './api.js';
+import { api, startJob, cancelJob, download } from './api.js';
 import { el, svg, fill, field, select, setOptions, errorBox, num, pt, readFileText, reasonerControls, badge } from './ui.js';
 import { drawTopView, moveInScene, categoryColour } from './topview.js';
 
@@ -193,7 +193,7 @@ export function createTableView(root, info) {
 
   function setTask(task, edited) {
     // A run of the task shown so far is abandoned: stop it on the server too.
-    if (s.job && s.state === 'running') api(`/api/jobs/${encodeURIComponent(s.job)}/cancel`, {}).catch(() => {});
+    if (s.job && s.state === 'running') cancelJob(s.job).catch(() => {});
     stopStream();
     s.task = task;
     s.edited = edited;
@@ -264,13 +264,13 @@ export function createTableView(root, info) {
     const text = instruction.value.trim();
     if (text && text !== s.task.instruction) body.instruction = text;
     try {
-      const r = await api('/api/table/run', body);
-      s.job = r.job;
-      setState('running');
-      s.stream = followJob(r.events, onEvent, (msg) => {
+      const r = await startJob('/api/table/run', body, onEvent, (msg) => {
         setState('failed');
         error.show(new Error(msg));
       });
+      s.job = r.id;
+      s.stream = r.stream;
+      setState('running');
     } catch (e) {
       setState('idle');
       error.show(e);
@@ -280,7 +280,7 @@ export function createTableView(root, info) {
   async function cancel() {
     if (!s.job) return;
     try {
-      await api(`/api/jobs/${encodeURIComponent(s.job)}/cancel`, {});
+      await cancelJob(s.job);
     } catch (e) {
       error.show(e);
     }
