@@ -203,22 +203,9 @@ double NearMax(const Item& a, const Item& b) {
   return kNearBase + a.fp.BoundingRadius() + b.fp.BoundingRadius();
 }
 
-// Sutherland-Hodgman: keeps the part of `poly` with n.p <= d.
-Polygon2 ClipHalfPlane(const Polygon2& poly, const Vector2& n, double d) {
-  Polygon2 out;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const Vector2& a = poly[i];
-    const Vector2& b = poly[(i + 1) % poly.size()];
-    const double da = n.dot(a) - d, db = n.dot(b) - d;
-    if (da <= 0) out.push_back(a);
-    if ((da < 0 && db > 0) || (da > 0 && db < 0)) out.push_back(a + (b - a) * (da / (da - db)));
-  }
-  return out;
-}
-
-Polygon2 LeftZone(const World& w) { return ClipHalfPlane(w.hull, {1, 0}, w.MidX()); }
-Polygon2 RightZone(const World& w) { return ClipHalfPlane(w.hull, {-1, 0}, -w.MidX()); }
-Polygon2 BackZone(const World& w) { return ClipHalfPlane(w.hull, {0, -1}, -w.MidY()); }
+Polygon2 LeftZone(const World& w) { return ClipToHalfPlane(w.hull, {1, 0}, w.MidX()); }
+Polygon2 RightZone(const World& w) { return ClipToHalfPlane(w.hull, {-1, 0}, -w.MidX()); }
+Polygon2 BackZone(const World& w) { return ClipToHalfPlane(w.hull, {0, -1}, -w.MidY()); }
 
 bool InsideRegion(const Item& it, const Pose2& pose, const Polygon2& region, double margin) {
   return region.size() >= 3 && FootprintExcursion(it.fp, pose, region) <= -margin;
