@@ -11,6 +11,7 @@ spatialcot_add_module(scenegraph
     src/neighbours.cc
     src/pcd_reader.cc
     src/queries.cc
+    src/range_fit.cc
     src/render.cc
     src/scoring.cc
 )

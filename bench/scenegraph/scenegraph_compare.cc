@@ -82,21 +82,43 @@ int main(int argc, char** argv) {
     if (no_stack) options.min_stack_surface_height_m = -1;
     if (no_crease) options.concave_angle_deg = 0;
     std::vector<double> times, cpu_times;
+    std::vector<sg::BuildStepTimes> steps;
     spatialcot::Result<spatialcot::SceneGraph> graph = spatialcot::InternalError("not run");
     for (int r = 0; r < repeat; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
       const std::clock_t c0 = std::clock();
-      graph = sg::BuildSceneGraph(cloud, options);
+      sg::BuildSummary summary;
+      graph = sg::BuildSceneGraph(cloud, options, &summary);
       cpu_times.push_back(1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC);
+      steps.push_back(summary.steps);
       times.push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
+    const double cpu_times_first = cpu_times.front();  // the cold call
     std::sort(times.begin(), times.end());
     std::sort(cpu_times.begin(), cpu_times.end());
     spatialcot::Json j{{"file", f},
                        {"median_ms", times[times.size() / 2]},
                        {"min_ms", times.front()},
-                       {"median_cpu_ms", cpu_times[cpu_times.size() / 2]}};
+                       {"median_cpu_ms", cpu_times[cpu_times.size() / 2]},
+                       {"first_cpu_ms", cpu_times_first}};
+    // Median CPU time per step over the repeats.
+    const auto med = [&](double sg::BuildStepTimes::*f) {
+      std::vector<double> v;
+      for (const auto& st : steps) v.push_back(st.*f);
+      std::sort(v.begin(), v.end());
+      return v[v.size() / 2];
+    };
+    const sg::BuildStepTimes& f0 = steps.front();
+    j["first_steps_cpu_ms"] = {{"work", f0.work_ms},       {"plane", f0.plane_ms},
+                               {"normals", f0.normals_ms}, {"segment", f0.segment_ms},
+                               {"objects", f0.objects_ms}, {"relations", f0.relations_ms}};
+    j["steps_cpu_ms"] = {{"work", med(&sg::BuildStepTimes::work_ms)},
+                         {"plane", med(&sg::BuildStepTimes::plane_ms)},
+                         {"normals", med(&sg::BuildStepTimes::normals_ms)},
+                         {"segment", med(&sg::BuildStepTimes::segment_ms)},
+                         {"objects", med(&sg::BuildStepTimes::objects_ms)},
+                         {"relations", med(&sg::BuildStepTimes::relations_ms)}};
     if (!graph.ok()) {
       j["error"] = graph.status().message();
       rc = 1;

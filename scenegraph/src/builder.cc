@@ -1,9 +1,10 @@
 // Point cloud -> scene graph (see builder.h and docs/scenegraph.md).
 #include "spatialcot/scenegraph/builder.h"
 
+#include <time.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -26,6 +27,13 @@ constexpr int kUnassigned = -1;
 
 bool Finite(const CloudPoint& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+// CPU time of the calling thread, in milliseconds.
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 // Least-squares plane through points (PCA): returns false when degenerate.
@@ -154,51 +162,6 @@ class Builder {
   int n_inliers_ = 0;
   Vector3 vp_;  // the viewpoint in F (see FindPlane)
 
-  // Point i moved along its ray from the viewpoint to the range, at its pixel, of the plane
-  // fitted (least squares, range linear in the pixel offsets) to the ranges of the points of the
-  // same segment within footprint_depth_filter_px pixels of it. Not a median range: on a face
-  // seen at a slant the range varies across the window, and at the segment's border (the foot of
-  // a side face) the window is one-sided, so a median would move the border points by
-  // millimetres even without noise.
-  Vector3 FilteredAlongRay(int i, int segment, const std::vector<int>& seg_of_point) const {
-    const auto& p = cloud_.points[size_t(i)];
-    const Vector3 q(p.x, p.y, p.z);
-    const Vector3 ray = q - o_.viewpoint_F;
-    const double range = ray.norm();
-    if (!(range > 0.0)) return q;
-    const int W = static_cast<int>(cloud_.width), H = static_cast<int>(cloud_.height);
-    const int u0 = i % W, v0 = i / W, r = o_.footprint_depth_filter_px;
-    samples_.clear();
-    uint32_t rows = 0, cols = 0;  // bit masks of the offsets present
-    for (int v = std::max(0, v0 - r); v <= std::min(H - 1, v0 + r); ++v) {
-      for (int u = std::max(0, u0 - r); u <= std::min(W - 1, u0 + r); ++u) {
-        const int k = v * W + u;
-        if (seg_of_point[size_t(k)] != segment) continue;
-        const auto& n = cloud_.points[size_t(k)];
-        samples_.push_back(
-            {u - u0, v - v0, (Vector3(n.x, n.y, n.z) - o_.viewpoint_F).norm() - range});
-        rows |= 1u << (v - v0 + r);
-        cols |= 1u << (u - u0 + r);
-      }
-    }
-    if (samples_.size() < 6) return q;
-    // A slope only along a direction the window spans at least three pixels (a pen three
-    // pixels wide gives no slope across it worth its noise).
-    const bool fit_u = std::popcount(cols) >= 3, fit_v = std::popcount(rows) >= 3;
-    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
-    for (const RangeSample& s : samples_) {
-      const Eigen::Vector3d a(1.0, fit_u ? s.du : 0.0, fit_v ? s.dv : 0.0);
-      ata += a * a.transpose();
-      atb += a * s.dr;
-    }
-    if (!fit_u) ata(1, 1) = 1.0;
-    if (!fit_v) ata(2, 2) = 1.0;
-    const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
-    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 0.1)) return q;
-    const double fitted = range + ldlt.solve(atb)(0);
-    return o_.viewpoint_F + ray * (fitted / range);
-  }
   // The points of segment `si` (indices `pts` into the organized cloud) on its silhouette: with
   // a 4-neighbour outside the segment that is not in front of it by more than a centimetre
   // (behind it, below it, or no return; an occluder's border is not the object's outline).
@@ -206,10 +169,12 @@ class Builder {
   // to it: a pixel centre lies inside the true edge by half a pixel (along the axis nearest the
   // edge's normal) on average; where two neighbours are outside, the mean of their steps has
   // about that normal part; parts along the edge do not move a fitted side. Positions from
-  // `filtered_S` (xy in S).
+  // `filtered_S` (xy in S; `filtered_S[j]` of `pts[j]`, `box` locates pixels in `pts`).
   std::vector<Vector2> SilhouettePoints(const std::vector<int>& pts, int si,
                                         const std::vector<int>& seg_of_point,
-                                        const std::vector<Vector3>& filtered_S) const {
+                                        const std::vector<Vector3>& filtered_S,
+                                        const std::vector<double>& ranges,
+                                        const internal::PixelBox& box) const {
     constexpr double kOccluderGap = 0.01;
     const int W = static_cast<int>(cloud_.width), H = static_cast<int>(cloud_.height);
     const auto range_of = [&](int k) {
@@ -217,9 +182,10 @@ class Builder {
       return (Vector3(n.x, n.y, n.z) - o_.viewpoint_F).norm();
     };
     std::vector<Vector2> edge;
-    for (int i : pts) {
+    for (size_t j = 0; j < pts.size(); ++j) {
+      const int i = pts[j];
       const int u = i % W, v = i / W;
-      const double range = range_of(i);
+      const double range = ranges[j];
       int outside = 0, steps = 0;
       Vector3 step = Vector3::Zero();
       constexpr int kDu[4] = {1, -1, 0, 0}, kDv[4] = {0, 0, 1, -1};
@@ -235,22 +201,17 @@ class Builder {
         ++outside;
         const int ou = u - kDu[d], ov = v - kDv[d];
         if (ou >= 0 && ov >= 0 && ou < W && ov < H && seg_of_point[size_t(ov * W + ou)] == si) {
-          step += filtered_S[size_t(i)] - filtered_S[size_t(ov * W + ou)];
+          step += filtered_S[j] - filtered_S[size_t(box.At(ov * W + ou))];
           ++steps;
         }
       }
       if (outside == 0) continue;
-      Vector3 e = filtered_S[size_t(i)];
+      Vector3 e = filtered_S[j];
       if (steps > 0) e += (0.5 / steps) * step;
       edge.emplace_back(e.x(), e.y());
     }
     return edge;
   }
-  struct RangeSample {
-    int du, dv;
-    double dr;
-  };
-  mutable std::vector<RangeSample> samples_;
   Isometry3 X_FS_ = Isometry3::Identity();
   Isometry3 X_SF_ = Isometry3::Identity();
   Polygon2 hull_S_;
@@ -791,13 +752,22 @@ void Builder::SplitStacks(std::vector<std::vector<int>>* segments) {
 
 Result<SceneGraph> Builder::Run(BuildSummary* summary) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = ThreadCpuMs();
+  double cpu_mark = cpu0;
   BuildSummary local;
   BuildSummary& s = summary ? *summary : local;
   s = BuildSummary{};
   s.n_points = static_cast<int>(cloud_.points.size());
+  // Adds the CPU time since the last mark to `step`.
+  const auto lap = [&](double* step) {
+    const double now = ThreadCpuMs();
+    *step += now - cpu_mark;
+    cpu_mark = now;
+  };
   auto finish = [&](Status st) -> Status {
     s.time_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    s.cpu_ms = ThreadCpuMs() - cpu0;
     s.message = st.ok() ? "ok" : st.message();
     return st;
   };
@@ -820,7 +790,9 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
   if (!w_.organized && !o_.segment_by_labels) {
     w_.nbrs = internal::RadiusNeighbours(w_.q, 2.0 * std::max(o_.voxel_size_m, 0.004), 24);
   }
+  lap(&s.steps.work_ms);
   if (Status st = FindPlane(); !st.ok()) return finish(st);
+  lap(&s.steps.plane_ms);
 
   const size_t n = w_.q.size();
   const float thr = static_cast<float>(o_.plane_distance_threshold_m);
@@ -852,6 +824,7 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
   for (size_t k = 0; k < n; ++k) {
     if (low[k] && std::abs(w_.normal[k].dot(nf)) > std::cos(45.0 * kDegToRad)) low[k] = 0;
   }
+  lap(&s.steps.normals_ms);
 
   std::vector<std::vector<int>> segs;
   if (o_.segment_by_labels) {
@@ -862,6 +835,7 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
     MergeFragments(&segs);
     SplitStacks(&segs);
   }
+  lap(&s.steps.segment_ms);
 
   // Objects.
   SceneGraph g;
@@ -918,11 +892,32 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
   // thousands of them grows by about three sigma per side.
   const bool filter_depth = w_.organized && o_.footprint_depth_filter_px > 0 &&
                             std::abs(n_.dot(o_.viewpoint_F) + d_) >= 0.02;
-  // Filtered points in S by cloud index (organized clouds), for the silhouettes.
-  std::vector<Vector3> filtered_S(w_.organized ? cloud_.points.size() : 0, Vector3::Zero());
+  // Per segment (organized clouds): its points' ranges, their filtered positions in S (for the
+  // silhouettes) and the box locating its pixels.
+  std::vector<Vector3> filtered_S;
+  std::vector<double> ranges;
+  internal::PixelBox box;
+  // Each point moves along its ray from the viewpoint to the range, at its pixel, of the plane
+  // fitted (least squares, range linear in the pixel offsets) to the ranges of its segment's
+  // points within footprint_depth_filter_px pixels. Not a median range: on a face seen at a slant
+  // the range varies across the window, and at the segment's border (the foot of a side face)
+  // the window is one-sided, so a median would move the border points by millimetres even
+  // without noise.
+  internal::SegmentRangePlaneFit range_fit(cloud_.width, cloud_.height,
+                                           o_.footprint_depth_filter_px);
   for (size_t si = 0; si < segs.size(); ++si) {
     const auto& pts = orig[si];
     if (static_cast<int>(pts.size()) < (o_.segment_by_labels ? 1 : o_.min_object_points)) continue;
+    if (w_.organized) {
+      ranges.resize(pts.size());
+      for (size_t j = 0; j < pts.size(); ++j) {
+        const auto& p = cloud_.points[size_t(pts[j])];
+        ranges[j] = (Vector3(p.x, p.y, p.z) - o_.viewpoint_F).norm();
+      }
+      filtered_S.resize(pts.size());
+      box.Set(cloud_.width, pts);
+      if (filter_depth) range_fit.SetSegment(pts, ranges);
+    }
     SceneObject obj;
     obj.id = static_cast<int>(g.objects.size());
     Vector3 c = Vector3::Zero(), rgb = Vector3::Zero();
@@ -932,7 +927,8 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
     std::unordered_map<uint32_t, int> votes;
     xy.reserve(pts.size());
     hs.reserve(pts.size());
-    for (int i : pts) {
+    for (size_t j = 0; j < pts.size(); ++j) {
+      const int i = pts[j];
       const auto& p = cloud_.points[i];
       const Vector3 q(p.x, p.y, p.z);
       c += q;
@@ -940,9 +936,15 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
       hi = hi.cwiseMax(q);
       rgb += Vector3(p.r, p.g, p.b);
       const Vector3 qs = X_SF_ * q;
-      const Vector3 qf = filter_depth ? Vector3(X_SF_ * FilteredAlongRay(i, si, orig_seg)) : qs;
+      Vector3 qf = qs;
+      if (filter_depth && ranges[j] > 0.0) {
+        const double fitted = range_fit.FittedRange(static_cast<int>(j));
+        if (std::isfinite(fitted)) {
+          qf = X_SF_ * (o_.viewpoint_F + (q - o_.viewpoint_F) * (fitted / ranges[j]));
+        }
+      }
       xy.emplace_back(qf.x(), qf.y());
-      if (w_.organized) filtered_S[size_t(i)] = qf;
+      if (w_.organized) filtered_S[j] = qf;
       hs.push_back(static_cast<float>(qs.z()));
       if (p.label != 0) ++votes[p.label];
     }
@@ -953,7 +955,8 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
     obj.mean_rgb = rgb / cnt;
     obj.n_points = static_cast<int>(pts.size());
     SetFootprint(obj, internal::ConvexHullBinned(xy, 0.001),
-                 w_.organized ? SilhouettePoints(pts, static_cast<int>(si), orig_seg, filtered_S)
+                 w_.organized ? SilhouettePoints(pts, static_cast<int>(si), orig_seg, filtered_S,
+                                                 ranges, box)
                               : std::vector<Vector2>{});
     // Robust bottom and top: the 2nd and 99th percentiles of the heights.
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 50, hs.end());
@@ -974,6 +977,7 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
     obj_id_of_seg[si] = obj.id;
     g.objects.push_back(std::move(obj));
   }
+  lap(&s.steps.objects_ms);
   // Stacking: an object whose bottom is at another's top, over its footprint.
   for (auto& a : g.objects) {
     if (a.bottom_m < std::max(0.0, o_.min_stack_surface_height_m) ||
@@ -1045,6 +1049,7 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
     }
   }
   s.n_objects = static_cast<int>(g.objects.size());
+  lap(&s.steps.relations_ms);
   SPATIALCOT_RETURN_IF_ERROR(finish(Status::Ok()));
   return g;
 }

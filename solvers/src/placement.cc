@@ -946,6 +946,17 @@ void RefineOptions::Validate() const {
   if (max_restarts < 0) throw std::invalid_argument("RefineOptions: max_restarts must be >= 0");
   if (!(restart_sigma_m >= 0.0))
     throw std::invalid_argument("RefineOptions: restart_sigma_m must be >= 0");
+  if (rotation_solver == SolverKind::kFast) {
+    throw std::invalid_argument("RefineOptions: rotation_solver must be ceres, ipopt or auto");
+  }
+  if (!(turn_cost_m_per_rad >= 0.0) || !std::isfinite(turn_cost_m_per_rad)) {
+    throw std::invalid_argument("RefineOptions: turn_cost_m_per_rad must be finite and >= 0");
+  }
+  if (!(rotation_trigger_move_m >= 0.0)) {
+    throw std::invalid_argument("RefineOptions: rotation_trigger_move_m must be >= 0");
+  }
+  if (rotation_starts < 1)
+    throw std::invalid_argument("RefineOptions: rotation_starts must be >= 1");
 }
 
 std::string Violation::ToString() const {
@@ -1326,16 +1337,23 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
 
 }  // namespace
 
+namespace internal {
+Result<PlacementSolution> RefineFixedYaw(const PlacementProblem& problem,
+                                         const RefineOptions& options, SolverKind kind) {
+  return RunRefine(problem, options, kind);
+}
+}  // namespace internal
+
 Result<PlacementSolution> Refine(const PlacementProblem& problem, const RefineOptions& options) {
-  return RunRefine(problem, options, options.solver);
+  return internal::RefineWithRotation(problem, options, options.solver);
 }
 Result<PlacementSolution> RefineWithCeres(const PlacementProblem& problem,
                                           const RefineOptions& options) {
-  return RunRefine(problem, options, SolverKind::kCeres);
+  return internal::RefineWithRotation(problem, options, SolverKind::kCeres);
 }
 Result<PlacementSolution> RefineWithIpopt(const PlacementProblem& problem,
                                           const RefineOptions& options) {
-  return RunRefine(problem, options, SolverKind::kIpopt);
+  return internal::RefineWithRotation(problem, options, SolverKind::kIpopt);
 }
 
 }  // namespace spatialcot::solvers

@@ -115,13 +115,26 @@ struct BuilderOptions {
   void Validate() const;
 };
 
+/// CPU time of the calling thread per step of a build, in milliseconds (for profiling; sums
+/// to about BuildSummary::cpu_ms).
+struct BuildStepTimes {
+  double work_ms = 0.0;       // working points (stride / voxels, unorganized neighbours)
+  double plane_ms = 0.0;      // support plane, heights, support hull
+  double normals_ms = 0.0;    // object candidates, normals
+  double segment_ms = 0.0;    // creases, components, growth, fragment merging, stacking splits
+  double objects_ms = 0.0;    // per-object geometry: point assignment, footprints, heights
+  double relations_ms = 0.0;  // on / directions / near, point_object
+};
+
 /// What a build did.
 struct BuildSummary {
   int n_points = 0;
   int n_valid = 0;
   int n_support_inliers = 0;
   int n_objects = 0;
-  double time_ms = 0.0;
+  double time_ms = 0.0;  // wall
+  double cpu_ms = 0.0;   // CPU time of the calling thread
+  BuildStepTimes steps;
   std::string message;
   std::string BriefReport() const;
 };
