@@ -1,10 +1,10 @@
-// The ray casting of sim/src/render.cc (Render, CastRayImpl, HitBox, HitCylinder, Shade), its
-// arithmetic kept expression for expression so that every pixel gets the same doubles; what
-// changes is which tests run. A test whose primitive cannot be on the pixel's ray is skipped:
-// an object whose bounding sphere's projection (with a margin of pixels) misses the pixel fails
-// sim's bounding-sphere test there, an edge band or a table top whose projection misses it is
-// not hit there. Skipping tests that find nothing leaves the first hit, and so the pixel, as it
-// was.
+// The ray casting of sim/src/render.cc (Render, CastRayImpl), with sim's own ray tests and shading
+// (sim/ray_primitives.h), the rest of its arithmetic kept expression for expression so that every
+// pixel gets the same doubles; what changes is which tests run. A test whose primitive cannot be on
+// the pixel's ray is skipped: an object whose bounding sphere's projection (with a margin of
+// pixels) misses the pixel fails sim's bounding-sphere test there, an edge band or a table top
+// whose projection misses it is not hit there. Skipping tests that find nothing leaves the first
+// hit, and so the pixel, as it was.
 #include "table_render.h"
 
 #include <algorithm>
@@ -14,103 +14,26 @@
 #include <optional>
 
 #include "spatialcot/sim/categories.h"
+#include "spatialcot/sim/ray_primitives.h"
 
 namespace spatialcot::datagen::internal {
 namespace {
 
-// sim/src/render.cc's constants.
-constexpr double kTableThicknessM = 0.04;
-constexpr double kEps = 1e-9;
-constexpr std::array<uint8_t, 3> kTableRgb{156, 118, 84};
-constexpr std::array<uint8_t, 3> kFloorRgb{112, 112, 118};
-constexpr std::array<uint8_t, 3> kBackgroundRgb{58, 60, 66};
-constexpr std::array<uint8_t, 3> kUnknownRgb{128, 128, 128};
+using sim::ray::HitBox;
+using sim::ray::HitCylinder;
+using sim::ray::InsidePolygon;
+using sim::ray::kBackgroundRgb;
+using sim::ray::kEps;
+using sim::ray::kFloorRgb;
+using sim::ray::kTableRgb;
+using sim::ray::kTableThicknessM;
+using sim::ray::kUnknownRgb;
+using sim::ray::LocalHit;
+using sim::ray::ShadeFactor;
 
 // Culling: tiles of pixels, and the margin around a projected bound (far more than rounding).
 constexpr int kTile = 16;
 constexpr double kMarginPx = 2.0;
-
-struct LocalHit {
-  double t = std::numeric_limits<double>::infinity();
-  Vector3 normal_L = Vector3::UnitZ();
-  bool top = false;
-};
-
-LocalHit HitBox(const Vector3& o, const Vector3& d, const Vector3& lo, const Vector3& hi) {
-  LocalHit hit;
-  double t_enter = -std::numeric_limits<double>::infinity();
-  double t_exit = std::numeric_limits<double>::infinity();
-  int enter_axis = -1;
-  double enter_sign = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(d[k]) < 1e-15) {
-      if (o[k] < lo[k] || o[k] > hi[k]) return hit;
-      continue;
-    }
-    double t1 = (lo[k] - o[k]) / d[k];
-    double t2 = (hi[k] - o[k]) / d[k];
-    double sign = -1.0;
-    if (t1 > t2) {
-      std::swap(t1, t2);
-      sign = 1.0;
-    }
-    if (t1 > t_enter) {
-      t_enter = t1;
-      enter_axis = k;
-      enter_sign = sign;
-    }
-    t_exit = std::min(t_exit, t2);
-  }
-  if (enter_axis < 0 || t_enter > t_exit || t_enter <= kEps) return hit;
-  hit.t = t_enter;
-  hit.normal_L = Vector3::Zero();
-  hit.normal_L[enter_axis] = enter_sign;
-  hit.top = enter_axis == 2 && enter_sign > 0;
-  return hit;
-}
-
-LocalHit HitCylinder(const Vector3& o, const Vector3& d, double r, double h) {
-  LocalHit hit;
-  const double a = d.x() * d.x() + d.y() * d.y();
-  if (a > 1e-15) {
-    const double b = 2.0 * (o.x() * d.x() + o.y() * d.y());
-    const double c = o.x() * o.x() + o.y() * o.y() - r * r;
-    const double disc = b * b - 4 * a * c;
-    if (disc >= 0.0) {
-      const double sq = std::sqrt(disc);
-      for (const double t : {(-b - sq) / (2 * a), (-b + sq) / (2 * a)}) {
-        if (t <= kEps || t >= hit.t) continue;
-        const double z = o.z() + t * d.z();
-        if (z < 0.0 || z > h) continue;
-        const Vector3 p = o + t * d;
-        hit.t = t;
-        hit.normal_L = Vector3(p.x(), p.y(), 0.0).normalized();
-        hit.top = false;
-        break;
-      }
-    }
-  }
-  if (std::abs(d.z()) > 1e-15) {
-    for (const double zc : {h, 0.0}) {
-      const double t = (zc - o.z()) / d.z();
-      if (t <= kEps || t >= hit.t) continue;
-      const Vector3 p = o + t * d;
-      if (p.x() * p.x() + p.y() * p.y() > r * r) continue;
-      hit.t = t;
-      hit.normal_L = Vector3(0.0, 0.0, zc > 0.0 ? 1.0 : -1.0);
-      hit.top = zc > 0.0;
-    }
-  }
-  return hit;
-}
-
-// sim's Shade(rgb, n, view) is RoundChannel(rgb[i] * ShadeFactor(n, view)) per channel.
-double ShadeFactor(const Vector3& n, const Vector3& view) {
-  static const Vector3 light = Vector3(-0.35, -0.45, 1.0).normalized();
-  const double diffuse = std::max(0.0, n.dot(light));
-  const double facing = std::max(0.0, -n.dot(view));
-  return std::min(1.0, 0.30 + 0.60 * diffuse + 0.15 * facing);
-}
 
 // static_cast<int>(std::floor(x)), without a call where |x| < 2^31 (the floor tiles near the
 // table; sim's expression for the rest).
@@ -118,18 +41,6 @@ inline int FloorToInt(double x) {
   if (!(std::abs(x) < 2147483647.0)) return static_cast<int>(std::floor(x));
   const int i = static_cast<int>(x);
   return static_cast<double>(i) > x ? i - 1 : i;
-}
-
-bool InsidePolygon(const Polygon2& poly, const Vector2& p) {
-  bool inside = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vector2& a = poly[i];
-    const Vector2& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  return inside;
 }
 
 // sim's per-object preparation (Prepared).
@@ -184,9 +95,9 @@ bool Overlaps(const PixelBox& b, int u0, int v0, int u1, int v1) {
 
 }  // namespace
 
-__attribute__((target_clones("avx2", "default"))) void ShadeRow(
-    const uint8_t* __restrict base, const double* __restrict factor, uint8_t* __restrict out,
-    size_t n) {
+__attribute__((target_clones("avx2", "default"))) void ShadeRow(const uint8_t* __restrict base,
+                                                                const double* __restrict factor,
+                                                                uint8_t* __restrict out, size_t n) {
   for (size_t j = 0; j < n; ++j) {
     // std::lround(x) for 0 <= x < 2^31: the integer part plus one from a fraction of at least
     // a half (x - trunc(x) is exact).
@@ -242,8 +153,9 @@ PixelRays::PixelRays(const PinholeCamera& camera, const std::vector<double>& u_p
 // Built also for AVX2 (chosen at run time where the processor has it): 4 divisions at a time
 // instead of 2. Divisions, square roots and sums are correctly rounded either way, and ISO C++
 // contracts nothing into FMAs: the same doubles.
-__attribute__((target_clones("avx2", "default"))) void PixelRays::Row(
-    int v, double* __restrict dx, double* __restrict dy, double* __restrict dz) const {
+__attribute__((target_clones("avx2", "default"))) void PixelRays::Row(int v, double* __restrict dx,
+                                                                      double* __restrict dy,
+                                                                      double* __restrict dz) const {
   const size_t r = static_cast<size_t>(v) * 3;
   const double ry = row_[r], ry1 = row_[r + 1], ry2 = row_[r + 2];
   const double l0 = last_[0], l1 = last_[1], l2 = last_[2];
