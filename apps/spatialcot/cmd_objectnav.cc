@@ -12,6 +12,7 @@
 #include "spatialcot/core/io.h"
 #include "spatialcot/planner/objectnav_eval.h"
 #include "spatialcot/planner/objectnav_loop.h"
+#include "spatialcot/planner/perception.h"
 #include "spatialcot/sim/house.h"
 #include "spatialcot/sim/house_episodes.h"
 
@@ -45,7 +46,7 @@ struct NavFlags {
     cmd->add_option("--houses", houses, "ProcTHOR houses (.jsonl / .jsonl.gz)")->required();
     cmd->add_option("--assets", assets, "asset-database.json (default: the repository's)");
     cmd->add_option("--perception", perception, "labels (semantic sensor) or geometric")
-        ->check(CLI::IsMember({"labels", "geometric"}));
+        ->check(CLI::IsMember(planner::PerceptionNames()));
     cmd->add_option("--image", image, "What the reasoner sees: annotated (set of marks) or plain")
         ->check(CLI::IsMember({"annotated", "plain"}));
     cmd->add_option("--max-steps", max_steps,
@@ -60,8 +61,7 @@ struct NavFlags {
 
   planner::NavLoopOptions Loop() const {
     planner::NavLoopOptions loop;
-    loop.perception =
-        perception == "labels" ? planner::Perception::kLabels : planner::Perception::kGeometric;
+    loop.perception = ValueOrFail(planner::ParsePerception(perception));
     loop.annotated_image = image == "annotated";
     loop.odometry_sigma_m = odometry_sigma_m;
     loop.odometry_sigma_rad = odometry_sigma_deg * 3.14159265358979323846 / 180.0;
@@ -182,7 +182,8 @@ void RegisterRun(CLI::App& app) {
   rn->add_option("--seed", f->seed, "Without --episodes-file: draw one episode with this seed");
   rn->add_option("--level", *level, "Without --episodes-file: its level")->check(CLI::Range(1, 4));
   rn->add_option("--method", *method, "ours, direct, no-layer, random, frontier, oracle");
-  rn->add_option("--noise", f->noise, "Noise sigma on the go-to points")->check(CLI::Range(0.0, 1.0));
+  rn->add_option("--noise", f->noise, "Noise sigma on the go-to points")
+      ->check(CLI::Range(0.0, 1.0));
   rn->add_option("--json", f->json_out, "Episode record with the step log")->required();
   rn->add_option("--frames", *frames, "Folder for the map and one PNG per reasoning step");
   rn->callback([f, index, level, method, frames] {
@@ -215,10 +216,11 @@ void RegisterRun(CLI::App& app) {
                   s.parsed_action.c_str(), s.outcome.c_str(),
                   s.planning.empty() ? "" : ("  [" + s.planning + "]").c_str());
     }
-    std::printf("%s: find the %s in %s, level %d: %d steps, %.2f m travelled (shortest %.2f m), "
-                "SPL %.3f, %d collisions. %s\n",
-                e.success ? "success" : "failure", e.target.c_str(), e.house.c_str(), e.level,
-                e.steps, e.path_length_m, e.shortest_m, e.spl, e.collisions, e.message.c_str());
+    std::printf(
+        "%s: find the %s in %s, level %d: %d steps, %.2f m travelled (shortest %.2f m), "
+        "SPL %.3f, %d collisions. %s\n",
+        e.success ? "success" : "failure", e.target.c_str(), e.house.c_str(), e.level, e.steps,
+        e.path_length_m, e.shortest_m, e.spl, e.collisions, e.message.c_str());
     if (!e.success) throw CommandFailed{1};
   });
 }

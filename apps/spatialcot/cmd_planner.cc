@@ -10,6 +10,7 @@
 #include "reasoner_flags.h"
 #include "spatialcot/core/io.h"
 #include "spatialcot/planner/eval.h"
+#include "spatialcot/planner/perception.h"
 #include "spatialcot/planner/tabletop_loop.h"
 #include "spatialcot/sim/generator.h"
 #include "spatialcot/vlm/heuristic.h"
@@ -69,7 +70,7 @@ void RegisterPlannerCommands(CLI::App& app) {
   et->add_option("--illustrate", ef->illustrate,
                  "Episodes per level drawn step by step in the report");
   et->add_option("--perception", ef->perception, "labels (sensor instance labels) or geometric")
-      ->check(CLI::IsMember({"labels", "geometric"}));
+      ->check(CLI::IsMember(planner::PerceptionNames()));
   et->add_option("--clearance", ef->clearance_m, "Clearance kept by the refiner, metres");
   et->add_flag("--no-progress", ef->no_progress, "No progress bar");
   et->add_option("--paraphrase", ef->paraphrase_seed,
@@ -92,8 +93,7 @@ void RegisterPlannerCommands(CLI::App& app) {
       const std::string name = refine ? "refine" : (rationale ? "rationale" : "direct");
       o.modes = {planner::EvalMode{name, rationale, refine, ef->noise}};
     }
-    o.perception =
-        ef->perception == "labels" ? planner::Perception::kLabels : planner::Perception::kGeometric;
+    o.perception = ValueOrFail(planner::ParsePerception(ef->perception));
     o.clearance_m = ef->clearance_m;
     o.progress = !ef->no_progress;
     o.paraphrase = ef->paraphrase_seed.has_value();
@@ -138,7 +138,7 @@ void RegisterPlannerCommands(CLI::App& app) {
   rt->add_option("--rationale", rf->rationale, "on|off")->check(CLI::IsMember({"on", "off"}));
   rt->add_option("--noise", rf->noise, "Noise sigma")->check(CLI::Range(0.0, 1.0));
   rt->add_option("--perception", rf->perception, "labels|geometric")
-      ->check(CLI::IsMember({"labels", "geometric"}));
+      ->check(CLI::IsMember(planner::PerceptionNames()));
   rt->add_option("--json", rf->json_out, "Episode record with the step log")->required();
   rt->add_option("--frames", *frames, "Folder for one PNG per step (observation with overlays)");
   rf->reasoner.Add(rt);
@@ -150,8 +150,7 @@ void RegisterPlannerCommands(CLI::App& app) {
     planner::LoopOptions lo;
     lo.refine = mode.refine;
     lo.rationale = mode.rationale;
-    lo.perception =
-        rf->perception == "labels" ? planner::Perception::kLabels : planner::Perception::kGeometric;
+    lo.perception = ValueOrFail(planner::ParsePerception(rf->perception));
     lo.keep_images = !frames->empty();
     const planner::EpisodeRecord e = planner::RunTabletopEpisode(task, *reasoner, lo);
     if (!frames->empty()) {

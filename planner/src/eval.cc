@@ -8,8 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "spatialcot/core/random.h"
 #include "report_util.h"
+#include "spatialcot/core/random.h"
 #include "spatialcot/planner/charts.h"
 #include "spatialcot/sim/generator.h"
 #include "spatialcot/vlm/instruction.h"
@@ -63,7 +63,7 @@ Json ConfigJson(const EvalOptions& options) {
   Json config = {{"episodes_per_level", options.episodes_per_level},
                  {"seed", options.seed},
                  {"levels", options.levels},
-                 {"perception", options.perception == Perception::kLabels ? "labels" : "geometric"},
+                 {"perception", PerceptionName(options.perception)},
                  {"clearance_m", options.clearance_m},
                  {"paraphrase", options.paraphrase}};
   if (options.paraphrase) config["paraphrase_seed"] = options.paraphrase_seed;
@@ -268,10 +268,9 @@ Result<EvalOptions> OptionsOfShard(const ShardBlock& b) {
     o.episodes_per_level = c.at("episodes_per_level").get<int>();
     o.seed = c.at("seed").get<uint64_t>();
     o.levels = c.at("levels").get<std::vector<int>>();
-    const std::string perception = c.at("perception").get<std::string>();
-    if (perception != "labels" && perception != "geometric")
-      return InvalidArgumentError("the shards' perception '" + perception + "' is unknown");
-    o.perception = perception == "labels" ? Perception::kLabels : Perception::kGeometric;
+    Result<Perception> perception = ParsePerception(c.at("perception").get<std::string>());
+    if (!perception.ok()) return perception.status().WithContext("the shards' options");
+    o.perception = *perception;
     o.clearance_m = c.at("clearance_m").get<double>();
     o.paraphrase = c.at("paraphrase").get<bool>();
     if (o.paraphrase) o.paraphrase_seed = c.at("paraphrase_seed").get<uint64_t>();

@@ -248,7 +248,7 @@ Json ShardJson(const ObjectNavEvalResult& result, const ObjectNavEvalOptions& op
   b.options = {
       {"houses", options.houses.string()},
       {"seed", options.seed},
-      {"perception", options.loop.perception == Perception::kLabels ? "labels" : "geometric"},
+      {"perception", PerceptionName(options.loop.perception)},
       {"levels", options.levels},
       {"annotated_image", options.loop.annotated_image},
       {"dg_cols", options.loop.dg_cols},
@@ -342,7 +342,7 @@ Json ToJson(const ObjectNavEvalResult& result, const ObjectNavEvalOptions& optio
   j["episodes"] = episodes;
   j["houses"] = options.houses.string();
   j["seed"] = options.seed;
-  j["perception"] = options.loop.perception == Perception::kLabels ? "labels" : "geometric";
+  j["perception"] = PerceptionName(options.loop.perception);
   if (options.shard) j["shard"] = ShardJson(result, options);
   j["seconds"] = result.seconds;
   return j;
@@ -400,10 +400,9 @@ Result<ObjectNavEvalOptions> OptionsOfShard(const ShardBlock& b) {
     o.houses = j.at("houses").get<std::string>();
     o.seed = j.at("seed").get<uint64_t>();
     o.loop.seed = o.seed;
-    const std::string perception = j.at("perception").get<std::string>();
-    if (perception != "labels" && perception != "geometric")
-      return InvalidArgumentError("the shards' perception '" + perception + "' is unknown");
-    o.loop.perception = perception == "labels" ? Perception::kLabels : Perception::kGeometric;
+    Result<Perception> perception = ParsePerception(j.at("perception").get<std::string>());
+    if (!perception.ok()) return perception.status().WithContext("the shards' options");
+    o.loop.perception = *perception;
     o.levels = j.at("levels").get<std::vector<int>>();
     o.loop.annotated_image = j.at("annotated_image").get<bool>();
     o.loop.dg_cols = j.at("dg_cols").get<int>();

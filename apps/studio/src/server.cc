@@ -1,8 +1,9 @@
 // The HTTP layer of the studio: routes to the API handlers, the event streams, the page's files,
 // request limits and errors as JSON. The only file that includes cpp-httplib.
+// clang-format off
 #include <Eigen/Core>  // before httplib.h: resolv.h's _res macro breaks Eigen
-
 #include <httplib.h>
+// clang-format on
 
 #include <atomic>
 #include <chrono>
@@ -13,6 +14,7 @@
 #include "api.h"
 #include "assets.h"
 #include "spatialcot/core/version.h"
+#include "spatialcot/planner/perception.h"
 #include "spatialcot/sim/generator.h"
 #include "spatialcot/studio/studio.h"
 
@@ -21,7 +23,8 @@ namespace spatialcot::studio {
 void StudioOptions::Validate() const {
   if (port < 0 || port > 65535) throw std::invalid_argument("studio: --port must be in 0..65535");
   if (host.empty()) throw std::invalid_argument("studio: --host is empty");
-  if (max_body_bytes < 1024) throw std::invalid_argument("studio: --max-body must be >= 1024 bytes");
+  if (max_body_bytes < 1024)
+    throw std::invalid_argument("studio: --max-body must be >= 1024 bytes");
   if (max_jobs < 1) throw std::invalid_argument("studio: --max-jobs must be >= 1");
   if (threads < 2) throw std::invalid_argument("studio: --threads must be >= 2");
   if (!(keep_finished_s >= 0.0) || max_finished_jobs < 1) {
@@ -42,15 +45,15 @@ Reply Info(const ApiContext& ctx) {
   }
   Json data = Json::array();
   for (const auto& root : ctx.folders.roots()) data.push_back(root.string());
-  return Reply::Ok(Json{{"version", Version()},
-                        {"families", families},
-                        {"reasoners", {"heuristic", "openai", "replay"}},
-                        {"solvers", {"auto", "fast", "ceres", "ipopt"}},
-                        {"perceptions", {"labels", "geometric"}},
-                        {"data", data},
-                        {"limits",
-                         {{"max_body_bytes", ctx.options.max_body_bytes},
-                          {"max_jobs", ctx.options.max_jobs}}}});
+  return Reply::Ok(
+      Json{{"version", Version()},
+           {"families", families},
+           {"reasoners", {"heuristic", "openai", "replay"}},
+           {"solvers", {"auto", "fast", "ceres", "ipopt"}},
+           {"perceptions", planner::PerceptionNames()},
+           {"data", data},
+           {"limits",
+            {{"max_body_bytes", ctx.options.max_body_bytes}, {"max_jobs", ctx.options.max_jobs}}}});
 }
 
 Reply ListFiles(const ApiContext& ctx, const std::string& ending) {
@@ -206,7 +209,9 @@ struct Studio::Impl {
 
   void Routes() {
     server.set_payload_max_length(options.max_body_bytes);
-    server.new_task_queue = [this] { return new httplib::ThreadPool(static_cast<size_t>(options.threads)); };
+    server.new_task_queue = [this] {
+      return new httplib::ThreadPool(static_cast<size_t>(options.threads));
+    };
     server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
       if (!res.body.empty()) return;
       std::string message = res.status == 404   ? "no such route"
@@ -214,22 +219,28 @@ struct Studio::Impl {
                                                 : "the request was refused";
       Send(res, Reply::Error(res.status, ErrorCodeOfHttpStatus(res.status), message));
     });
-    server.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-      std::string what = "unknown error";
-      try {
-        std::rethrow_exception(ep);
-      } catch (const std::exception& e) {
-        what = e.what();
-      } catch (...) {
-      }
-      Send(res, Reply::Error(500, "internal", what));
+    server.set_exception_handler(
+        [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+          std::string what = "unknown error";
+          try {
+            std::rethrow_exception(ep);
+          } catch (const std::exception& e) {
+            what = e.what();
+          } catch (...) {
+          }
+          Send(res, Reply::Error(500, "internal", what));
+        });
+
+    server.Get("/", [this](const httplib::Request&, httplib::Response& res) {
+      ServeFile("index.html", res);
     });
-
-    server.Get("/", [this](const httplib::Request&, httplib::Response& res) { ServeFile("index.html", res); });
     server.Get(R"(/([A-Za-z0-9_\-]+\.(html|js|css)))",
-               [this](const httplib::Request& req, httplib::Response& res) { ServeFile(req.matches[1], res); });
+               [this](const httplib::Request& req, httplib::Response& res) {
+                 ServeFile(req.matches[1], res);
+               });
 
-    server.Get("/api/info", [this](const httplib::Request&, httplib::Response& res) { Send(res, Info(ctx)); });
+    server.Get("/api/info",
+               [this](const httplib::Request&, httplib::Response& res) { Send(res, Info(ctx)); });
     server.Get("/api/files", [this](const httplib::Request& req, httplib::Response& res) {
       Send(res, ListFiles(ctx, req.has_param("ext") ? req.get_param_value("ext") : ".json"));
     });
@@ -276,7 +287,8 @@ StudioOptions Validated(StudioOptions o) {
 
 }  // namespace
 
-Studio::Studio(StudioOptions options) : impl_(std::make_unique<Impl>(Validated(std::move(options)))) {
+Studio::Studio(StudioOptions options)
+    : impl_(std::make_unique<Impl>(Validated(std::move(options)))) {
   impl_->Routes();
 }
 

@@ -17,14 +17,12 @@ namespace {
 
 Reply ParsePerception(const Json& body, planner::Perception* out) {
   STUDIO_ASSIGN_OR_REPLY(const std::string name, StringField(body, "perception", "labels"));
-  if (name == "labels") {
-    *out = planner::Perception::kLabels;
-  } else if (name == "geometric") {
-    *out = planner::Perception::kGeometric;
-  } else {
+  Result<planner::Perception> perception = planner::ParsePerception(name);
+  if (!perception.ok()) {
     return Reply::Error(400, "invalid_argument",
-                        "field 'perception': '" + name + "' (labels or geometric)");
+                        "field 'perception': " + perception.status().message());
   }
+  *out = *perception;
   return Reply::Ok(Json::object());
 }
 
@@ -127,7 +125,8 @@ Reply TableTask(const ApiContext& ctx, const Json& body) {
     return Reply::Error(400, "invalid_argument", "field 'level': must be 1..4");
   }
   const std::vector<std::string>& families = sim::TaskFamilies();
-  if (!o.family.empty() && std::find(families.begin(), families.end(), o.family) == families.end()) {
+  if (!o.family.empty() &&
+      std::find(families.begin(), families.end(), o.family) == families.end()) {
     std::string known;
     for (const std::string& f : families) known += (known.empty() ? "" : ", ") + f;
     return Reply::Error(404, "not_found", "unknown task family '" + o.family + "' (" + known + ")");
@@ -201,7 +200,8 @@ Reply TableRun(const ApiContext& ctx, const Json& body) {
                                {"scene", spatialcot::ToJson(task.scene)}});
           StepStream stream(j);
           loop.observer = &stream;
-          const planner::EpisodeRecord e = planner::RunTabletopEpisode(task, *shared_reasoner, loop);
+          const planner::EpisodeRecord e =
+              planner::RunTabletopEpisode(task, *shared_reasoner, loop);
           // The record's own fields (success, moves, goal, ...) and the whole record with its log.
           Json done = planner::ToJson(e, /*with_log=*/false);
           done["episode"] = planner::ToJson(e);

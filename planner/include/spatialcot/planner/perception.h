@@ -27,6 +27,29 @@ enum class Perception {
   kGeometric,  // the geometric pipeline, labels used only for categories
 };
 
+/// Every Perception, in the order of the enum.
+inline constexpr Perception kPerceptions[] = {Perception::kLabels, Perception::kGeometric};
+
+/// The perception's name on command lines, in JSON and in reports: "labels" or "geometric".
+inline std::string PerceptionName(Perception perception) {
+  return perception == Perception::kLabels ? "labels" : "geometric";
+}
+
+/// The perception of that name; kInvalidArgument naming the known ones otherwise.
+inline Result<Perception> ParsePerception(const std::string& name) {
+  for (const Perception p : kPerceptions) {
+    if (PerceptionName(p) == name) return p;
+  }
+  return InvalidArgumentError("perception '" + name + "' is unknown (labels or geometric)");
+}
+
+/// The names of every Perception (for a command line's choices).
+inline std::vector<std::string> PerceptionNames() {
+  std::vector<std::string> names;
+  for (const Perception p : kPerceptions) names.push_back(PerceptionName(p));
+  return names;
+}
+
 /// Expresses every valid point of `cloud_C` (camera frame) in the frame T of X_TC. Points lower
 /// than min_z_T (e.g. the floor below a table whose top is z = 0 in T) become invalid (NaN), so
 /// the support found is the table, not the floor.
