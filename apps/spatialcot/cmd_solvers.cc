@@ -37,7 +37,7 @@ void RunPath(const PathArgs& args) {
       ValueOrFail(solvers::ReadMovingAiScenario(args.scen_path));
   if (args.limit > 0 && static_cast<int>(queries.size()) > args.limit) queries.resize(args.limit);
   solvers::PathOptions options;
-  options.planner = args.planner;
+  options.planner = ValueOrFail(solvers::ParsePathPlanner(args.planner), 2);
   options.time_limit_s = args.time_limit_s;
   options.robot_radius_m = args.robot_radius;
   options.seed = args.seed;

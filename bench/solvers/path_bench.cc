@@ -104,7 +104,7 @@ PathOptions ConfigOptions(const std::string& config, double time_limit_s, double
   o.time_limit_s = time_limit_s;
   if (sampling_fraction >= 0.0) o.sampling_time_fraction = sampling_fraction;
   if (config == "grid") {
-    o.planner = "grid";
+    o.planner = PathPlanner::kGrid;
   } else if (config == "sampling") {
     o.seed_with_grid_path = false;
   } else if (config == "seeded-only") {

@@ -62,10 +62,20 @@ std::string PathStatusName(PathStatus status) {
   return "unknown";
 }
 
+std::string PathPlannerName(PathPlanner planner) {
+  return planner == PathPlanner::kGrid ? "grid" : "ompl";
+}
+
+Result<PathPlanner> ParsePathPlanner(const std::string& name) {
+  for (const PathPlanner p : {PathPlanner::kOmpl, PathPlanner::kGrid}) {
+    if (PathPlannerName(p) == name) return p;
+  }
+  return InvalidArgumentError("planner '" + name + "' is unknown (ompl or grid)");
+}
+
 void PathOptions::Validate() const {
-  if (planner != "ompl" && planner != "grid") {
-    throw std::invalid_argument("PathOptions: planner must be 'ompl' or 'grid', got '" + planner +
-                                "'");
+  if (planner != PathPlanner::kOmpl && planner != PathPlanner::kGrid) {
+    throw std::invalid_argument("PathOptions: planner is not a PathPlanner");
   }
   if (!(robot_radius_m >= 0.0) || !std::isfinite(robot_radius_m)) {
     throw std::invalid_argument("PathOptions: robot_radius_m must be finite and >= 0");
@@ -91,7 +101,7 @@ void PathOptions::Validate() const {
   }
   if (!(check_resolution_m > 0.0))
     throw std::invalid_argument("PathOptions: check_resolution_m must be > 0");
-  if (reeds_shepp && planner == "grid") {
+  if (reeds_shepp && planner == PathPlanner::kGrid) {
     throw std::invalid_argument("PathOptions: reeds_shepp needs planner 'ompl'");
   }
 }
@@ -130,7 +140,7 @@ PathResult PlanPath(const OccupancyGrid& grid, const Vector2& start, const Vecto
                      std::to_string(radius) + " m)";
     return finish(result);
   }
-  if (options.planner == "grid") return finish(GridPath(inflated, field, start, goal));
+  if (options.planner == PathPlanner::kGrid) return finish(GridPath(inflated, field, start, goal));
 
   const double grid_length = field.Distance(sc) + (start - grid.CellCenter(sc)).norm() +
                              (goal - grid.CellCenter(gc)).norm();

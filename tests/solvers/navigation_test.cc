@@ -103,7 +103,7 @@ TEST(GridPlanner, MatchesEveryOptimalLength) {
     ASSERT_TRUE(queries.ok()) << queries.status();
     ASSERT_FALSE(queries->empty());
     PathOptions o;
-    o.planner = "grid";
+    o.planner = PathPlanner::kGrid;
     int checked = 0;
     for (const auto& q : *queries) {
       const PathResult r = PlanPath(*grid, grid->CellCenter(q.start), grid->CellCenter(q.goal), o);

@@ -59,7 +59,7 @@ std::vector<Vector2> NavEpisode::PlanOnMap(const Vector2& p_F, std::string& how,
   const auto t0 = std::chrono::steady_clock::now();
   const solvers::OccupancyGrid grid = PlanningGrid();
   solvers::PathOptions path;
-  path.planner = "ompl";
+  path.planner = solvers::PathPlanner::kOmpl;
   path.robot_radius_m = motion.planning_clearance_m();
   path.time_limit_s = options_.path_time_limit_s;
   // The grid path shortened by OMPL's simplifier alone: deterministic (BIT*'s share depends on

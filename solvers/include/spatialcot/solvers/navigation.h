@@ -108,9 +108,18 @@ enum class PathMethod {
 };
 std::string PathMethodName(PathMethod method);
 
+/// Which planner answers a path query.
+enum class PathPlanner {
+  kOmpl,  ///< continuous: OMPL (see PathMethod for how)
+  kGrid,  ///< the exact 8-connected grid path through cell centres
+};
+/// "ompl" or "grid": the name on the command line and in JSON.
+std::string PathPlannerName(PathPlanner planner);
+/// The planner of that name; kInvalidArgument naming the known ones otherwise.
+Result<PathPlanner> ParsePathPlanner(const std::string& name);
+
 struct PathOptions {
-  /// "ompl" (continuous, OMPL) or "grid" (exact grid path through cell centres).
-  std::string planner = "ompl";
+  PathPlanner planner = PathPlanner::kOmpl;
   /// Disc robot radius; blocked cells are kept at least this far from the robot's centre.
   double robot_radius_m = 0.0;
   /// Car-like robot (OMPL Reeds-Shepp state space, heading free at start and goal).
