@@ -6,9 +6,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# PCL: scenegraph only.
-find_package(PCL 1.12 REQUIRED COMPONENTS common io segmentation search kdtree filters
-             sample_consensus features surface)
+# PCL: scenegraph only, for what it uses: point types (common), the PLY reader (io) and the
+# kd-tree of unorganized clouds (kdtree). Its segmentation, features and surface blocks were
+# measured against the builder's own steps and lost on the real scans (docs/scenegraph.md, "PCL's
+# building blocks"); bench/scenegraph asks for them for that benchmark alone.
+find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree)
 # CGAL 5.5 is header-only; Release avoids its debug warning.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
