@@ -10,6 +10,9 @@ spatialcot_add_module(solvers SOURCES
   src/placement_fast.cc
   src/placement_ipopt.cc
   src/placement_json.cc
+  src/placement_se2.cc
+  src/placement_se2_model.cc
+  src/placement_se2_solvers.cc
   src/sequencer.cc
   src/placement_generator.cc
 )

@@ -110,6 +110,8 @@ void RunPath(const PathArgs& args) {
 struct RefineArgs {
   std::string problem_path;
   std::string solver = "auto";
+  std::string rotation = "auto";
+  std::string rotation_solver = "auto";
   std::string json_out;
   uint64_t seed = 1;
 };
@@ -202,6 +204,8 @@ void RunRefineBatch(const RefineArgs& args, const solvers::RefineOptions& option
 void RunRefine(const RefineArgs& args) {
   solvers::RefineOptions options;
   options.solver = ValueOrFail(solvers::ParseSolverKind(args.solver));
+  options.rotation = ValueOrFail(solvers::ParseRotationMode(args.rotation));
+  options.rotation_solver = ValueOrFail(solvers::ParseSolverKind(args.rotation_solver));
   options.seed = args.seed;
   if (IsJsonLines(args.problem_path)) {
     RunRefineBatch(args, options);
@@ -255,6 +259,13 @@ void RegisterSolverCommands(CLI::App& app) {
       ->required();
   refine->add_option("--solver", refine_args->solver, "auto (default), fast, ceres or ipopt")
       ->check(CLI::IsMember({"ceres", "ipopt", "auto", "fast"}));
+  refine->add_option("--rotation", refine_args->rotation,
+                     "auto (default: turn when the fixed-yaw answer fails or moves far), fixed "
+                     "or allowed (docs/solvers.md, Rotation)")
+      ->check(CLI::IsMember({"auto", "fixed", "allowed"}));
+  refine->add_option("--rotation-solver", refine_args->rotation_solver,
+                     "Solver of the turning refinement: auto (Ceres, then Ipopt), ceres or ipopt")
+      ->check(CLI::IsMember({"auto", "ceres", "ipopt"}));
   refine->add_option("--seed", refine_args->seed, "Seed of the restarts");
   refine->add_option("--json", refine_args->json_out,
                      "Output JSON (JSON Lines for a batch; - for standard output)")

@@ -9,3 +9,7 @@ spatialcot_set_warnings(solvers_path_bench)
 add_executable(solvers_sequencer_bench sequencer_bench.cc)
 target_link_libraries(solvers_sequencer_bench PRIVATE spatialcot::solvers)
 spatialcot_set_warnings(solvers_sequencer_bench)
+
+add_executable(solvers_rotation_bench rotation_bench.cc)
+target_link_libraries(solvers_rotation_bench PRIVATE spatialcot::solvers)
+spatialcot_set_warnings(solvers_rotation_bench)

@@ -7,6 +7,8 @@
 //                   [--subset slsqp_results.jsonl] (only the problems SLSQP solved)
 //                   [--repeat N] (solve each problem N times: profiling)
 //                   [--dump problems.jsonl] [--check-slsqp slsqp_results.jsonl]
+//                   [--rotation auto|fixed|allowed] (RefineOptions::rotation; default auto)
+//                   [--rotation-solver auto|ceres|ipopt] (RefineOptions::rotation_solver)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -66,7 +68,10 @@ GeneratedPlacementProblem MakeProblem(int size, int i, uint64_t seed) {
 
 struct Stats {
   int feasible_problems = 0, solved_exact = 0, infeasible_problems = 0, infeasible_reported = 0;
-  int wrong = 0;  // reported feasible but failing the exact check (must stay 0)
+  int wrong = 0;   // reported feasible but failing the exact check (must stay 0)
+  int turned = 0;  // answers that turn some object
+  // Infeasible-by-construction problems (at their yaws) solved exactly by turning.
+  int infeasible_turned = 0;
   std::vector<double> times_feasible;
   // Mean distance of the movable objects from their candidates, per exactly solved problem.
   std::vector<double> moved_m;
@@ -101,6 +106,8 @@ int main(int argc, char** argv) {
   int repeat = 1;          // solves per problem (profiling; the time reported is per solve)
   std::string subset;      // solve only the (size, index) pairs listed in this JSON-lines file
   std::string set_filter;  // "normal" / "hard" / "" (both)
+  std::string rotation = "auto";
+  std::string rotation_solver = "auto";
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto next = [&]() -> std::string { return a + 1 < argc ? argv[++a] : ""; };
@@ -123,6 +130,10 @@ int main(int argc, char** argv) {
       verbose = true;
     } else if (arg == "--set") {
       set_filter = next();
+    } else if (arg == "--rotation") {
+      rotation = next();
+    } else if (arg == "--rotation-solver") {
+      rotation_solver = next();
     } else if (arg == "--check-slsqp") {
       check_slsqp = next();
     } else {
@@ -195,14 +206,17 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "| solver | objects | set | feasible problems | exactly feasible | infeasible problems | "
-      "reported infeasible | wrong | median CPU ms | p90 CPU ms | max CPU ms | mean moved mm |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "reported infeasible | wrong | median CPU ms | p90 CPU ms | max CPU ms | mean moved mm | "
+      "turned answers | infeasible at their yaws, solved turned |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& solver : solvers) {
     RefineOptions options;
     // "auto-nofast": the previous auto pipeline (Ceres, construction, Ipopt) for comparison.
     const bool nofast = solver == "auto-nofast";
     options.solver = ParseSolverKind(nofast ? "auto" : solver).value();
     options.fast_stage = !nofast;
+    options.rotation = ParseRotationMode(rotation).value();
+    options.rotation_solver = ParseSolverKind(rotation_solver).value();
     for (int size : sizes) {
       Stats by_set[2];
       for (int i = 0; i < count; ++i) {
@@ -219,6 +233,8 @@ int main(int argc, char** argv) {
         const bool claims = r.ok();
         const bool exact = claims && CheckPlacement(g.problem, r->poses).empty();
         if (claims && !exact) ++s.wrong;
+        if (claims && r->summary.turned_objects > 0) ++s.turned;
+        if (!g.feasible && exact) ++s.infeasible_turned;
         if (verbose) {
           std::fprintf(stderr, "%s %d #%d %s %.3f ms: %s\n", solver.c_str(), size, i,
                        g.feasible ? "feasible" : "infeasible", ms,
@@ -238,12 +254,14 @@ int main(int argc, char** argv) {
       }
       for (int set = 0; set < 2; ++set) {
         const Stats& s = by_set[set];
-        std::printf("| %s | %d | %s | %d | %.1f %% | %d | %d | %d | %.3f | %.3f | %.2f | %.1f |\n",
-                    solver.c_str(), size, set ? "hard" : "normal", s.feasible_problems,
-                    100.0 * s.solved_exact / std::max(1, s.feasible_problems),
-                    s.infeasible_problems, s.infeasible_reported, s.wrong,
-                    Percentile(s.times_feasible, 0.5), Percentile(s.times_feasible, 0.9),
-                    Percentile(s.times_feasible, 1.0), 1e3 * Mean(s.moved_m));
+        std::printf(
+            "| %s | %d | %s | %d | %.1f %% | %d | %d | %d | %.3f | %.3f | %.2f | %.1f | %d | %d "
+            "|\n",
+            solver.c_str(), size, set ? "hard" : "normal", s.feasible_problems,
+            100.0 * s.solved_exact / std::max(1, s.feasible_problems), s.infeasible_problems,
+            s.infeasible_reported, s.wrong, Percentile(s.times_feasible, 0.5),
+            Percentile(s.times_feasible, 0.9), Percentile(s.times_feasible, 1.0),
+            1e3 * Mean(s.moved_m), s.turned, s.infeasible_turned);
         std::fflush(stdout);
       }
     }

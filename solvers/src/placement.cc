@@ -1106,7 +1106,9 @@ double MaxViolation(const PlacementProblem& problem, const std::vector<Pose2>& p
 namespace {
 
 // Reasons a problem is infeasible that can be seen without solving. Empty when none.
-std::string ObviousInfeasibility(const PlacementProblem& problem, const internal::Model& model) {
+// `at_any_yaw`: only the reasons that no turn changes (the fits-at-its-yaw check left out).
+std::string ObviousInfeasibility(const PlacementProblem& problem, const internal::Model& model,
+                                 bool at_any_yaw = false) {
   // (A string stream is only built for a message: constructing one costs more than the checks.)
   const double region_area = std::abs(SignedArea(problem.region));
   double area = 0.0;
@@ -1119,7 +1121,7 @@ std::string ObviousInfeasibility(const PlacementProblem& problem, const internal
   }
   const auto [lo, hi] = PolygonBounds(problem.region);
   for (const auto& info : model.objs) {
-    if (!info.movable) continue;
+    if (!info.movable || at_any_yaw) continue;
     if (2 * info.half_aabb.x() > hi.x() - lo.x() + 1e-12 ||
         2 * info.half_aabb.y() > hi.y() - lo.y() + 1e-12) {
       std::ostringstream os;
@@ -1338,6 +1340,12 @@ Result<PlacementSolution> RunRefine(const PlacementProblem& problem, const Refin
 }  // namespace
 
 namespace internal {
+std::string RotationInvariantInfeasibility(const PlacementProblem& problem) {
+  const auto model = BuildModel(problem);
+  if (!model.ok()) return model.status().message();
+  return ObviousInfeasibility(problem, *model, /*at_any_yaw=*/true);
+}
+
 Result<PlacementSolution> RefineFixedYaw(const PlacementProblem& problem,
                                          const RefineOptions& options, SolverKind kind) {
   return RunRefine(problem, options, kind);

@@ -199,4 +199,151 @@ GeneratedPlacementProblem GeneratePlacementProblem(const PlacementGeneratorOptio
   return out;
 }
 
+std::string RotationProblemKindName(RotationProblemKind kind) {
+  switch (kind) {
+    case RotationProblemKind::kTurned:
+      return "turned";
+    case RotationProblemKind::kShelf:
+      return "shelf";
+    case RotationProblemKind::kDiagonal:
+      return "diagonal";
+  }
+  return "?";
+}
+
+namespace {
+
+Polygon2 CentredRectangle(double w, double d) {
+  return {{-w / 2, -d / 2}, {w / 2, -d / 2}, {w / 2, d / 2}, {-w / 2, d / 2}};
+}
+
+// A candidate a few centimetres off the ground truth, at the given yaw.
+Pose2 OffsetCandidate(const Pose2& truth, double yaw, double max_offset_m, RandomGenerator& rng) {
+  const double r = rng.Uniform(0.0, max_offset_m), t = rng.Uniform(-M_PI, M_PI);
+  return {truth.x + r * std::cos(t), truth.y + r * std::sin(t), yaw};
+}
+
+// Elongated cells (about 2:1) of a table, one object each; 1-2 movable boxes proposed a quarter
+// turn off their ground-truth yaw, 40 % of the rest fixed.
+void MakeTurned(int n, RandomGenerator& rng, GeneratedPlacementProblem* out) {
+  PlacementProblem& pb = out->problem;
+  const double W = rng.Uniform(1.0, 1.6), D = rng.Uniform(0.6, 1.0);
+  pb.region = CentredRectangle(W, D);
+  const int rows = std::max(1, static_cast<int>(std::lround(std::sqrt(2.0 * D * n / W))));
+  const int cols = (n + rows - 1) / rows;
+  const double cw = W / cols, ch = D / rows, pad = 0.5 * pb.clearance_m + 1e-3;
+  std::vector<int> cells(rows * cols);
+  for (size_t i = 0; i < cells.size(); ++i) cells[i] = static_cast<int>(i);
+  rng.Shuffle(cells);
+  const int turned = n >= 10 ? 2 : 1;
+  for (int i = 0; i < n; ++i) {
+    PlacementObject o;
+    o.id = "obj_" + std::to_string(i);
+    const bool disc = i >= turned && rng.Bernoulli(0.2);
+    const double len = rng.Uniform(0.9, 0.97) * (cw - 2 * pad);
+    const double wid = rng.Uniform(0.7, 0.95) * (ch - 2 * pad);
+    o.footprint = disc ? Footprint::Disc(std::min(len, wid)) : Footprint::Box(len, wid);
+    const Vector2 ext = disc ? Vector2::Constant(std::min(len, wid)) : Vector2(len, wid);
+    const int cell = cells[i];
+    const double x0 = -W / 2 + (cell % cols) * cw, y0 = -D / 2 + (cell / cols) * ch;
+    Pose2 truth;
+    truth.x = rng.Uniform(x0 + pad + ext.x() / 2, x0 + cw - pad - ext.x() / 2 + 1e-12);
+    truth.y = rng.Uniform(y0 + pad + ext.y() / 2, y0 + ch - pad - ext.y() / 2 + 1e-12);
+    o.movable = i < turned || !rng.Bernoulli(0.4);
+    const double yaw = i < turned ? M_PI / 2 + rng.Uniform(-0.1, 0.1) : 0.0;
+    o.current_pose = truth;
+    o.candidate_pose = o.movable ? OffsetCandidate(truth, yaw, 0.02, rng) : truth;
+    out->ground_truth.push_back(truth);
+    pb.objects.push_back(o);
+  }
+}
+
+// A narrow shelf: its long object proposed across it (it only fits along), small ones beside.
+void MakeShelf(int n, RandomGenerator& rng, GeneratedPlacementProblem* out) {
+  PlacementProblem& pb = out->problem;
+  const double W = rng.Uniform(0.6, 1.0), D = rng.Uniform(0.15, 0.3);
+  pb.region = CentredRectangle(W, D);
+  const double gap = pb.clearance_m + 2e-3;
+  std::vector<double> lengths;
+  std::vector<Footprint> fps;
+  const double L = rng.Uniform(1.3 * D, std::max(1.3 * D, 0.5 * W));
+  fps.push_back(Footprint::Box(L, rng.Uniform(0.3, 0.7) * D));
+  lengths.push_back(L);
+  double total = L + gap;
+  for (int i = 1; i < n; ++i) {
+    const double s = rng.Uniform(0.4, 0.8) * D;
+    if (total + s + gap > 0.95 * W) break;
+    fps.push_back(rng.Bernoulli(0.5) ? Footprint::Disc(s) : Footprint::Box(s, s));
+    lengths.push_back(s);
+    total += s + gap;
+  }
+  // Left to right in a shuffled order with the slack spread at random between them.
+  std::vector<int> order(fps.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  rng.Shuffle(order);
+  double slack = W - total, x = -W / 2;
+  std::vector<Pose2> truth(fps.size());
+  for (int k : order) {
+    const double take = rng.Uniform(0.0, slack / 2);
+    slack -= take;
+    x += take + gap / 2;
+    const double half_d =
+        0.5 * (fps[k].shape == ShapeType::kCylinder ? fps[k].size_m.x() : fps[k].size_m.y());
+    truth[k] = {x + lengths[k] / 2, rng.Uniform(-D / 2 + half_d, D / 2 - half_d + 1e-12), 0.0};
+    x += lengths[k] + gap / 2;
+  }
+  for (size_t k = 0; k < fps.size(); ++k) {
+    PlacementObject o;
+    o.id = k == 0 ? "long_0" : "obj_" + std::to_string(k);
+    o.footprint = fps[k];
+    o.current_pose = truth[k];
+    const double yaw = k == 0 ? M_PI / 2 + rng.Uniform(-0.15, 0.15) : 0.0;
+    o.candidate_pose = OffsetCandidate(truth[k], yaw, 0.02, rng);
+    out->ground_truth.push_back(truth[k]);
+    pb.objects.push_back(o);
+  }
+}
+
+// A tray and a long thin object (a knife, a ruler) longer than both sides: it fits diagonally.
+void MakeDiagonal(RandomGenerator& rng, GeneratedPlacementProblem* out) {
+  PlacementProblem& pb = out->problem;
+  const double W = rng.Uniform(0.3, 0.6), D = rng.Uniform(0.6, 0.9) * W;
+  pb.region = CentredRectangle(W, D);
+  const double S = rng.Uniform(0.015, 0.04);
+  const double th = std::atan2(D, W), c = std::cos(th), s = std::sin(th);
+  const double l_max = std::min((W - S * s) / c, (D - S * c) / s);
+  const double L = rng.Uniform(std::min(1.02 * W, 0.97 * l_max), 0.97 * l_max);
+  PlacementObject o;
+  o.id = "long_0";
+  o.footprint = Footprint::Box(L, S);
+  const Pose2 truth{0.0, 0.0, th};
+  o.current_pose = {0.0, 0.0, 0.0};
+  o.candidate_pose = OffsetCandidate(truth, rng.Uniform(-0.1, 0.1), 0.02, rng);
+  out->ground_truth.push_back(truth);
+  pb.objects.push_back(o);
+}
+
+}  // namespace
+
+GeneratedPlacementProblem GenerateRotationProblem(RotationProblemKind kind, int num_objects,
+                                                  RandomGenerator& rng) {
+  if (num_objects < 1) {
+    throw std::invalid_argument("GenerateRotationProblem: num_objects must be >= 1");
+  }
+  GeneratedPlacementProblem out;
+  out.problem.clearance_m = 0.01;
+  switch (kind) {
+    case RotationProblemKind::kTurned:
+      MakeTurned(num_objects, rng, &out);
+      break;
+    case RotationProblemKind::kShelf:
+      MakeShelf(num_objects, rng, &out);
+      break;
+    case RotationProblemKind::kDiagonal:
+      MakeDiagonal(rng, &out);
+      break;
+  }
+  return out;
+}
+
 }  // namespace spatialcot::solvers

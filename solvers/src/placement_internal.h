@@ -127,6 +127,17 @@ bool ProjectFeasible(const Model& model, std::vector<Vector2>* p, const RefineOp
 bool GreedyConstruct(const Model& model, std::vector<Vector2>* p, const RefineOptions& options,
                      RandomGenerator& rng, double shuffle, double step_m, SolveStats* stats);
 
+/// The fixed-yaw refinement (placement.cc): every object at its candidate yaw.
+Result<PlacementSolution> RefineFixedYaw(const PlacementProblem& problem,
+                                         const RefineOptions& options, SolverKind kind);
+/// The reasons seen without solving that no turn can change (area, contradictory orderings, near
+/// bounds; placement.cc); empty when none.
+std::string RotationInvariantInfeasibility(const PlacementProblem& problem);
+/// The refinement with RefineOptions::rotation applied (placement_se2.cc): kFixed is
+/// RefineFixedYaw, kAllowed / kAuto add the SE(2) refinement.
+Result<PlacementSolution> RefineWithRotation(const PlacementProblem& problem,
+                                             const RefineOptions& options, SolverKind kind);
+
 /// Largest violation (exact check) of the layout.
 double MaxViolation(const PlacementProblem& problem, const std::vector<Pose2>& poses,
                     double tolerance_m, std::string* worst = nullptr);

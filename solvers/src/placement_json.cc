@@ -49,6 +49,7 @@ Json ToJson(const PlacementProblem& problem) {
     jo["current_pose"] = PoseJson(o.current_pose);
     jo["candidate_pose"] = PoseJson(o.candidate_pose);
     jo["movable"] = o.movable;
+    if (!o.may_turn) jo["may_turn"] = false;
     objs.push_back(jo);
   }
   j["objects"] = objs;
@@ -109,6 +110,11 @@ Result<PlacementProblem> PlacementProblemFromJson(const Json& j) {
         return InvalidArgumentError(where + ".movable: expected a boolean");
       o.movable = jo["movable"].get<bool>();
     }
+    if (jo.contains("may_turn")) {
+      if (!jo["may_turn"].is_boolean())
+        return InvalidArgumentError(where + ".may_turn: expected a boolean");
+      o.may_turn = jo["may_turn"].get<bool>();
+    }
     p.objects.push_back(o);
   }
   if (j.contains("constraints")) {
@@ -124,10 +130,11 @@ Result<PlacementProblem> PlacementProblemFromJson(const Json& j) {
 }
 
 Json ToJson(const RefineSummary& s) {
-  return {{"feasible", s.feasible},       {"max_violation_m", s.max_violation_m},
-          {"iterations", s.iterations},   {"restarts", s.restarts},
-          {"time_ms", s.time_ms},         {"solver_used", s.solver_used},
-          {"termination", s.termination}, {"message", s.message}};
+  return {{"feasible", s.feasible},         {"max_violation_m", s.max_violation_m},
+          {"iterations", s.iterations},     {"restarts", s.restarts},
+          {"time_ms", s.time_ms},           {"solver_used", s.solver_used},
+          {"termination", s.termination},   {"message", s.message},
+          {"max_turn_rad", s.max_turn_rad}, {"turned_objects", s.turned_objects}};
 }
 
 Json ToJson(const PlacementSolution& solution, const PlacementProblem& problem) {
@@ -141,6 +148,8 @@ Json ToJson(const PlacementSolution& solution, const PlacementProblem& problem) 
     const Pose2& ref = problem.objects[k].movable ? problem.objects[k].candidate_pose
                                                   : problem.objects[k].current_pose;
     jp["moved_from_candidate_m"] = (solution.poses[k].p() - ref.p()).norm();
+    jp["turned_from_candidate_rad"] =
+        std::remainder(solution.poses[k].yaw_rad - ref.yaw_rad, 2 * M_PI);
     poses.push_back(jp);
   }
   j["poses"] = poses;

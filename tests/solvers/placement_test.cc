@@ -116,6 +116,7 @@ TEST(Refine, ReportsInfeasibleWithReason) {
   }
   RefineOptions o;
   o.max_restarts = 2;
+  o.rotation = RotationMode::kFixed;  // turned, they fit (rotation_test.cc)
   r = Refine(p, o);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInfeasible);
@@ -190,10 +191,13 @@ TEST(Refine, GeneratedProblems) {
       }
       const auto r = Refine(gen.problem);
       if (r.ok()) {
-        EXPECT_TRUE(gen.feasible) << "size " << size << " problem " << i << " ("
-                                  << gen.infeasible_kind << ") reported feasible";
+        // Infeasible by construction means at the candidates' yaws: a layout that turns an
+        // object may exist ("too_large" fits diagonally, "wide" with one box turned).
+        EXPECT_TRUE(gen.feasible || r->summary.turned_objects > 0)
+            << "size " << size << " problem " << i << " (" << gen.infeasible_kind
+            << ") reported feasible";
         EXPECT_TRUE(CheckPlacement(gen.problem, r->poses).empty());
-        ++solved;
+        if (gen.feasible) ++solved;
       } else {
         EXPECT_EQ(r.status().code(), StatusCode::kInfeasible) << r.status();
       }

@@ -1,6 +1,7 @@
 // Placement refinement: the nearest collision-free layout to a VLM's candidate poses that also
 // satisfies the layout constraints. All positions in the support frame (the table frame T for
-// objects on the table), metres; only x, y are optimized, yaw stays at the candidate yaw.
+// objects on the table), metres. Yaw stays at the candidate yaw unless RefineOptions::rotation
+// lets the refinement turn objects (placements in SE(2), docs/solvers.md "Rotation").
 #pragma once
 
 #include <string>
@@ -23,6 +24,10 @@ struct PlacementObject {
   Pose2 current_pose;
   Pose2 candidate_pose;
   bool movable = true;
+  /// Whether the refinement may change this object's yaw when RefineOptions::rotation allows
+  /// turning (false: a yaw that matters as proposed). Discs never turn (their footprint has no
+  /// yaw).
+  bool may_turn = true;
 };
 
 /// All objects of one support level (the caller builds one problem per level). Every movable
@@ -51,8 +56,34 @@ std::string SolverKindName(SolverKind kind);
 /// "ceres", "ipopt", "auto", "fast"; kInvalidArgument otherwise.
 Result<SolverKind> ParseSolverKind(const std::string& name);
 
+/// Whether yaw is a variable of the refinement. kFixed: every object keeps its candidate yaw.
+/// kAllowed: the yaw of every movable box with may_turn is a variable from the start (SE(2)).
+/// kAuto: the fixed-yaw refinement first; the SE(2) one when that finds no layout or moves an
+/// object farther than rotation_trigger_move_m, the cheaper feasible answer kept.
+enum class RotationMode { kFixed, kAllowed, kAuto };
+std::string RotationModeName(RotationMode mode);
+/// "fixed", "allowed", "auto"; kInvalidArgument otherwise.
+Result<RotationMode> ParseRotationMode(const std::string& name);
+
 struct RefineOptions {
   SolverKind solver = SolverKind::kAuto;
+  /// Whether objects may turn (see RotationMode).
+  RotationMode rotation = RotationMode::kAuto;
+  /// Solver of the SE(2) refinement: kCeres (penalty), kIpopt (hard constraints, exact first and
+  /// second derivatives) or kAuto (Ceres, then Ipopt from Ceres's layout when that fails the
+  /// exact check). kFast is refused.
+  SolverKind rotation_solver = SolverKind::kAuto;
+  /// Cost of turning, as metres of movement per radian: the turn term is candidate_weight *
+  /// (turn_cost_m_per_rad * |yaw - candidate yaw|)^2. The proposed yaw carries intent (a knife
+  /// along the plate's edge, a book's spine out), so with 0.1 a quarter turn costs as much as
+  /// moving the object 16 cm: it is chosen over long moves, not over short ones.
+  double turn_cost_m_per_rad = 0.1;
+  /// kAuto: a fixed-yaw answer moving some object farther than this from its candidate (m) is
+  /// also tried in SE(2) (a move that long is what a quarter turn costs, see above).
+  double rotation_trigger_move_m = 0.15;
+  /// SE(2) starts: the candidates at their yaws, then every turnable box a quarter turn on, then
+  /// seeded mixes of 0, +-45 and 90 degree turns (the problem is nonconvex in the yaws).
+  int rotation_starts = 4;
   /// Iteration cap of each inner solve (Ceres LM iterations / Ipopt iterations).
   int max_iterations = 200;
   /// Weight of the squared distance to the candidate position (1/m^2); the constraint penalties
@@ -97,8 +128,12 @@ struct RefineSummary {
   int restarts = 0;
   double time_ms = 0.0;
   /// "fast", "construction+fast", "construction" (fast stage), "ceres", "ipopt", "ceres+ipopt"
-  /// or "ceres+construction".
+  /// or "ceres+construction"; with turned objects "se2-ceres", "se2-ipopt" or "se2-ceres+ipopt".
   std::string solver_used;
+  /// Largest |yaw - candidate yaw| of the answer, radians (0 at fixed yaw).
+  double max_turn_rad = 0.0;
+  /// Objects whose yaw the answer changes.
+  int turned_objects = 0;
   /// "converged", "infeasible", "iteration_limit", ...
   std::string termination;
   std::string message;
@@ -162,5 +197,18 @@ struct GeneratedPlacementProblem {
 
 GeneratedPlacementProblem GeneratePlacementProblem(const PlacementGeneratorOptions& options,
                                                    RandomGenerator& rng);
+
+/// Kinds of problems that are feasible only when some object turns.
+/// kTurned: a dense layout (grid cells, fixed obstacles) whose elongated boxes are proposed a
+/// quarter turn off their ground-truth yaw; kShelf: a narrow region whose long object is proposed
+/// across it; kDiagonal: a long thin object that fits the region only diagonally.
+enum class RotationProblemKind { kTurned, kShelf, kDiagonal };
+std::string RotationProblemKindName(RotationProblemKind kind);
+
+/// A problem with a ground-truth layout (that passes CheckPlacement, some yaws changed from the
+/// candidates') made to need a turn. Whether the fixed-yaw refinement fails on it is for the
+/// caller to verify (GenerateRotationProblem does not solve).
+GeneratedPlacementProblem GenerateRotationProblem(RotationProblemKind kind, int num_objects,
+                                                  RandomGenerator& rng);
 
 }  // namespace spatialcot::solvers
