@@ -32,10 +32,14 @@ sim::HouseAgent CreateAgent(const sim::ObjectNavEpisode& episode, const NavWorld
 
 std::string NavPolicyName(NavPolicy policy) {
   switch (policy) {
-    case NavPolicy::kReasoner: return "reasoner";
-    case NavPolicy::kRandomPoint: return "random point";
-    case NavPolicy::kNearestFrontier: return "nearest frontier";
-    case NavPolicy::kOracle: return "geodesic oracle";
+    case NavPolicy::kReasoner:
+      return "reasoner";
+    case NavPolicy::kRandomPoint:
+      return "random point";
+    case NavPolicy::kNearestFrontier:
+      return "nearest frontier";
+    case NavPolicy::kOracle:
+      return "geodesic oracle";
   }
   return "?";
 }
@@ -108,7 +112,29 @@ NavEpisode::NavEpisode(const sim::ObjectNavEpisode& episode, const NavWorld& wor
   record_.target = episode.target_type;
   record_.level = episode.level;
   record_.shortest_m = truth_field_.Distance(world_.map.CellAt(episode.start.p_F));
+  const std::vector<sim::HouseInstance>& instances = world_.scene.instances();
+  target_label_.assign(instances.size() + 1, false);
+  for (size_t i = 0; i < instances.size(); ++i) {
+    target_label_[i + 1] =
+        instances[i].surface == sim::HouseSurface::kObject &&
+        NormalizeWords(world_.house.objects[static_cast<size_t>(instances[i].index)].type) ==
+            NormalizeWords(episode.target_type);
+  }
   record_.trajectory_F.push_back(episode.start.p_F);
+}
+
+int NavEpisode::TargetPixelsInView() const {
+  if (!observation_) return 0;
+  std::vector<int> pixels(world_.scene.instances().size() + 1, 0);
+  for (const uint32_t l : observation_->label_image) {
+    if (l != 0 && target_label_[l]) ++pixels[l];
+  }
+  return pixels.empty() ? 0 : *std::max_element(pixels.begin(), pixels.end());
+}
+
+double NavEpisode::GoalDistance() const {
+  const double d = truth_field_.Distance(world_.map.CellAt(agent_.pose().p_F));
+  return std::isfinite(d) ? d : std::numeric_limits<double>::quiet_NaN();
 }
 
 std::string NavEpisode::TargetWords() const { return TypeWords(episode_.target_type); }
@@ -120,9 +146,11 @@ bool NavEpisode::BudgetLeft() const {
 void NavEpisode::Observe() {
   auto t0 = std::chrono::steady_clock::now();
   sim::HouseRenderOptions render = options_.render;
-  render.seed = options_.render.seed ^ (static_cast<uint64_t>(agent_.steps()) * 0x9E3779B97F4A7C15ULL);
+  render.seed =
+      options_.render.seed ^ (static_cast<uint64_t>(agent_.steps()) * 0x9E3779B97F4A7C15ULL);
   observation_ = sim::RenderHouse(world_.scene, agent_.pose(), render);
   record_.time.render_ms += Ms(t0);
+  step_target_pixels_ = std::max(step_target_pixels_, TargetPixelsInView());
   t0 = std::chrono::steady_clock::now();
   camera_estimate_ = sim::HouseAgentCamera(estimate_, options_.render.camera);
   Result<scenegraph::EgocentricView> view =
@@ -189,11 +217,34 @@ bool NavEpisode::SetAside(const Vector2& p_W) const {
   return false;
 }
 
+void NavEpisode::ReviewSetAside() {
+  if (!options_.retry_set_aside_when_reachable) return;
+  const int now = static_cast<int>(record_.log.size());
+  const std::string want = NormalizeWords(episode_.target_type);
+  for (auto it = unreachable_targets_.begin(); it != unreachable_targets_.end();) {
+    bool reachable = false;
+    if (now - it->second < options_.unreachable_target_steps) {
+      for (const scenegraph::MapObject& o : map_.objects()) {
+        if (NormalizeWords(o.category) != want || o.max_pixels < options_.recognize_min_pixels ||
+            (o.p_W.head<2>() - it->first).norm() >= options_.approach_retry_exclusion_m) {
+          continue;
+        }
+        if (ApproachCell(o)) {
+          reachable = true;
+          break;
+        }
+      }
+    }
+    it = reachable ? unreachable_targets_.erase(it) : std::next(it);
+  }
+}
+
 std::optional<scenegraph::MapObject> NavEpisode::RecognizedTarget() const {
   const std::string want = NormalizeWords(episode_.target_type);
   std::optional<scenegraph::MapObject> best;
   for (const scenegraph::MapObject& o : map_.objects()) {
-    if (NormalizeWords(o.category) != want || o.max_pixels < options_.recognize_min_pixels) continue;
+    if (NormalizeWords(o.category) != want || o.max_pixels < options_.recognize_min_pixels)
+      continue;
     if (SetAside(o.p_W.head<2>())) continue;
     const double d = (o.p_W.head<2>() - estimate_.p_F).norm();
     if (!best || d < (best->p_W.head<2>() - estimate_.p_F).norm()) best = o;
@@ -222,13 +273,14 @@ bool NavEpisode::OracleStopsHere(NavStepRecord& step) {
   }
   auto visible = [&] {
     for (const auto& [object, pixels] : sim::VisibleObjectPixels(world_.scene, *observation_)) {
-      if (world_.house.objects[static_cast<size_t>(object)].type == episode_.target_type) return true;
+      if (world_.house.objects[static_cast<size_t>(object)].type == episode_.target_type)
+        return true;
     }
     return false;
   };
-  for (const sim::HouseAction tilt : {sim::HouseAction::kLookUp, sim::HouseAction::kLookUp,
-                                      sim::HouseAction::kLookDown, sim::HouseAction::kLookDown,
-                                      sim::HouseAction::kLookDown}) {
+  for (const sim::HouseAction tilt :
+       {sim::HouseAction::kLookUp, sim::HouseAction::kLookUp, sim::HouseAction::kLookDown,
+        sim::HouseAction::kLookDown, sim::HouseAction::kLookDown}) {
     if (visible()) break;
     if (!Act(tilt)) return true;
   }
@@ -243,13 +295,16 @@ bool NavEpisode::OracleStopsHere(NavStepRecord& step) {
 }
 
 void NavEpisode::LogStep(NavStepRecord step) {
+  step.walked_m = record_.path_length_m - step_start_path_m_;
+  step.target_pixels = step_target_pixels_;
   record_.log.push_back(std::move(step));
   if (options_.observer == nullptr) return;
   NavStepState state;
   state.p_F = agent_.pose().p_F;
   state.yaw_rad = agent_.pose().yaw_rad;
   state.trajectory_F = record_.trajectory_F;
-  for (const SceneFrontier& f : map_.Frontiers()) state.frontiers_F.push_back(f.free_point_F.head<2>());
+  for (const SceneFrontier& f : map_.Frontiers())
+    state.frontiers_F.push_back(f.free_point_F.head<2>());
   for (const scenegraph::MapObject& o : map_.objects()) {
     state.seen_objects_F.emplace_back(o.category, o.p_W.head<2>());
   }
@@ -270,31 +325,40 @@ NavEpisodeRecord NavEpisode::Run() {
     NavStepRecord step;
     step.step = step_index++;
     step.action_index = agent_.steps();
+    step.goal_distance_m = GoalDistance();
+    step_start_path_m_ = record_.path_length_m;
+    step_target_pixels_ = TargetPixelsInView();
     if (options_.policy == NavPolicy::kOracle && OracleStopsHere(step)) {
       LogStep(std::move(step));
       break;
     }
+    ReviewSetAside();
     if (const auto target = RecognizedTarget()) {
       step.parsed_action = "target";
-      if (options_.keep_images && record_.log.size() < static_cast<size_t>(options_.max_kept_frames)) {
-        step.frame = DrawStepFrame(observation_->rgb, camera_estimate_, std::nullopt, std::nullopt,
-                                   "step " + std::to_string(step.step) + ": the " +
-                                       episode_.target_type + " is in view");
+      if (options_.keep_images &&
+          record_.log.size() < static_cast<size_t>(options_.max_kept_frames)) {
+        step.frame = DrawStepFrame(
+            observation_->rgb, camera_estimate_, std::nullopt, std::nullopt,
+            "step " + std::to_string(step.step) + ": the " + episode_.target_type + " is in view");
       }
       if (GoToTargetAndStop(*target, step)) {
         LogStep(std::move(step));
         break;
       }
+      // The step goes on with a subgoal; the log keeps what became of the approach.
+      step.planning = "target: " + step.planning + " (" + step.outcome + "); ";
+      step.outcome.clear();
     }
     Subgoal subgoal = ChooseSubgoal(step);
     if (options_.observer != nullptr && options_.observer->Cancelled()) {
       record_.message = "cancelled";  // while the answer was awaited: the step is not taken
       break;
     }
-    if (options_.keep_images && record_.log.size() < static_cast<size_t>(options_.max_kept_frames)) {
-      step.frame = DrawStepFrame(observation_->rgb, camera_estimate_, subgoal.image_norm,
-                                 subgoal.floor_F,
-                                 "step " + std::to_string(step.step) + ": " + step.parsed_action);
+    if (options_.keep_images &&
+        record_.log.size() < static_cast<size_t>(options_.max_kept_frames)) {
+      step.frame =
+          DrawStepFrame(observation_->rgb, camera_estimate_, subgoal.image_norm, subgoal.floor_F,
+                        "step " + std::to_string(step.step) + ": " + step.parsed_action);
     }
     ExecuteSubgoal(subgoal, step);
     if (agent_.steps() == step.action_index && BudgetLeft()) {
@@ -345,7 +409,8 @@ NavEpisodeRecord NavEpisode::Run() {
                                 " m (geodesic) from the nearest " + episode_.target_type
                           : "stopped near the target without it in view";
   }
-  for (const SceneFrontier& f : map_.Frontiers()) record_.final_frontiers_F.push_back(f.free_point_F.head<2>());
+  for (const SceneFrontier& f : map_.Frontiers())
+    record_.final_frontiers_F.push_back(f.free_point_F.head<2>());
   if (options_.keep_images) {
     scenegraph::NavigationMapImageOptions image;
     image.regions = true;

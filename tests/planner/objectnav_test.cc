@@ -36,7 +36,6 @@ using ::spatialcot::test::WithoutTimings;
 namespace fs = std::filesystem;
 using objectnav::MotionOptions;
 
-
 solvers::OccupancyGrid WallAhead() {
   // 4 m x 4 m at 5 cm, a wall along x = 2.0 m.
   solvers::OccupancyGrid g = solvers::OccupancyGrid::Empty(80, 80, 0.05);
@@ -80,7 +79,8 @@ TEST(ObjectNavActingTest, FollowingAPathTurnsThenMovesThenArrives) {
   const std::vector<Vector2> path = {{1.0, 1.0}, {2.0, 1.0}};
   size_t next = 1;
   bool blocked = false;
-  EXPECT_EQ(objectnav::NextActionAlong(pose, path, next, g, m, blocked), sim::HouseAction::kTurnRight);
+  EXPECT_EQ(objectnav::NextActionAlong(pose, path, next, g, m, blocked),
+            sim::HouseAction::kTurnRight);
   pose.yaw_rad = 0.0;
   EXPECT_EQ(objectnav::NextActionAlong(pose, path, next, g, m, blocked),
             sim::HouseAction::kMoveForward);
@@ -279,6 +279,14 @@ TEST(ObjectNavLoopTest, OursNeverCollidesAndTheSameEpisodeTwiceIsTheSameRecord) 
     }
     EXPECT_EQ(r.dg_steps, n_all);
     EXPECT_EQ(r.dg_chosen_steps, n_chosen);
+    // The analysis fields: the steps' walks add up to the path, the first step starts at the
+    // shortest distance, and a stop at the target was made with it in view.
+    double walked = 0.0;
+    for (const NavStepRecord& s : r.log) walked += s.walked_m;
+    EXPECT_NEAR(walked, r.path_length_m, 1e-9) << e.episode_id;
+    ASSERT_FALSE(r.log.empty());
+    EXPECT_NEAR(r.log.front().goal_distance_m, r.shortest_m, 1e-9) << e.episode_id;
+    if (r.success) EXPECT_GT(r.log.back().target_pixels, 0) << e.episode_id;
     if (n_all) EXPECT_NEAR(r.distance_gain_m, all / n_all, 1e-12);
     if (n_chosen) EXPECT_NEAR(r.distance_gain_chosen_m, chosen / n_chosen, 1e-12);
   }
@@ -331,8 +339,9 @@ class ObjectNavCliTest : public ::testing::Test {
 
 TEST_F(ObjectNavCliTest, EvalWritesTheSummaryKeysTheReportAndIsDeterministic) {
   SPATIALCOT_DATA_OR_SKIP(houses, "houses/procthor/tiny-val.jsonl.gz");
-  const std::string args = "eval objectnav --houses " + houses.string() +
-                           " --episodes 1 --levels 1 --max-steps 40 --seed 4 --baselines frontier --no-progress";
+  const std::string args =
+      "eval objectnav --houses " + houses.string() +
+      " --episodes 1 --levels 1 --max-steps 40 --seed 4 --baselines frontier --no-progress";
   ASSERT_EQ(RunCli(args + " --json " + (dir_ / "a.json").string() + " --report " +
                    (dir_ / "report" / "nav.md").string() + " --illustrate 1"),
             0);
@@ -368,7 +377,8 @@ TEST_F(ObjectNavCliTest, ABadHousesFileIsRefusedAndKeepsEarlierOutput) {
 
 TEST_F(ObjectNavCliTest, RunWritesTheStepLogAndPictures) {
   SPATIALCOT_DATA_OR_SKIP(houses, "houses/procthor/tiny-val.jsonl.gz");
-  const int rc = RunCli("run objectnav --houses " + houses.string() + " --seed 7 --level 1 --max-steps 30 --json " +
+  const int rc = RunCli("run objectnav --houses " + houses.string() +
+                        " --seed 7 --level 1 --max-steps 30 --json " +
                         (dir_ / "run.json").string() + " --frames " + (dir_ / "frames").string());
   EXPECT_TRUE(rc == 0 || rc == 1) << rc;  // success or failure of the episode, not an error
   const Json j = Json::parse(Bytes(dir_ / "run.json"));

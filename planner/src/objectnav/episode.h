@@ -47,6 +47,9 @@ class NavEpisode {
   /// True when p_W is within approach_retry_exclusion_m of a target set aside in the last
   /// unreachable_target_steps steps.
   bool SetAside(const Vector2& p_W) const;
+  /// NavLoopOptions::retry_set_aside_when_reachable: a set-aside target the map now shows an
+  /// approach cell for is taken up again.
+  void ReviewSetAside();
   /// Where to stop for a recognized target: a reachable cell seen free within the approach
   /// distance of its seen footprint, nearest by path (preferring one from which nothing occupied
   /// hides it, and one the stop slack nearer).
@@ -105,6 +108,12 @@ class NavEpisode {
   solvers::OccupancyGrid MovesGrid() const;
   const sim::HouseAgentPose& estimate() const { return estimate_; }
   std::string TargetWords() const;
+  /// Ground truth for the step records: the geodesic distance from the agent to the nearest
+  /// target (NaN when unreachable).
+  double GoalDistance() const;
+  /// Ground truth for the step records: the most pixels one target instance shows in the
+  /// current view.
+  int TargetPixelsInView() const;
   void RecordDistanceGain(const Vector2& executed_F, NavStepRecord& step);
 
   const sim::ObjectNavEpisode& episode_;
@@ -141,6 +150,11 @@ class NavEpisode {
   /// Room types the robot has stood in (by its map), in order.
   std::vector<std::string> rooms_stood_in_;
   NavEpisodeRecord record_;
+  /// The episode's path length when the current step began (NavStepRecord::walked_m).
+  double step_start_path_m_ = 0.0;
+  /// NavStepRecord::target_pixels of the current step, and which instance labels are targets.
+  int step_target_pixels_ = 0;
+  std::vector<bool> target_label_;
 };
 
 /// The distance field to the goal cells of `type` at least depth_m from every cell that is not

@@ -22,8 +22,8 @@ std::string Metres(double m) {
 }  // namespace
 
 solvers::OccupancyGrid NavEpisode::MapGrid(bool unknown_blocks, bool ever_occupied_blocks) const {
-  solvers::OccupancyGrid grid = solvers::OccupancyGrid::Empty(
-      map_.width(), map_.height(), map_.resolution_m(), map_.origin_W());
+  solvers::OccupancyGrid grid = solvers::OccupancyGrid::Empty(map_.width(), map_.height(),
+                                                              map_.resolution_m(), map_.origin_W());
   const std::vector<uint8_t>& cells = map_.cells();
   const std::vector<uint16_t>& seen_occupied = map_.occupied_views();
   for (size_t i = 0; i < cells.size(); ++i) {
@@ -212,12 +212,16 @@ std::optional<Vector2> NavEpisode::SnapToReachable(const solvers::OccupancyGrid&
 
 void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
   switch (subgoal.kind) {
-    case Subgoal::Kind::kTurnLeft: return Turn(sim::HouseAction::kTurnLeft, 3, step);
-    case Subgoal::Kind::kTurnRight: return Turn(sim::HouseAction::kTurnRight, 3, step);
+    case Subgoal::Kind::kTurnLeft:
+      return Turn(sim::HouseAction::kTurnLeft, 3, step);
+    case Subgoal::Kind::kTurnRight:
+      return Turn(sim::HouseAction::kTurnRight, 3, step);
     case Subgoal::Kind::kLookAround:
       return LookAround(step);
-    case Subgoal::Kind::kNone: return Turn(sim::HouseAction::kTurnLeft, 3, step);
-    case Subgoal::Kind::kPoint: break;
+    case Subgoal::Kind::kNone:
+      return Turn(sim::HouseAction::kTurnLeft, 3, step);
+    case Subgoal::Kind::kPoint:
+      break;
   }
   if (!subgoal.floor_F) return Turn(sim::HouseAction::kTurnLeft, 3, step);
   if (!options_.geometric_layer) return WalkStraight(*subgoal.floor_F, step);
@@ -231,7 +235,7 @@ void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
   if (path.empty()) {
     const std::optional<Vector2> snapped = SnapToReachable(grid, goal);
     if (!snapped) {
-      step.planning = free_here ? how : "unreachable: no reachable floor in view or near it";
+      step.planning += free_here ? how : "unreachable: no reachable floor in view or near it";
       return Turn(sim::HouseAction::kTurnLeft, 3, step);
     }
     goal = *snapped;
@@ -242,7 +246,7 @@ void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
   step.subgoal_F = goal;
   RecordDistanceGain(goal, step);
   visited_subgoals_F_.push_back(goal);
-  step.planning = how;
+  step.planning += how;
   step.path_F = path;
   if (path.empty()) return Turn(sim::HouseAction::kTurnLeft, 3, step);
   int actions = 0;
@@ -275,7 +279,7 @@ void NavEpisode::ExecuteSubgoal(const Subgoal& subgoal, NavStepRecord& step) {
 
 void NavEpisode::WalkStraight(const Vector2& p_F, NavStepRecord& step) {
   step.subgoal_F = p_F;
-  step.planning = "straight line";
+  step.planning += "straight line";
   RecordDistanceGain(p_F, step);
   int actions = 0;
   while (actions < options_.max_actions_per_subgoal && BudgetLeft()) {
@@ -386,6 +390,7 @@ bool NavEpisode::GoToTargetAndStop(const scenegraph::MapObject& target, NavStepR
     unreachable_targets_.emplace_back(target.p_W.head<2>(), static_cast<int>(record_.log.size()));
     step.planning = "unreachable: no free place within " + Metres(reach) + " of the " +
                     TargetWords() + " on the map";
+    step.outcome = "approach: set aside";
     return false;
   }
   step.subgoal_F = *best;
@@ -402,17 +407,29 @@ bool NavEpisode::GoToTargetAndStop(const scenegraph::MapObject& target, NavStepR
                                   : PlanOnMap(*best, how);
   step.planning = how.empty() ? "already there" : how;
   step.path_F = path;
-  if (path.empty()) return false;
+  if (path.empty()) {
+    step.outcome = "approach: no path";
+    return false;
+  }
   int actions = 0;
   for (int replan = 0; replan <= options_.max_replans; ++replan) {
     const FollowOutcome outcome = Follow(path, options_.max_actions_per_subgoal, actions);
     if (outcome == FollowOutcome::kEpisodeOver) return true;
     if (outcome == FollowOutcome::kReached) break;
-    if (outcome == FollowOutcome::kBudget) return false;
+    if (outcome == FollowOutcome::kBudget) {
+      step.outcome = "approach: budget";
+      return false;
+    }
     path = PlanOnMap(*best, how);
-    if (path.empty()) return false;
+    if (path.empty()) {
+      step.outcome = "approach: blocked";
+      return false;
+    }
   }
-  if ((*best - estimate_.p_F).norm() > motion_.subgoal_reach_m + 0.05) return false;
+  if ((*best - estimate_.p_F).norm() > motion_.subgoal_reach_m + 0.05) {
+    step.outcome = "approach: blocked";
+    return false;
+  }
   // Face the target, level the camera, stop.
   const Vector2 centre = target.p_W.head<2>();
   for (int i = 0; i < 12; ++i) {
@@ -443,6 +460,7 @@ bool NavEpisode::GoToTargetAndStop(const scenegraph::MapObject& target, NavStepR
     // Not from here (a television on the far side of the wall it was seen through): back to
     // the walking tilt; the next attempt takes another cell.
     step.planning += "; the " + TargetWords() + " is not in view from there";
+    step.outcome = "approach: not in view";
     return !RestoreWalkingTilt();  // true: the episode ended
   }
   failed_approaches_F_.pop_back();

@@ -44,6 +44,11 @@ NavStepRecord StepFromJson(const Json& j) {
   if (!j.at("distance_gain_m").is_null()) s.distance_gain_m = j.at("distance_gain_m").get<double>();
   s.dg_candidates = j.at("dg_candidates").get<int>();
   s.approach = j.at("approach").get<bool>();
+  // Records written before these two fields existed read as 0 / NaN.
+  s.walked_m = j.value("walked_m", 0.0);
+  s.target_pixels = j.value("target_pixels", 0);
+  s.goal_distance_m = j.contains("goal_distance_m") ? NumberFrom(j.at("goal_distance_m"))
+                                                    : std::numeric_limits<double>::quiet_NaN();
   return s;
 }
 
@@ -96,7 +101,10 @@ Json ToJson(const NavStepRecord& step) {
       {"outcome", step.outcome},
       {"distance_gain_m", step.distance_gain_m ? Json(*step.distance_gain_m) : Json(nullptr)},
       {"dg_candidates", step.dg_candidates},
-      {"approach", step.approach}};
+      {"approach", step.approach},
+      {"walked_m", step.walked_m},
+      {"goal_distance_m", Number(step.goal_distance_m)},
+      {"target_pixels", step.target_pixels}};
 }
 
 Json ToJson(const NavEpisodeRecord& e, bool with_log) {

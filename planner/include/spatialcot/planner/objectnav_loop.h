@@ -64,7 +64,8 @@ struct NavLoopOptions {
   bool annotated_image = true;
   /// Camera tilt during navigation (the first action looks down by one 30 degree step): the
   /// floor from 0.47 m ahead is in view (at a level tilt it starts 1.42 m ahead, and the robot
-  /// could not check its next moves against what it saw). Before stopping it tilts towards the target when its view does not show it.
+  /// could not check its next moves against what it saw). Before stopping it tilts towards the
+  /// target when its view does not show it.
   int look_down_steps = 1;
   /// A look around (12 turns) is made with the camera level, then tilted down again: at the
   /// walking tilt the image's top edge is 1.7 degrees above the horizon (63 degree vertical
@@ -127,6 +128,11 @@ struct NavLoopOptions {
   /// reasoning steps: it is not gone for, and the reasoner is not shown it, so it explores on
   /// (it went for it and turned back and forth until the budget ran out).
   int unreachable_target_steps = 20;
+  /// A set-aside target is taken up again as soon as the robot's map shows an approach cell
+  /// for it (unreachable_target_steps is then the longest it waits): a garbage can recognized
+  /// from a bathroom's door before any free floor near it was mapped was left for 20 steps
+  /// while the next views showed the floor beside it.
+  bool retry_set_aside_when_reachable = true;
   /// The reasoner is told a room type is explored when the robot has stood in it and its
   /// frontiers on the map add up to less than this.
   double explored_room_max_frontier_m = 1.0;
@@ -193,6 +199,15 @@ struct NavStepRecord {
   int dg_candidates = 0;
   /// The subgoal is the planner's approach to a recognized target, not the method's choice.
   bool approach = false;
+  /// Metres the agent walked during this step (turns walk none).
+  double walked_m = 0.0;
+  /// Ground truth, for the metrics and the analysis of where the path goes: the geodesic
+  /// distance from the agent to the nearest target when the step began (NaN where no target
+  /// is reachable).
+  double goal_distance_m = 0.0;
+  /// Ground truth, for the same analysis: the most pixels one target instance showed in one
+  /// view during the step (0: the target was never in view).
+  int target_pixels = 0;
   ImageRgb8 frame;
 };
 
