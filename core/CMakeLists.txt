@@ -13,6 +13,7 @@ spatialcot_add_module(core SOURCES
   src/shard.cc
   src/status.cc
   src/tabletop.cc
+  src/vocabulary.cc
   src/version.cc
   src/words.cc
 )

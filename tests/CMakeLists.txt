@@ -16,8 +16,10 @@ endfunction()
 spatialcot_add_test(core_test
   SOURCES core/camera_test.cc core/coord_text_test.cc core/footprint_test.cc core/free_space_test.cc core/geometry_test.cc core/io_test.cc
           core/random_test.cc core/relations_test.cc core/scene_graph_test.cc core/shard_test.cc core/status_test.cc core/tabletop_test.cc
-          core/words_test.cc
+          core/vocabulary_test.cc core/words_test.cc
   LIBS spatialcot::core)
+# vocabulary_test reads docs/tasks.md's category table.
+target_compile_definitions(core_test PRIVATE SPATIALCOT_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
 # The fuzz corpus replay (fuzz/, docs/reliability.md): every corpus file through its target.
 spatialcot_add_test(fuzz_replay_test

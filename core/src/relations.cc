@@ -21,12 +21,10 @@ Vector2 HalfExtentsYawDerivative(const Footprint& f, double yaw_rad) {
   return {-sc * s * hx + ss * c * hy, ss * c * hx - sc * s * hy};
 }
 
-// Coordinate of a directional relation (0: x, 1: y) and whether the subject comes first (left of,
-// in front of: smaller coordinate).
+// Coordinate of a directional relation (0: x, 1: y).
 int DirectionalAxis(Relation r) {
   return r == Relation::kLeftOf || r == Relation::kRightOf ? 0 : 1;
 }
-bool SubjectFirst(Relation r) { return r == Relation::kLeftOf || r == Relation::kInFrontOf; }
 
 // The wrapped difference a - b into [-period/2, period/2).
 double WrapTo(double a_minus_b, double period) {
@@ -38,45 +36,17 @@ Vector2 Atan2Gradient(const Vector2& d) { return Vector2(-d.y(), d.x()) / d.squa
 
 }  // namespace
 
-bool IsDirectionalRelation(Relation r) {
-  return r == Relation::kLeftOf || r == Relation::kRightOf || r == Relation::kInFrontOf ||
-         r == Relation::kBehind;
+namespace relations_internal {
+void ThrowNotDirectional(Relation relation) {
+  throw std::invalid_argument("DirectionalValue: '" + RelationName(relation) +
+                              "' is not left_of, right_of, in_front_of or behind");
 }
+}  // namespace relations_internal
 
 bool IsAngularRelation(Relation r) { return r == Relation::kParallel || r == Relation::kFacing; }
 
 bool IsPairRelation(Relation r) {
   return IsDirectionalRelation(r) || IsAngularRelation(r) || r == Relation::kNear;
-}
-
-double DirectionalValue(Relation relation, const Vector2& p_TS, const Vector2& half_TS,
-                        const Vector2& p_TR, const Vector2& half_TR, double margin_m,
-                        Vector2* d_p_TS) {
-  if (!IsDirectionalRelation(relation)) {
-    throw std::invalid_argument("DirectionalValue: '" + RelationName(relation) +
-                                "' is not left_of, right_of, in_front_of or behind");
-  }
-  const int k = DirectionalAxis(relation);
-  const double sign = SubjectFirst(relation) ? 1.0 : -1.0;  // +1: R's min - S's max
-  if (d_p_TS) {
-    *d_p_TS = Vector2::Zero();
-    (*d_p_TS)[k] = -sign;
-  }
-  const double gap = SubjectFirst(relation) ? (p_TR[k] - half_TR[k]) - (p_TS[k] + half_TS[k])
-                                            : (p_TS[k] - half_TS[k]) - (p_TR[k] + half_TR[k]);
-  return gap - margin_m;
-}
-
-double NearValue(const Vector2& p_TS, const Vector2& p_TR, double min_m, double max_m,
-                 Vector2* d_p_TS) {
-  const Vector2 d = p_TS - p_TR;
-  const double n = d.norm();
-  const double lower = n - min_m, upper = max_m - n;
-  if (d_p_TS) {
-    const Vector2 u = n > kNoDirectionM ? Vector2(d / n) : Vector2(1, 0);
-    *d_p_TS = lower < upper ? u : Vector2(-u);
-  }
-  return std::min(lower, upper);
 }
 
 double ParallelValue(const Footprint& subject, const Pose2& X_TS, const Footprint& reference,
@@ -202,15 +172,6 @@ double AlignedValue(const std::vector<Vector2>& c, const std::string& axis, doub
     }
   }
   return tolerance_m - hw;
-}
-
-double AlignedPairValue(const Vector2& c_a, const Vector2& c_b, int k, double tolerance_m,
-                        Vector2* d_c_a) {
-  if (d_c_a) {
-    *d_c_a = Vector2::Zero();
-    (*d_c_a)[k] = -1.0;
-  }
-  return 2.0 * tolerance_m - (c_a[k] - c_b[k]);
 }
 
 }  // namespace spatialcot

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "placement_internal.h"
+#include "spatialcot/core/relations.h"
 
 namespace spatialcot::solvers {
 namespace internal {
@@ -18,10 +19,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The extents the directional relations read (core FootprintHalfExtents at the yaw).
 Vector2 AabbHalf(const Footprint& f, double yaw) {
-  if (f.shape == ShapeType::kCylinder) return Vector2::Constant(f.radius_m());
-  const double c = std::abs(std::cos(yaw)), s = std::abs(std::sin(yaw));
-  return {0.5 * (c * f.size_m.x() + s * f.size_m.y()), 0.5 * (s * f.size_m.x() + c * f.size_m.y())};
+  return FootprintHalfExtents(f, {0.0, 0.0, yaw});
 }
 
 bool IsConvexCcw(const Polygon2& poly) {
@@ -137,25 +137,15 @@ void AddInsideTerms(const Model& m, int k, const Polygon2& ccw,
   out->push_back(std::move(t));
 }
 
-// Per-pair violation of a binary relation (<= 0 holds), for the assignment of `references`.
+// Per-pair violation of a binary relation (<= 0 holds), for the assignment of `references`: the
+// negated core value (core/relations.h) at the fixed yaws' extents.
 double BinaryValue(const Predicate& pred, const ObjInfo& s, const ObjInfo& r, const Vector2& ps,
                    const Vector2& pr) {
-  switch (pred.relation) {
-    case Relation::kLeftOf:
-      return ps.x() + s.half_aabb.x() + pred.margin_m - (pr.x() - r.half_aabb.x());
-    case Relation::kRightOf:
-      return pr.x() + r.half_aabb.x() + pred.margin_m - (ps.x() - s.half_aabb.x());
-    case Relation::kInFrontOf:
-      return ps.y() + s.half_aabb.y() + pred.margin_m - (pr.y() - r.half_aabb.y());
-    case Relation::kBehind:
-      return pr.y() + r.half_aabb.y() + pred.margin_m - (ps.y() - s.half_aabb.y());
-    case Relation::kNear: {
-      const double d = (ps - pr).norm();
-      return std::max(pred.min_m - d, d - pred.max_m);
-    }
-    default:
-      return 0.0;
+  if (IsDirectionalRelation(pred.relation)) {
+    return -DirectionalValue(pred.relation, ps, s.half_aabb, pr, r.half_aabb, pred.margin_m);
   }
+  if (pred.relation == Relation::kNear) return -NearValue(ps, pr, pred.min_m, pred.max_m);
+  return 0.0;
 }
 
 // Bottleneck assignment of subjects to distinct references: minimizes the largest pair value.
@@ -217,50 +207,18 @@ Term BinaryTerm(const Model& m, const Predicate& pred, int si, int ri) {
   t.objs = {si, ri};
   const Vector2 hs = m.objs[si].half_aabb, hr = m.objs[ri].half_aabb;
   const double margin = pred.margin_m;
-  switch (pred.relation) {
-    case Relation::kLeftOf:
-      t.type = TermType::kLinear;
-      t.eval = [=](const Vector2* p, Vector2* g) {
-        if (g) {
-          g[0] = {1, 0};
-          g[1] = {-1, 0};
-        }
-        return p[0].x() + hs.x() + margin - p[1].x() + hr.x();
-      };
-      break;
-    case Relation::kRightOf:
-      t.type = TermType::kLinear;
-      t.eval = [=](const Vector2* p, Vector2* g) {
-        if (g) {
-          g[0] = {-1, 0};
-          g[1] = {1, 0};
-        }
-        return p[1].x() + hr.x() + margin - p[0].x() + hs.x();
-      };
-      break;
-    case Relation::kInFrontOf:
-      t.type = TermType::kLinear;
-      t.eval = [=](const Vector2* p, Vector2* g) {
-        if (g) {
-          g[0] = {0, 1};
-          g[1] = {0, -1};
-        }
-        return p[0].y() + hs.y() + margin - p[1].y() + hr.y();
-      };
-      break;
-    case Relation::kBehind:
-      t.type = TermType::kLinear;
-      t.eval = [=](const Vector2* p, Vector2* g) {
-        if (g) {
-          g[0] = {0, -1};
-          g[1] = {0, 1};
-        }
-        return p[1].y() + hr.y() + margin - p[0].y() + hs.y();
-      };
-      break;
-    default:
-      break;
-  }
+  const Relation relation = pred.relation;
+  // A directional relation (core/relations.h), linear in the positions at a fixed yaw.
+  t.type = TermType::kLinear;
+  t.eval = [=](const Vector2* p, Vector2* g) {
+    Vector2 d;
+    const double v = DirectionalValue(relation, p[0], hs, p[1], hr, margin, g ? &d : nullptr);
+    if (g) {
+      g[0] = -d;
+      g[1] = d;
+    }
+    return -v;
+  };
   return t;
 }
 
@@ -471,15 +429,15 @@ Result<Model> BuildModel(const PlacementProblem& problem) {
             tmax.objs = {si, ri};
             const double mx = pred.max_m, mn = pred.min_m;
             if (std::isfinite(mx)) {
+              // The two sides of core NearValue as separate terms (max: convex in the pair).
               tmax.eval = [mx](const Vector2* p, Vector2* g) {
-                const Vector2 d = p[0] - p[1];
-                const double n = d.norm();
-                const Vector2 u = n > 1e-12 ? Vector2(d / n) : Vector2(1, 0);
+                Vector2 d;
+                const double v = NearValue(p[0], p[1], -kInf, mx, g ? &d : nullptr);
                 if (g) {
-                  g[0] = u;
-                  g[1] = -u;
+                  g[0] = -d;
+                  g[1] = d;
                 }
-                return n - mx;
+                return -v;
               };
               m.static_terms.push_back(tmax);
             }
@@ -487,14 +445,13 @@ Result<Model> BuildModel(const PlacementProblem& problem) {
               Term tmin = tmax;
               tmin.type = TermType::kSeparation;
               tmin.eval = [mn](const Vector2* p, Vector2* g) {
-                const Vector2 d = p[0] - p[1];
-                const double n = d.norm();
-                const Vector2 u = n > 1e-12 ? Vector2(d / n) : Vector2(1, 0);
+                Vector2 d;
+                const double v = NearValue(p[0], p[1], mn, kInf, g ? &d : nullptr);
                 if (g) {
-                  g[0] = -u;
-                  g[1] = u;
+                  g[0] = -d;
+                  g[1] = d;
                 }
-                return mn - n;
+                return -v;
               };
               m.static_terms.push_back(tmin);
             }
@@ -534,7 +491,9 @@ Result<Model> BuildModel(const PlacementProblem& problem) {
         break;
       }
       case Relation::kAligned: {
-        // Every pair within tolerance across the axis (spread <= tolerance).
+        // core AlignedValue >= 0 as its linear pieces (AlignedPairValue on every ordered pair);
+        // for axis "any" the strip along x or y, whichever the candidates spread less across (a
+        // sufficient form: a strip in another direction is not searched).
         int coord = pred.axis == "y" ? 0 : 1;
         if (pred.axis == "any") {
           double sx = 0, sy = 0;
@@ -557,13 +516,13 @@ Result<Model> BuildModel(const PlacementProblem& problem) {
             t.b = m.objs[subjects[b]].id;
             t.objs = {subjects[a], subjects[b]};
             t.eval = [coord, tol](const Vector2* p, Vector2* g) {
+              Vector2 d;
+              const double v = AlignedPairValue(p[0], p[1], coord, tol, g ? &d : nullptr);
               if (g) {
-                g[0] = Vector2::Zero();
-                g[1] = Vector2::Zero();
-                g[0][coord] = 1;
-                g[1][coord] = -1;
+                g[0] = -d;
+                g[1] = d;
               }
-              return p[0][coord] - p[1][coord] - tol;
+              return -v;
             };
             m.static_terms.push_back(std::move(t));
           }
@@ -751,38 +710,11 @@ double NowMs() {
       .count();
 }
 
-// Exact extent of a placed footprint along x (k = 0) or y (k = 1): {min, max}.
-std::pair<double, double> Extent(const Footprint& f, const Pose2& pose, int k) {
-  if (f.shape == ShapeType::kCylinder) {
-    const double c = pose.p()[k];
-    return {c - f.radius_m(), c + f.radius_m()};
-  }
-  double lo = kInf, hi = -kInf;
-  for (const auto& c : RectangleCorners(pose, f.size_m)) {
-    lo = std::min(lo, c[k]);
-    hi = std::max(hi, c[k]);
-  }
-  return {lo, hi};
-}
-
+// The exact check of a pair relation: the negated core value (core/relations.h); for parallel
+// and facing an angle, radians.
 double ExactBinary(const Predicate& pred, const PlacementObject& s, const Pose2& ps,
                    const PlacementObject& r, const Pose2& pr) {
-  switch (pred.relation) {
-    case Relation::kLeftOf:
-      return Extent(s.footprint, ps, 0).second + pred.margin_m - Extent(r.footprint, pr, 0).first;
-    case Relation::kRightOf:
-      return Extent(r.footprint, pr, 0).second + pred.margin_m - Extent(s.footprint, ps, 0).first;
-    case Relation::kInFrontOf:
-      return Extent(s.footprint, ps, 1).second + pred.margin_m - Extent(r.footprint, pr, 1).first;
-    case Relation::kBehind:
-      return Extent(r.footprint, pr, 1).second + pred.margin_m - Extent(s.footprint, ps, 1).first;
-    case Relation::kNear: {
-      const double d = (ps.p() - pr.p()).norm();
-      return std::max(pred.min_m - d, d - pred.max_m);
-    }
-    default:
-      return 0.0;
-  }
+  return -PairRelationValue(pred, s.footprint, ps, r.footprint, pr);
 }
 
 bool SegmentsCross(const Vector2& a, const Vector2& b, const Vector2& c, const Vector2& d) {
@@ -870,9 +802,7 @@ Status PlacementProblem::Validate() const {
     for (const auto& id : p.subjects) {
       if (!ids.count(id)) return InvalidArgumentError(where + ": unknown subject '" + id + "'");
     }
-    const bool binary = p.relation == Relation::kLeftOf || p.relation == Relation::kRightOf ||
-                        p.relation == Relation::kInFrontOf || p.relation == Relation::kBehind ||
-                        p.relation == Relation::kNear;
+    const bool binary = IsPairRelation(p.relation);
     if (binary) {
       if (p.subjects.empty()) return InvalidArgumentError(where + ": needs subjects");
       if (p.reference.empty() && p.references.empty()) {
@@ -1024,7 +954,9 @@ std::vector<Violation> CheckPlacement(const PlacementProblem& problem,
       case Relation::kRightOf:
       case Relation::kInFrontOf:
       case Relation::kBehind:
-      case Relation::kNear: {
+      case Relation::kNear:
+      case Relation::kParallel:
+      case Relation::kFacing: {
         std::vector<int> refs;
         if (!pred.reference.empty()) {
           refs.push_back(problem.FindIndex(pred.reference));
@@ -1071,17 +1003,10 @@ std::vector<Violation> CheckPlacement(const PlacementProblem& problem,
         }
         break;
       case Relation::kAligned: {
-        double spread_x = 0, spread_y = 0;
-        for (int a : subjects) {
-          for (int b : subjects) {
-            spread_x = std::max(spread_x, std::abs(poses[a].x - poses[b].x));
-            spread_y = std::max(spread_y, std::abs(poses[a].y - poses[b].y));
-          }
-        }
-        const double spread = pred.axis == "x"   ? spread_y
-                              : pred.axis == "y" ? spread_x
-                                                 : std::min(spread_x, spread_y);
-        add(name, subjects.empty() ? "" : objs[subjects[0]].id, "", spread - pred.tolerance_m);
+        std::vector<Vector2> centres;
+        for (int a : subjects) centres.push_back(poses[a].p());
+        add(name, subjects.empty() ? "" : objs[subjects[0]].id, "",
+            -AlignedValue(centres, pred.axis, pred.tolerance_m));
         break;
       }
       default:

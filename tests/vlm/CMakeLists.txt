@@ -2,7 +2,8 @@
 spatialcot_add_test(vlm_test
   SOURCES
     cli_test.cc
-    heuristic_navigation_test.cc heuristic_room_priors_test.cc heuristic_test.cc
+    heuristic_navigation_test.cc heuristic_relations_test.cc heuristic_room_priors_test.cc
+    heuristic_test.cc
     implied_relations_test.cc
     instruction_test.cc
     noise_test.cc

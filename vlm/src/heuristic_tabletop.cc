@@ -16,6 +16,7 @@
 #include "spatialcot/core/footprint.h"
 #include "spatialcot/core/free_space.h"
 #include "spatialcot/core/random.h"
+#include "spatialcot/core/relations.h"
 #include "spatialcot/core/words.h"
 #include "spatialcot/vlm/heuristic.h"
 
@@ -110,10 +111,7 @@ struct World {
 };
 
 Vector2 HalfExtents(const Footprint& fp, double yaw) {
-  if (fp.shape == ShapeType::kCylinder) return Vector2::Constant(fp.radius_m());
-  const double c = std::abs(std::cos(yaw)), s = std::abs(std::sin(yaw));
-  return {0.5 * (c * fp.size_m.x() + s * fp.size_m.y()),
-          0.5 * (s * fp.size_m.x() + c * fp.size_m.y())};
+  return FootprintHalfExtents(fp, Pose2{0.0, 0.0, yaw});
 }
 
 ShapeType InferShape(const SceneObject& o) {
@@ -167,37 +165,23 @@ Result<World> MakeWorld(const SceneGraph& graph) {
   return w;
 }
 
-// Extents helpers on poses.
 struct Box2 {
   Vector2 lo, hi;
 };
-Box2 Extents(const Item& it, const Pose2& pose) {
-  const Vector2 h = HalfExtents(it.fp, pose.yaw_rad);
-  return {pose.p() - h, pose.p() + h};
-}
 
-bool LeftOf(const Item& a, const Pose2& pa, const Item& b, const Pose2& pb, double m) {
-  return Extents(a, pa).hi.x() + m <= Extents(b, pb).lo.x();
-}
-bool InFrontOf(const Item& a, const Pose2& pa, const Item& b, const Pose2& pb, double m) {
-  return Extents(a, pa).hi.y() + m <= Extents(b, pb).lo.y();
-}
+// A pair relation's one meaning (core/relations.h): `margin` for the directional relations,
+// `max_m` for near (from 0).
 bool RelationHolds(Relation r, const Item& a, const Pose2& pa, const Item& b, const Pose2& pb,
                    double margin, double max_m) {
-  switch (r) {
-    case Relation::kLeftOf:
-      return LeftOf(a, pa, b, pb, margin);
-    case Relation::kRightOf:
-      return LeftOf(b, pb, a, pa, margin);
-    case Relation::kInFrontOf:
-      return InFrontOf(a, pa, b, pb, margin);
-    case Relation::kBehind:
-      return InFrontOf(b, pb, a, pa, margin);
-    case Relation::kNear:
-      return (pa.p() - pb.p()).norm() <= max_m;
-    default:
-      return false;
-  }
+  if (!IsPairRelation(r)) return false;
+  Predicate p;
+  p.relation = r;
+  p.margin_m = margin;
+  p.max_m = max_m;
+  return PairRelationValue(p, a.fp, pa, b.fp, pb) >= 0.0;
+}
+bool LeftOf(const Item& a, const Pose2& pa, const Item& b, const Pose2& pb, double m) {
+  return RelationHolds(Relation::kLeftOf, a, pa, b, pb, m, 0.0);
 }
 double NearMax(const Item& a, const Item& b) {
   return kNearBase + a.fp.BoundingRadius() + b.fp.BoundingRadius();
@@ -416,9 +400,8 @@ class Layout {
 
   // Whether `pose` is a spot at one level (clearance, edge margin): inside the table by the
   // margin, inside `region` by 3 mm, accepted, and the clearance from every obstacle.
-  bool IsSpot(const Item& item, const Pose2& pose,
-              const std::function<bool(const Pose2&)>& accept, const Polygon2* region,
-              const std::vector<Obstacle>& obstacles,
+  bool IsSpot(const Item& item, const Pose2& pose, const std::function<bool(const Pose2&)>& accept,
+              const Polygon2* region, const std::vector<Obstacle>& obstacles,
               const std::pair<double, double>& level) const {
     const auto [clearance, edge] = level;
     if (FootprintExcursion(item.fp, pose, w_->hull) > -edge) return false;
@@ -740,7 +723,7 @@ std::vector<std::string> Check(const TabletopInstruction& in, const World& w) {
     }
     case TabletopFamily::kMakeRoom: {
       const HeuristicCategory* c = FindHeuristicCategory(in.category_a);
-      const double side = (c ? c->max_footprint_m.maxCoeff() : 0.3) + 2 * kMakeRoomGrow;
+      const double side = (c ? c->longest_side_prior_m : 0.3) + 2 * kMakeRoomGrow;
       const Footprint region = Footprint::Box(side, side);
       const Pose2 centre{w.MidX(), w.MidY(), 0.0};
       for (const auto& it : w.items) {
@@ -1331,9 +1314,9 @@ Status PutOnLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
 Status MakeRoomLayout(const TabletopInstruction& in, Layout& L, Plan& plan) {
   const World& w = L.world();
   const HeuristicCategory* c = FindHeuristicCategory(in.category_a);
-  // The region for an absent object: its largest usual footprint in any orientation, grown by
-  // 0.05 m per side, plus a little.
-  const double side = (c ? c->max_footprint_m.maxCoeff() : 0.3) + 2 * kMakeRoomGrow + 0.02;
+  // The region for an absent object: the prior of its longest side (in any orientation), grown
+  // by 0.05 m per side, plus a little.
+  const double side = (c ? c->longest_side_prior_m : 0.3) + 2 * kMakeRoomGrow + 0.02;
   const Footprint region = Footprint::Box(side, side);
   const Pose2 centre{w.MidX(), w.MidY(), 0.0};
   plan.intent = "A " + in.category_a + " needs about " + FormatCoordinate(side, 2) + " m x " +

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "instruction_words.h"
+#include "spatialcot/core/vocabulary.h"
 #include "spatialcot/core/words.h"
 
 namespace spatialcot::vlm {
@@ -202,7 +203,7 @@ size_t MatchCategory(const std::vector<std::string>& w, size_t i, words::Categor
   return 0;
 }
 
-bool IsGroupName(const std::string& w) { return w == "dining" || w == "desk" || w == "kitchen"; }
+bool IsGroupName(const std::string& w) { return IsCategoryGroup(w); }
 
 bool IsModifierCandidate(const Token& t) {
   static const std::set<std::string> sizes = {"small",   "smaller", "smallest", "big",

@@ -1,8 +1,10 @@
-// Phrase tables of instruction understanding and the heuristic's category vocabulary.
+// Phrase tables of instruction understanding and the heuristic's category knowledge (the core
+// vocabulary with its own size priors and synonyms).
 #include "instruction_words.h"
 
 #include <algorithm>
 
+#include "spatialcot/core/vocabulary.h"
 #include "spatialcot/core/words.h"
 #include "spatialcot/vlm/instruction.h"
 
@@ -10,41 +12,34 @@ namespace spatialcot::vlm {
 
 namespace {
 
+// The reasoner's own rough priors of the longest side of everyday objects, rounded up to 5 cm
+// (a dinner plate is under 30 cm, a laptop under 35, a can under 10): commonsense, not the
+// world's size table (sim categories), for regions sized for an object it cannot see.
+struct SizePrior {
+  const char* name;
+  double longest_side_m;
+};
+constexpr SizePrior kSizePriors[] = {
+    {"plate", 0.30},  {"bowl", 0.20},  {"cup", 0.10},      {"saucer", 0.20},
+    {"glass", 0.10},  {"fork", 0.20},  {"knife", 0.25},    {"spoon", 0.20},
+    {"napkin", 0.20}, {"book", 0.30},  {"notebook", 0.30}, {"laptop", 0.35},
+    {"pen", 0.15},    {"mouse", 0.15}, {"phone", 0.20},    {"stapler", 0.20},
+    {"mug", 0.10},    {"apple", 0.10}, {"orange", 0.10},   {"banana", 0.20},
+    {"bottle", 0.10}, {"can", 0.10},   {"jar", 0.10},      {"cutting board", 0.40},
+    {"box", 0.25},
+};
+// A category without a prior of its own: about the largest thing on a table that is not a tray.
+constexpr double kUnknownLongestSideM = 0.3;
+
 std::vector<HeuristicCategory> MakeCategories() {
-  constexpr ShapeType B = ShapeType::kBox;
-  constexpr ShapeType C = ShapeType::kCylinder;
-  auto cat = [](std::string n, std::string p, std::string g, ShapeType s, double x, double y,
-                bool stackable = false) {
-    return HeuristicCategory{std::move(n), std::move(p), std::move(g), s, Vector2(x, y), stackable};
-  };
-  // Stackable: the categories docs/tasks.md lets `stack` and `tidy_desk` name.
-  return {
-      cat("plate", "plates", "dining", C, 0.28, 0.28, true),
-      cat("bowl", "bowls", "dining", C, 0.18, 0.18, true),
-      cat("cup", "cups", "dining", C, 0.09, 0.09),
-      cat("saucer", "saucers", "dining", C, 0.16, 0.16, true),
-      cat("glass", "glasses", "dining", C, 0.08, 0.08),
-      cat("fork", "forks", "dining", B, 0.03, 0.20),
-      cat("knife", "knives", "dining", B, 0.025, 0.23),
-      cat("spoon", "spoons", "dining", B, 0.04, 0.18),
-      cat("napkin", "napkins", "dining", B, 0.18, 0.18),
-      cat("book", "books", "desk", B, 0.20, 0.27, true),
-      cat("notebook", "notebooks", "desk", B, 0.18, 0.25, true),
-      cat("laptop", "laptops", "desk", B, 0.34, 0.24),
-      cat("pen", "pens", "desk", B, 0.015, 0.15),
-      cat("mouse", "mice", "desk", B, 0.07, 0.12),
-      cat("phone", "phones", "desk", B, 0.08, 0.16),
-      cat("stapler", "staplers", "desk", B, 0.05, 0.17),
-      cat("mug", "mugs", "desk", C, 0.09, 0.09),
-      cat("apple", "apples", "kitchen", C, 0.085, 0.085),
-      cat("orange", "oranges", "kitchen", C, 0.085, 0.085),
-      cat("banana", "bananas", "kitchen", B, 0.05, 0.20),
-      cat("bottle", "bottles", "kitchen", C, 0.08, 0.08),
-      cat("can", "cans", "kitchen", C, 0.07, 0.07),
-      cat("jar", "jars", "kitchen", C, 0.10, 0.10),
-      cat("cutting board", "cutting boards", "kitchen", B, 0.40, 0.28, true),
-      cat("box", "boxes", "kitchen", B, 0.25, 0.20, true),
-  };
+  std::vector<HeuristicCategory> out;
+  for (const TabletopCategory& t : TabletopCategories()) {
+    double side = kUnknownLongestSideM;
+    for (const SizePrior& p : kSizePriors)
+      if (t.name == p.name) side = p.longest_side_m;
+    out.push_back({t.name, t.plural, t.group, t.shape, side, t.stackable});
+  }
+  return out;
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 namespace spatialcot {
 
 /// left_of, right_of, in_front_of, behind.
-bool IsDirectionalRelation(Relation relation);
+inline bool IsDirectionalRelation(Relation relation);
 /// parallel, facing (values in radians).
 bool IsAngularRelation(Relation relation);
 /// Relations between each subject and a reference footprint (directional, near, parallel,
@@ -53,16 +53,17 @@ double PairRelationValue(const Predicate& predicate, const Footprint& subject, c
 /// The directional value from centres and the bounding half extents in T (what a fixed yaw
 /// fixes: FootprintHalfExtents). Linear in the centres: *d_p_TS gets the gradient with respect
 /// to p_TS (that with respect to p_TR is its negative). Throws for a non-directional relation.
-double DirectionalValue(Relation relation, const Vector2& p_TS, const Vector2& half_TS,
-                        const Vector2& p_TR, const Vector2& half_TR, double margin_m,
-                        Vector2* d_p_TS = nullptr);
+/// (Inline: the solvers evaluate it in their inner loops.)
+inline double DirectionalValue(Relation relation, const Vector2& p_TS, const Vector2& half_TS,
+                               const Vector2& p_TR, const Vector2& half_TR, double margin_m,
+                               Vector2* d_p_TS = nullptr);
 
 /// The near value min(d - min_m, max_m - d), d = |p_TS - p_TR|; either bound may be infinite
 /// (one-sided pieces: min_m = -inf gives max_m - d, max_m = inf gives d - min_m). *d_p_TS: the
 /// gradient of the active piece with respect to p_TS (with respect to p_TR: its negative); at
 /// d = 0 the direction +x is taken.
-double NearValue(const Vector2& p_TS, const Vector2& p_TR, double min_m, double max_m,
-                 Vector2* d_p_TS = nullptr);
+inline double NearValue(const Vector2& p_TS, const Vector2& p_TR, double min_m, double max_m,
+                        Vector2* d_p_TS = nullptr);
 
 /// kParallel: tolerance_rad - theta, theta the angle in [0, pi/2] between the subject's long axis
 /// and the reference's edge nearest the subject's centre, as undirected lines.
@@ -93,7 +94,55 @@ double AlignedValue(const std::vector<Vector2>& centres_T, const std::string& ax
 /// AlignedValue >= 0 exactly when every ordered pair (a, b) of centres has
 /// AlignedPairValue = 2 tolerance_m - (c_a[k] - c_b[k]) >= 0. *d_c_a: the gradient with respect
 /// to c_a (-e_k; with respect to c_b: +e_k).
-double AlignedPairValue(const Vector2& c_a, const Vector2& c_b, int k, double tolerance_m,
-                        Vector2* d_c_a = nullptr);
+inline double AlignedPairValue(const Vector2& c_a, const Vector2& c_b, int k, double tolerance_m,
+                               Vector2* d_c_a = nullptr);
+
+// ---- Inline definitions ----------------------------------------------------------------------
+
+namespace relations_internal {
+[[noreturn]] void ThrowNotDirectional(Relation relation);
+}  // namespace relations_internal
+
+inline bool IsDirectionalRelation(Relation r) {
+  return r == Relation::kLeftOf || r == Relation::kRightOf || r == Relation::kInFrontOf ||
+         r == Relation::kBehind;
+}
+
+inline double DirectionalValue(Relation relation, const Vector2& p_TS, const Vector2& half_TS,
+                               const Vector2& p_TR, const Vector2& half_TR, double margin_m,
+                               Vector2* d_p_TS) {
+  if (!IsDirectionalRelation(relation)) relations_internal::ThrowNotDirectional(relation);
+  const int k = relation == Relation::kLeftOf || relation == Relation::kRightOf ? 0 : 1;
+  // left_of / in_front_of: the subject has the smaller coordinate.
+  const bool subject_first = relation == Relation::kLeftOf || relation == Relation::kInFrontOf;
+  if (d_p_TS) {
+    *d_p_TS = Vector2::Zero();
+    (*d_p_TS)[k] = subject_first ? -1.0 : 1.0;
+  }
+  const double gap = subject_first ? (p_TR[k] - half_TR[k]) - (p_TS[k] + half_TS[k])
+                                   : (p_TS[k] - half_TS[k]) - (p_TR[k] + half_TR[k]);
+  return gap - margin_m;
+}
+
+inline double NearValue(const Vector2& p_TS, const Vector2& p_TR, double min_m, double max_m,
+                        Vector2* d_p_TS) {
+  const Vector2 d = p_TS - p_TR;
+  const double n = d.norm();
+  const double lower = n - min_m, upper = max_m - n;
+  if (d_p_TS) {
+    const Vector2 u = n > 1e-12 ? Vector2(d / n) : Vector2(1, 0);
+    *d_p_TS = lower < upper ? u : Vector2(-u);
+  }
+  return lower < upper ? lower : upper;
+}
+
+inline double AlignedPairValue(const Vector2& c_a, const Vector2& c_b, int k, double tolerance_m,
+                               Vector2* d_c_a) {
+  if (d_c_a) {
+    *d_c_a = Vector2::Zero();
+    (*d_c_a)[k] = -1.0;
+  }
+  return 2.0 * tolerance_m - (c_a[k] - c_b[k]);
+}
 
 }  // namespace spatialcot

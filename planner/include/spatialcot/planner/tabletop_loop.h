@@ -30,8 +30,10 @@ struct LoopOptions {
   /// perception error of footprints estimated from points.
   double clearance_m = 0.02;
   /// Half-width, metres, allowed to a row the answer states with "aligned" relations (a stated
-  /// relation is refined with room to spare, as the heuristic states its margins).
-  double aligned_tolerance_m = 0.01;
+  /// relation is refined with room to spare, as the heuristic states its margins). 0.005: the
+  /// rows the loop was measured with (the solvers read a full spread of 0.01 m before `aligned`
+  /// got its one meaning, core/relations.h).
+  double aligned_tolerance_m = 0.005;
   /// A multi-move plan stops, and the reasoner is asked again, when a move uncovers a support
   /// whose seen footprint area then differs from the plan's view by more than this fraction
   /// (what stood on it had hidden part of it). 0 = stop after every uncovering move.

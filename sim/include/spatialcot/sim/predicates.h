@@ -17,8 +17,9 @@ inline constexpr double kAlignedToleranceM = 0.03;
 struct PredicateCheck {
   Predicate predicate;
   bool holds = false;
-  /// How far the layout is from satisfying the predicate (0 when it holds), metres; for
-  /// relations without a metric (e.g. `on`) the distance between the footprint centres, or 1.
+  /// How far the layout is from satisfying the predicate (0 when it holds), metres (radians for
+  /// `parallel` / `facing`): minus core's signed value (core/relations.h); for relations without
+  /// a metric (e.g. `on`) the distance between the footprint centres, or 1.
   double violation_m = 0.0;
   /// A human-readable account ("fork_1 left_of plate_1: gap 0.034 m >= 0.010 m").
   std::string detail;

@@ -81,14 +81,17 @@ std::string TabletopInstructionText(const TabletopInstruction& instruction);
 /// and verbose forms). For evaluating understanding in closed loop.
 Result<std::string> ParaphraseInstruction(std::string_view text, uint64_t seed);
 
-/// Commonsense knowledge of a tabletop category.
+/// Commonsense knowledge of a tabletop category: the words, group, shape and stackability of
+/// the core vocabulary (core/vocabulary.h), and the reasoner's own size prior.
 struct HeuristicCategory {
   std::string name;    // "cutting board"
   std::string plural;  // "cutting boards"
   std::string group;   // "dining", "desk", "kitchen"
   ShapeType shape = ShapeType::kBox;
-  /// The largest usual footprint (metres), for regions sized for an absent object.
-  Vector2 max_footprint_m = Vector2::Constant(0.1);
+  /// The reasoner's own rough prior of the longest side of such an object in everyday life,
+  /// rounded up to 5 cm (metres), for regions sized for an absent object it cannot see. Not
+  /// the world's size table: what a person would guess ("a dinner plate is under 30 cm").
+  double longest_side_prior_m = 0.3;
   /// Several of them stack on one another (flat tops: plates, books, boxes, ...).
   bool stackable = false;
 };
