@@ -1,5 +1,6 @@
 #include "spatialcot/planner/tabletop_loop.h"
 
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -35,8 +36,11 @@ void LoopOptions::Validate() const {
 namespace {
 
 std::string MoveText(const vlm::ImageMove& m) {
-  return "move " + FormatPoint(ClampToImage(m.start_norm)) + " to " +
-         FormatPoint(ClampToImage(m.end_norm));
+  std::string text = "move " + FormatPoint(ClampToImage(m.start_norm)) + " to " +
+                     FormatPoint(ClampToImage(m.end_norm));
+  if (m.rotation_deg)
+    text += " rotated " + std::to_string(std::lround(*m.rotation_deg)) + " degrees";
+  return text;
 }
 
 // The plan for one answer: the whole plan refined, else its first move alone (a plan of several
@@ -86,11 +90,13 @@ struct Episode {
   // (done, an error, a refused answer) gets the observation it answered, with what it proposed.
   void Log(StepRecord step) {
     if (options.keep_images && step.overlay.width == 0) {
-      step.overlay = StepOverlay(world.Observe().rgb, step.proposed, std::nullopt,
-                                 "answer " + std::to_string(step.step + 1) + ": " + step.parsed_action);
+      step.overlay =
+          StepOverlay(world.Observe().rgb, step.proposed, std::nullopt,
+                      "answer " + std::to_string(step.step + 1) + ": " + step.parsed_action);
     }
     record.log.push_back(std::move(step));
-    if (options.observer != nullptr) options.observer->OnTabletopStep(record.log.back(), world.scene());
+    if (options.observer != nullptr)
+      options.observer->OnTabletopStep(record.log.back(), world.scene());
   }
 };
 
@@ -161,7 +167,11 @@ void ExecutePlan(Episode& e, const SceneGraph& graph, const sim::Observation& ob
                       options.refine ? std::optional(execute) : std::nullopt,
                       "step " + std::to_string(e.world.steps() + 1) + ": " + MoveText(execute));
     }
-    const sim::MoveOutcome outcome = e.world.Move(execute.start_norm, execute.end_norm);
+    // The turn: the refined move's (its yaw at `to` against `from`), else the answer's own.
+    const double turn_rad =
+        options.refine ? std::remainder(planned[k].to.yaw_rad - planned[k].from.yaw_rad, 2 * M_PI)
+                       : execute.rotation_deg.value_or(0.0) * M_PI / 180.0;
+    const sim::MoveOutcome outcome = e.world.Move(execute.start_norm, execute.end_norm, turn_rad);
     step.result = sim::MoveStatusName(outcome.status) +
                   (outcome.message.empty() ? "" : ": " + outcome.message);
     if (outcome.status != sim::MoveStatus::kOk) break;
@@ -337,7 +347,8 @@ StepRecord StepFromJson(const Json& j) {
     };
     r.from_T = pose(m.at("from"));
     r.to_T = pose(m.at("to"));
-    for (const Json& p : m.at("outline_to")) r.outline_to_T.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+    for (const Json& p : m.at("outline_to"))
+      r.outline_to_T.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
     s.plan.push_back(std::move(r));
   }
   return s;

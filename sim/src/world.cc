@@ -83,7 +83,11 @@ const Observation& TabletopWorld::Observe() {
   return *observation_;
 }
 
-MoveOutcome TabletopWorld::Move(const Vector2& start_norm, const Vector2& end_norm) {
+MoveOutcome TabletopWorld::Move(const Vector2& start_norm, const Vector2& end_norm,
+                                double turn_rad) {
+  if (!std::isfinite(turn_rad)) {
+    throw std::invalid_argument("TabletopWorld::Move: turn_rad must be finite");
+  }
   MoveOutcome out;
   if (finished_) {
     out.status = step_limit_reached_ && !collided_ && !outcome_ ? MoveStatus::kStepLimit
@@ -148,7 +152,7 @@ MoveOutcome TabletopWorld::Move(const Vector2& start_norm, const Vector2& end_no
     }
     p_T = on_plane->head<2>();
   }
-  out.placed_pose = Pose2{p_T.x(), p_T.y(), obj.pose.yaw_rad};
+  out.placed_pose = Pose2{p_T.x(), p_T.y(), std::remainder(obj.pose.yaw_rad + turn_rad, 2 * M_PI)};
   out.placed_on = support;
   const Footprint fp = obj.footprint();
 

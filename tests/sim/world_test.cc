@@ -351,3 +351,34 @@ TEST(WorldTest, ObserveIsRenderedOncePerState) {
 
 }  // namespace
 }  // namespace spatialcot::sim
+
+namespace spatialcot::sim {
+namespace {
+
+// A move with a turn: the object lands turned, and the world's check sees the turned footprint
+// (a box that fits at the table's edge along it leaves the table turned across it).
+TEST(WorldTest, AMoveWithATurnTurnsTheObjectAndTheCheckSeesIt) {
+  TableObject laptop = Make("laptop_1", "laptop", -0.3, 0.0);
+  ASSERT_GT(laptop.size_m.x(), laptop.size_m.y() + 0.03);
+  TabletopWorld w(Task({laptop}), Exact());
+  w.Observe();
+  const MoveOutcome ok = w.Move(TopOf(w, "laptop_1"), Project(w, 0.2, 0.1, 0.0), M_PI / 2);
+  ASSERT_EQ(ok.status, MoveStatus::kOk) << ok.message;
+  EXPECT_NEAR(std::remainder(w.scene().Get("laptop_1").pose.yaw_rad - M_PI / 2, 2 * M_PI), 0.0,
+              1e-9);
+  // Back along the front edge, 1 cm inside at yaw 0: turned back it fits, turned on it does not.
+  const double edge_y = -0.45 + 0.5 * laptop.size_m.y() + 0.01;
+  TabletopWorld w2(Task({Make("laptop_1", "laptop", -0.3, 0.0)}), Exact());
+  w2.Observe();
+  const MoveOutcome off = w2.Move(TopOf(w2, "laptop_1"), Project(w2, 0.2, edge_y, 0.0), M_PI / 2);
+  EXPECT_EQ(off.status, MoveStatus::kOffTable) << off.message;
+  TabletopWorld w3(Task({Make("laptop_1", "laptop", -0.3, 0.0)}), Exact());
+  w3.Observe();
+  const MoveOutcome fits = w3.Move(TopOf(w3, "laptop_1"), Project(w3, 0.2, edge_y, 0.0));
+  EXPECT_EQ(fits.status, MoveStatus::kOk) << fits.message;
+  EXPECT_THROW(w3.Move(TopOf(w3, "laptop_1"), Project(w3, 0.0, 0.0, 0.0), NAN),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace spatialcot::sim

@@ -287,3 +287,46 @@ TEST(ParseViewAdjustment, FormatRoundTripsAndAnyKindRecognizesIt) {
 
 }  // namespace
 }  // namespace spatialcot::vlm
+
+namespace spatialcot::vlm {
+namespace {
+
+TEST(ParseAnswer, AMoveMayCarryARotation) {
+  auto r = ParseAnswer("Action: move the box from (0.31, 0.62) to (0.55, 0.40) rotated 90 degrees");
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_TRUE(r->move);
+  ASSERT_TRUE(r->move->rotation_deg);
+  EXPECT_DOUBLE_EQ(*r->move->rotation_deg, 90.0);
+  EXPECT_EQ(r->move->label, "box");
+  r = ParseAnswer("Action: move (0.31, 0.62) to (0.55, 0.40) rotated by -45 deg");
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_DOUBLE_EQ(*r->move->rotation_deg, -45.0);
+  // Without one: nullopt.
+  r = ParseAnswer("Action: move the fork from (0.31, 0.62) to (0.55, 0.40)");
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_FALSE(r->move->rotation_deg);
+  // Plan entries too; the formatted move reads back the same.
+  r = ParseAnswer(
+      "Action: move the box from (0.31, 0.62) to (0.55, 0.40) rotated 90 degrees\n"
+      "Plan: move the box from (0.31, 0.62) to (0.55, 0.40) rotated 90 degrees; move the cup "
+      "from (0.20, 0.30) to (0.25, 0.70)");
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_EQ(r->layout.size(), 2u);
+  EXPECT_DOUBLE_EQ(*r->layout[0].rotation_deg, 90.0);
+  EXPECT_FALSE(r->layout[1].rotation_deg);
+  EXPECT_EQ(FormatMoveAction(r->layout[0]),
+            "move the box from (0.31, 0.62) to (0.55, 0.40) rotated 90 degrees");
+}
+
+TEST(ParseAnswer, BadRotationsAreRefusedWithAMessage) {
+  for (const char* text : {"Action: move (0.31, 0.62) to (0.55, 0.40) rotated 400 degrees",
+                           "Action: move (0.31, 0.62) to (0.55, 0.40) rotated a bit",
+                           "Action: move (0.31, 0.62) to (0.55, 0.40) rotated 90"}) {
+    const auto r = ParseAnswer(text);
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_NE(r.status().message().find("rotation"), std::string::npos) << r.status();
+  }
+}
+
+}  // namespace
+}  // namespace spatialcot::vlm

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
@@ -764,6 +765,47 @@ Result<ReasonerOutput> ParseAction(const std::string& action, const std::vector<
   return InternalError("unknown task kind");
 }
 
+// The optional orientation after a move's end point: "rotated 90 degrees", "rotated by -45
+// degrees", "rotated 30 deg" / "°". nullopt when the tail names no rotation; an error when it
+// does but gives no angle in [-360, 360] degrees.
+Result<std::optional<double>> ParseRotation(std::string_view tail) {
+  std::string t;
+  for (char c : tail) t += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const size_t at = t.find("rotated");
+  if (at == std::string::npos) return std::optional<double>();
+  size_t i = at + 7;
+  auto skip_space = [&] {
+    while (i < t.size() && std::isspace(static_cast<unsigned char>(t[i]))) ++i;
+  };
+  skip_space();
+  if (t.compare(i, 2, "by") == 0) i += 2;
+  skip_space();
+  const size_t start = i;
+  if (i < t.size() && (t[i] == '-' || t[i] == '+')) ++i;
+  while (i < t.size() && (std::isdigit(static_cast<unsigned char>(t[i])) || t[i] == '.')) ++i;
+  const std::string number = t.substr(start, i - start);
+  const std::string shown =
+      "'" + std::string(tail.substr(at, std::min<size_t>(40, tail.size() - at))) + "'";
+  double deg = 0.0;
+  const char* b = number.data() + (!number.empty() && number[0] == '+' ? 1 : 0);
+  const auto [end, ec] = std::from_chars(b, number.data() + number.size(), deg);
+  if (number.empty() || ec != std::errc() || end != number.data() + number.size()) {
+    return InvalidArgumentError("rotation " + shown +
+                                ": expected 'rotated N degrees' with N a number of degrees");
+  }
+  skip_space();
+  const bool unit = t.compare(i, 3, "deg") == 0 || t.compare(i, 2, "\xc2\xb0") == 0;
+  if (!unit) {
+    return InvalidArgumentError("rotation " + shown +
+                                ": expected the angle in degrees ('rotated N degrees')");
+  }
+  if (!std::isfinite(deg) || std::abs(deg) > 360.0) {
+    return InvalidArgumentError("rotation " + shown +
+                                ": the angle must be within -360 to 360 degrees");
+  }
+  return std::optional<double>(deg);
+}
+
 bool SameOutput(const ReasonerOutput& a, const ReasonerOutput& b) {
   if (a.action != b.action || a.answer != b.answer || a.points != b.points ||
       a.adjustment != b.adjustment)
@@ -993,6 +1035,14 @@ Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& 
       out.move->label =
           ObjectLabel(std::string_view(sections.actions[a]).substr(0, action_points[a][0].begin));
     }
+    // The orientation after the end point of the first action that has two points.
+    for (size_t a = 0; a < sections.actions.size(); ++a) {
+      if (action_points[a].size() != 2) continue;
+      SPATIALCOT_ASSIGN_OR_RETURN(
+          out.move->rotation_deg,
+          ParseRotation(std::string_view(sections.actions[a]).substr(action_points[a][1].end)));
+      break;
+    }
   }
 
   if (!plan_entries.empty()) {
@@ -1007,9 +1057,13 @@ Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& 
             "Plan entry " + std::to_string(e + 1) + " " + Abbreviate(plan_entries[e]) + " has " +
             std::to_string(pts.size()) + " points; expected 'move (x, y) to (x, y)'");
       }
+      SPATIALCOT_ASSIGN_OR_RETURN(
+          const std::optional<double> rotation,
+          ParseRotation(std::string_view(plan_entries[e]).substr(plan_points[e][1].end)));
       out.layout.push_back(ImageMove{
           pts[0], pts[1],
-          ObjectLabel(std::string_view(plan_entries[e]).substr(0, plan_points[e][0].begin))});
+          ObjectLabel(std::string_view(plan_entries[e]).substr(0, plan_points[e][0].begin)),
+          rotation});
     }
     if (!out.layout.empty()) {
       if (out.action == ActionKind::kDone) {
@@ -1018,6 +1072,7 @@ Result<ReasonerOutput> ParseAnswer(const std::string& text, const ParseOptions& 
       }
       if (out.move->label.empty()) out.move->label = out.layout.front().label;
       if (out.layout.front().label.empty()) out.layout.front().label = out.move->label;
+      if (!out.move->rotation_deg) out.move->rotation_deg = out.layout.front().rotation_deg;
       const ImageMove& first = out.layout.front();
       if ((first.start_norm - out.move->start_norm).norm() > 1e-9 ||
           (first.end_norm - out.move->end_norm).norm() > 1e-9) {
@@ -1161,11 +1216,17 @@ Json OutputToJson(const ReasonerOutput& output) {
 }
 
 std::string FormatMoveAction(const ImageMove& move) {
+  std::string rotation;
+  if (move.rotation_deg) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), " rotated %g degrees", *move.rotation_deg);
+    rotation = buf;
+  }
   if (move.label.empty()) {
-    return "move " + FormatPoint(move.start_norm) + " to " + FormatPoint(move.end_norm);
+    return "move " + FormatPoint(move.start_norm) + " to " + FormatPoint(move.end_norm) + rotation;
   }
   return "move the " + move.label + " from " + FormatPoint(move.start_norm) + " to " +
-         FormatPoint(move.end_norm);
+         FormatPoint(move.end_norm) + rotation;
 }
 
 std::string FormatIntendedRelation(const IntendedRelation& relation) {

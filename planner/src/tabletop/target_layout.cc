@@ -86,6 +86,8 @@ struct ResolvedMove {
   std::string object_id;
   Vector2 target_xy;
   std::optional<std::string> onto;
+  /// The turn the answer asks for (its "rotated N degrees"), radians; 0 keeps the yaw.
+  double turn_rad = 0.0;
 };
 
 // The plan's moves resolved, the objects they move, and the scene they leave.
@@ -161,7 +163,7 @@ Result<ResolvedPlan> ResolvePlan(const SceneGraph& graph, const PinholeCamera& c
     std::erase_if(r.moves, [&](const ResolvedMove& m) { return m.object_id == *id; });
     r.moved.insert(*id);
     object_of_move[i] = id;
-    r.moves.push_back({*id, xy, onto});
+    r.moves.push_back({*id, xy, onto, plan[i].rotation_deg.value_or(0.0) * M_PI / 180.0});
     TableObject& o = r.state.Get(*id);
     o.on = onto;
     o.pose.x = onto ? r.state.Get(*onto).pose.x : xy.x();
@@ -189,6 +191,8 @@ TabletopScene TargetScene(const TabletopScene& perceived, const std::vector<Reso
     TableObject& o = target.Get(r.object_id);
     o.pose.x = r.target_xy.x();
     o.pose.y = r.target_xy.y();
+    // The proposed yaw: the refinement starts from it (and may turn further, RefineOptions).
+    o.pose.yaw_rad = std::remainder(o.pose.yaw_rad + r.turn_rad, 2 * M_PI);
     o.on.reset();
     std::optional<std::string> onto = r.onto;
     for (size_t guard = 0; onto && guard <= target.objects.size(); ++guard) {
@@ -465,7 +469,10 @@ Result<Refined> SequenceAndValidate(const TabletopScene& perceived, const Tablet
   for (const solvers::PlannedMove& m : moves) {
     SPATIALCOT_RETURN_IF_ERROR(solvers::CheckMove(state, m, options.clearance_m)
                                    .WithContext("validation of " + m.object_id));
-    SPATIALCOT_ASSIGN_OR_RETURN(const vlm::ImageMove image_move, ToImage(m, state, camera));
+    SPATIALCOT_ASSIGN_OR_RETURN(vlm::ImageMove image_move, ToImage(m, state, camera));
+    // A refined yaw other than the current one is executed as the move's turn.
+    const double turn_rad = std::remainder(m.to.yaw_rad - m.from.yaw_rad, 2 * M_PI);
+    if (std::abs(turn_rad) > 1e-9) image_move.rotation_deg = turn_rad * 180.0 / M_PI;
     RefinedMove rm;
     rm.move = image_move;
     rm.object_id = m.object_id;

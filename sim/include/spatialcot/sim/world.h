@@ -63,8 +63,10 @@ class TabletopWorld {
   /// The observation of the current scene (rendered once per state; noise seed = render.seed +
   /// steps). Move() interprets its points in this observation's camera.
   const Observation& Observe();
-  /// Picks the top object at `start` and places it at `end` (docs/sim.md).
-  MoveOutcome Move(const Vector2& start_norm, const Vector2& end_norm);
+  /// Picks the top object at `start` and places it at `end` (docs/sim.md), turned by turn_rad
+  /// (counter-clockwise seen from above; 0 keeps its yaw). Throws std::invalid_argument for a
+  /// non-finite turn.
+  MoveOutcome Move(const Vector2& start_norm, const Vector2& end_norm, double turn_rad = 0.0);
   /// Ends the episode: success = goal holds and no collision. Idempotent.
   EpisodeOutcome Done();
 

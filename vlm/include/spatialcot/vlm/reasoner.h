@@ -131,6 +131,9 @@ struct ImageMove {
   /// What the answer calls the moved object ("fork", "cutting board"), lower case; empty when it
   /// names none. The planner grounds the start with it (the nearest object of that category).
   std::string label = {};
+  /// The turn the answer asks for ("... to (x, y) rotated 90 degrees"), degrees counter-clockwise
+  /// seen from above; nullopt when it names none (the object keeps its yaw).
+  std::optional<double> rotation_deg = std::nullopt;
 };
 
 /// A layout relation the model intends, naming objects by the image coordinate of where they are
