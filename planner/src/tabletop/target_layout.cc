@@ -393,7 +393,12 @@ int KeepWhatAlreadyHolds(solvers::PlacementProblem& problem) {
 Result<solvers::PlacementSolution> SolveLayout(solvers::PlacementProblem& problem,
                                                size_t table_objects, const TabletopScene& target,
                                                std::string* note) {
-  auto solution = solvers::Refine(problem);
+  // Turn objects only when no fixed-yaw layout exists: measured on the loop's task sets, also
+  // turning where the fixed-yaw layout moves objects far (the solver's default) lost an episode
+  // (L4-dining, seed 1: a turned layout the later target check refused).
+  solvers::RefineOptions refine;
+  refine.rotation_trigger_move_m = std::numeric_limits<double>::infinity();
+  auto solution = solvers::Refine(problem, refine);
   if (!solution.ok() && !problem.constraints.empty()) {
     solvers::PlacementProblem wider = problem;
     std::set<std::string> named;
@@ -409,7 +414,7 @@ Result<solvers::PlacementSolution> SolveLayout(solvers::PlacementProblem& proble
       ++freed;
     }
     if (freed > 0) {
-      auto widened = solvers::Refine(wider);
+      auto widened = solvers::Refine(wider, refine);
       if (widened.ok()) {
         problem = std::move(wider);
         solution = std::move(widened);
@@ -420,7 +425,7 @@ Result<solvers::PlacementSolution> SolveLayout(solvers::PlacementProblem& proble
   if (!solution.ok() && !problem.constraints.empty()) {
     *note = "relations dropped (" + solution.status().message() + "); ";
     problem.constraints.clear();
-    solution = solvers::Refine(problem);
+    solution = solvers::Refine(problem, refine);
   }
   if (!solution.ok()) return solution.status().WithContext("refinement");
   return solution;
