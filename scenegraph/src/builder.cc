@@ -212,6 +212,34 @@ class Builder {
     }
     return edge;
   }
+  // The height noise of the support beside a segment (its pixel box grown by kNoiseRingPx): from
+  // the support points below the plane (nothing real lies under the table, so their heights are
+  // the noise's lower half), sigma = median |height| / 0.6745 (a half-normal's median). NaN with
+  // fewer than kMinNoiseSamples of them.
+  double HeightNoiseBeside(const internal::PixelBox& box, const std::vector<int>& seg_of) const {
+    constexpr int kNoiseRingPx = 10;
+    constexpr size_t kMinNoiseSamples = 30;
+    constexpr double kLowest_m = -0.03;  // below that a point is not the table (its edge, floor)
+    const int W = static_cast<int>(cloud_.width), H = static_cast<int>(cloud_.height);
+    const Vector3f nf = n_.cast<float>();
+    const float df = static_cast<float>(d_);
+    std::vector<float> below;
+    for (int v = std::max(0, box.v0 - kNoiseRingPx); v < std::min(H, box.v0 + box.h + kNoiseRingPx);
+         ++v) {
+      for (int u = std::max(0, box.u0 - kNoiseRingPx);
+           u < std::min(W, box.u0 + box.w + kNoiseRingPx); ++u) {
+        const size_t k = size_t(v) * W + u;
+        if (seg_of[k] >= 0) continue;
+        const auto& p = cloud_.points[k];
+        if (!Finite(p)) continue;
+        const float h = nf.dot(Vector3f(p.x, p.y, p.z)) + df;
+        if (h < 0.f && h > kLowest_m) below.push_back(-h);
+      }
+    }
+    if (below.size() < kMinNoiseSamples) return std::numeric_limits<double>::quiet_NaN();
+    std::nth_element(below.begin(), below.begin() + below.size() / 2, below.end());
+    return below[below.size() / 2] / 0.6745;
+  }
   Isometry3 X_FS_ = Isometry3::Identity();
   Isometry3 X_SF_ = Isometry3::Identity();
   Polygon2 hull_S_;
@@ -958,12 +986,21 @@ Result<SceneGraph> Builder::Run(BuildSummary* summary) {
                  w_.organized ? SilhouettePoints(pts, static_cast<int>(si), orig_seg, filtered_S,
                                                  ranges, box)
                               : std::vector<Vector2>{});
-    // Robust bottom and top: the 2nd and 99th percentiles of the heights.
+    // Robust bottom and top: the 2nd and 99th percentiles of the heights; the top less the
+    // noise's share of that percentile where the table beside the object shows the noise.
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 50, hs.end());
     obj.bottom_m = std::max(0.0, static_cast<double>(hs[hs.size() / 50]));
     const size_t top_i = hs.size() - 1 - hs.size() / 100;
     std::nth_element(hs.begin(), hs.begin() + top_i, hs.end());
     obj.height_m = hs[top_i];
+    if (w_.organized && o_.top_noise_sigmas > 0) {
+      const double sigma = HeightNoiseBeside(box, orig_seg);
+      if (std::isfinite(sigma)) {
+        std::nth_element(hs.begin(), hs.begin() + hs.size() / 2, hs.end());
+        obj.height_m = std::max(static_cast<double>(hs[hs.size() / 2]),
+                                obj.height_m - o_.top_noise_sigmas * sigma);
+      }
+    }
     int best_votes = 0;
     for (const auto& [l, v] : votes) {
       if (v > best_votes || (v == best_votes && l < obj.label)) {
@@ -1081,6 +1118,8 @@ void BuilderOptions::Validate() const {
   require(horizontal_surface_angle_deg > 0 && horizontal_surface_angle_deg < 90,
           "horizontal_surface_angle_deg must be in (0, 90)");
   require(viewpoint_F.allFinite(), "viewpoint_F must be finite");
+  require(std::isfinite(top_noise_sigmas) && top_noise_sigmas >= 0,
+          "top_noise_sigmas must be finite and >= 0");
   require(footprint_depth_filter_px >= 0 && footprint_depth_filter_px <= 10,
           "footprint_depth_filter_px must be in [0, 10]");
   require(!up_hint_F || (up_hint_F->allFinite() && up_hint_F->norm() > 1e-9),

@@ -97,6 +97,12 @@ struct BuilderOptions {
   /// before footprints are measured; 0 = off. Not applied when viewpoint_F lies on the support
   /// plane (no sensor position known).
   int footprint_depth_filter_px = 2;
+  /// Organized clouds: an object's top (height_m, the 99th percentile of its heights) is lowered
+  /// by this many sigmas of the height noise of the support beside it (measured from the support
+  /// points below the plane), never below the median height: on a flat top the 99th percentile
+  /// stands 2.326 sigmas above the surface (a napkin at the far end of a simulated table read
+  /// 1-2 cm tall). 0 = the plain 99th percentile.
+  double top_noise_sigmas = 2.326;
 
   // --- relations ---
   /// Sensor position in the cloud frame F (orients the normal, defines left/right/front/behind).
