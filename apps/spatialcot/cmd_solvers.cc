@@ -112,6 +112,7 @@ struct RefineArgs {
   std::string solver = "auto";
   std::string rotation = "auto";
   std::string rotation_solver = "auto";
+  double rotation_trigger_move_m = std::numeric_limits<double>::infinity();
   std::string json_out;
   uint64_t seed = 1;
 };
@@ -206,6 +207,7 @@ void RunRefine(const RefineArgs& args) {
   options.solver = ValueOrFail(solvers::ParseSolverKind(args.solver));
   options.rotation = ValueOrFail(solvers::ParseRotationMode(args.rotation));
   options.rotation_solver = ValueOrFail(solvers::ParseSolverKind(args.rotation_solver));
+  options.rotation_trigger_move_m = args.rotation_trigger_move_m;
   options.seed = args.seed;
   if (IsJsonLines(args.problem_path)) {
     RunRefineBatch(args, options);
@@ -260,12 +262,17 @@ void RegisterSolverCommands(CLI::App& app) {
   refine->add_option("--solver", refine_args->solver, "auto (default), fast, ceres or ipopt")
       ->check(CLI::IsMember({"ceres", "ipopt", "auto", "fast"}));
   refine->add_option("--rotation", refine_args->rotation,
-                     "auto (default: turn when the fixed-yaw answer fails or moves far), fixed "
-                     "or allowed (docs/solvers.md, Rotation)")
+                     "auto (default: turn when no fixed-yaw answer exists, or with "
+                     "--rotation-trigger-move when it moves far), fixed or allowed "
+                     "(docs/solvers.md, Rotation)")
       ->check(CLI::IsMember({"auto", "fixed", "allowed"}));
   refine->add_option("--rotation-solver", refine_args->rotation_solver,
                      "Solver of the turning refinement: auto (Ceres, then Ipopt), ceres or ipopt")
       ->check(CLI::IsMember({"auto", "ceres", "ipopt"}));
+  refine->add_option("--rotation-trigger-move", refine_args->rotation_trigger_move_m,
+                     "auto: also try turning when the fixed-yaw answer moves an object farther "
+                     "than this (m; default: never, e.g. 0.15)")
+      ->check(CLI::PositiveNumber);
   refine->add_option("--seed", refine_args->seed, "Seed of the restarts");
   refine->add_option("--json", refine_args->json_out,
                      "Output JSON (JSON Lines for a batch; - for standard output)")

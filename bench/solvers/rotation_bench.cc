@@ -78,11 +78,20 @@ RotationProblemKind KindOf(const std::string& name) {
   std::exit(2);
 }
 
-// "default": Refine with the library's defaults (rotation auto); "se2-<solver>": rotation
-// allowed with that SE(2) solver; "fixed": rotation off.
+// "default": Refine with the library's defaults (rotation auto); "auto-far": with the far-move
+// trigger at kFarMoveM; "se2-<solver>": rotation allowed with that SE(2) solver; "fixed":
+// rotation off.
+// The far-move trigger the "far" set and the "auto-far" config use (RefineOptions'
+// rotation_trigger_move_m is off by default): a move as long as a quarter turn costs.
+constexpr double kFarMoveM = 0.15;
+
 RefineOptions OptionsOf(const std::string& config) {
   RefineOptions o;
   if (config == "default") return o;
+  if (config == "auto-far") {  // rotation auto, also turning when a fixed-yaw move is far
+    o.rotation_trigger_move_m = kFarMoveM;
+    return o;
+  }
   if (config == "fixed") {
     o.rotation = RotationMode::kFixed;
     return o;
@@ -106,7 +115,7 @@ int main(int argc, char** argv) {
   int count = 100;
   uint64_t seed = 1;
   std::vector<std::string> kinds = Split("turned:5,turned:10,turned:20,shelf:4,diagonal:1", ',');
-  std::vector<std::string> configs = Split("default,se2-ceres,se2-ipopt,se2-auto", ',');
+  std::vector<std::string> configs = Split("default,auto-far,se2-ceres,se2-ipopt,se2-auto", ',');
   bool verbose = false;
   std::string dump;
   for (int a = 1; a < argc; ++a) {
@@ -138,7 +147,7 @@ int main(int argc, char** argv) {
     std::string kind;
     int n;
     std::vector<GeneratedPlacementProblem> problems;
-    // Solved at fixed yaw only by moving some object farther than rotation_trigger_move_m, with
+    // Solved at fixed yaw only by moving some object farther than kFarMoveM, with
     // that answer's mean distance from the candidates.
     std::vector<GeneratedPlacementProblem> far;
     std::vector<double> far_fixed_moved;
@@ -167,7 +176,7 @@ int main(int argc, char** argv) {
           max_move = std::max(max_move,
                               (r->poses[k].p() - g.problem.objects[k].candidate_pose.p()).norm());
         }
-        if (max_move > fixed.rotation_trigger_move_m) {
+        if (max_move > kFarMoveM) {
           set.far_fixed_moved.push_back(fixed_moved.back());
           set.far.push_back(std::move(g));
         }

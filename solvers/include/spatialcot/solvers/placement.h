@@ -4,6 +4,7 @@
 // lets the refinement turn objects (placements in SE(2), docs/solvers.md "Rotation").
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -58,8 +59,9 @@ Result<SolverKind> ParseSolverKind(const std::string& name);
 
 /// Whether yaw is a variable of the refinement. kFixed: every object keeps its candidate yaw.
 /// kAllowed: the yaw of every movable box with may_turn is a variable from the start (SE(2)).
-/// kAuto: the fixed-yaw refinement first; the SE(2) one when that finds no layout or moves an
-/// object farther than rotation_trigger_move_m, the cheaper feasible answer kept.
+/// kAuto: the fixed-yaw refinement first; the SE(2) one when that finds no layout (or, when
+/// rotation_trigger_move_m is set, moves an object farther than it), the cheaper feasible answer
+/// kept.
 enum class RotationMode { kFixed, kAllowed, kAuto };
 std::string RotationModeName(RotationMode mode);
 /// "fixed", "allowed", "auto"; kInvalidArgument otherwise.
@@ -79,8 +81,11 @@ struct RefineOptions {
   /// moving the object 16 cm: it is chosen over long moves, not over short ones.
   double turn_cost_m_per_rad = 0.1;
   /// kAuto: a fixed-yaw answer moving some object farther than this from its candidate (m) is
-  /// also tried in SE(2) (a move that long is what a quarter turn costs, see above).
-  double rotation_trigger_move_m = 0.15;
+  /// also tried in SE(2). Off (infinity) by default: at 0.15 m (what a quarter turn costs, see
+  /// above) it turned an object in 63 of 84 such problems and cut their mean move from 130-203 to
+  /// 58-98 mm, but fired on 38 of 88 hard 40-object fixed-yaw problems and took their p90 time
+  /// from 3.3 to 654 ms (docs/bench-solvers.md, Rotation). Set it where moving less is worth that.
+  double rotation_trigger_move_m = std::numeric_limits<double>::infinity();
   /// SE(2) starts: the candidates at their yaws, then every turnable box a quarter turn on, then
   /// seeded mixes of 0, +-45 and 90 degree turns (the problem is nonconvex in the yaws).
   int rotation_starts = 4;
