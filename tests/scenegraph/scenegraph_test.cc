@@ -685,6 +685,39 @@ TEST(BuildSceneGraph, DepthFilterLeavesExactSlantedFacesInPlace) {
   }
 }
 
+// Flat boxes 2 cm tall near and far on a table seen with 4 mm depth noise: the 99th-percentile
+// top stands out of the true top by about 2.3 sigmas of the noise; the noise-aware top (less
+// top_noise_sigmas of the table's noise beside each box) reads them closer to 2 cm, and never
+// below their median height.
+TEST(BuildSceneGraph, NoiseAwareTopReadsFlatObjectsNearTheirHeight) {
+  const double kTop = 0.02;
+  std::vector<Box> boxes;
+  for (int k = 0; k < 4; ++k) {
+    const double x = -0.40 + 0.22 * k, y = -0.20 + 0.15 * k;
+    boxes.push_back({Vector3(x, y, 0), Vector3(x + 0.12, y + 0.10, kTop),
+                     static_cast<uint32_t>(20 + 10 * k), 200, 40, 40});
+  }
+  const Synthetic s = Render(boxes, 5, 640, 480, 1, 0.004);
+  auto mean_error = [&](double sigmas) {
+    BuilderOptions options;
+    options.top_noise_sigmas = sigmas;
+    auto g = BuildSceneGraph(s.cloud_C, options);
+    EXPECT_TRUE(g.ok()) << g.status();
+    if (!g.ok()) return std::numeric_limits<double>::infinity();
+    EXPECT_EQ(g->objects.size(), boxes.size());
+    double sum = 0.0;
+    for (const SceneObject& o : g->objects) {
+      EXPECT_GT(o.height_m, kTop - 0.004) << o.id;
+      sum += std::abs(o.height_m - kTop);
+    }
+    return g->objects.empty() ? std::numeric_limits<double>::infinity()
+                              : sum / static_cast<double>(g->objects.size());
+  };
+  const double plain = mean_error(0.0), aware = mean_error(BuilderOptions{}.top_noise_sigmas);
+  EXPECT_GT(plain, 0.004) << "the plain percentile top should stand out by the noise";
+  EXPECT_LT(aware, 0.5 * plain) << "plain " << plain << " m, noise-aware " << aware << " m";
+}
+
 TEST(BuildSceneGraph, OptionsValidate) {
   BuilderOptions o;
   EXPECT_NO_THROW(o.Validate());
