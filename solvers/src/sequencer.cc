@@ -13,6 +13,13 @@
 namespace spatialcot::solvers {
 namespace {
 
+// How far `o`'s yaw is from `yaw_rad` as its footprint sees it: a box's modulo a half turn, a
+// disc's 0.
+double YawDifference(const TableObject& o, double yaw_rad) {
+  if (o.shape == ShapeType::kCylinder) return 0.0;
+  return std::abs(std::remainder(o.pose.yaw_rad - yaw_rad, M_PI));
+}
+
 std::string SupportName(const std::optional<std::string>& on) { return on ? *on : "table"; }
 
 bool FootprintContains(const TableObject& o, const Vector2& p, double margin) {
@@ -44,6 +51,8 @@ void SequencerOptions::Validate() const {
   }
   if (!(support_margin_m >= 0.0))
     throw std::invalid_argument("SequencerOptions: support_margin_m must be >= 0");
+  if (!(yaw_tolerance_rad >= 0.0))
+    throw std::invalid_argument("SequencerOptions: yaw_tolerance_rad must be >= 0");
 }
 
 Status CheckMove(const TabletopScene& state, const PlannedMove& move, double clearance_m) {
@@ -54,7 +63,7 @@ Status CheckMove(const TabletopScene& state, const PlannedMove& move, double cle
                            state.ObjectsOn(move.object_id).front() +
                            " stands on it (unstack first)");
   }
-  const Pose2 pose{move.to.x, move.to.y, obj->pose.yaw_rad};
+  const Pose2 pose = move.to;
   const double exc = FootprintExcursion(obj->footprint(), pose, state.table.polygon_T);
   if (exc > 0.0) {
     std::ostringstream os;
@@ -95,7 +104,7 @@ Result<TabletopScene> ApplyMove(const TabletopScene& scene, const PlannedMove& m
     return FailedPreconditionError("move " + move.object_id + ": invalid support '" + *move.to_on +
                                    "'");
   }
-  obj->pose = Pose2{move.to.x, move.to.y, obj->pose.yaw_rad};
+  obj->pose = move.to;
   obj->on = move.to_on;
   return out;
 }
@@ -126,12 +135,12 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     if (!target.Has(o.id)) return InvalidArgumentError("target scene lacks object '" + o.id + "'");
   }
   const double c = options.clearance_m;
-  // The target itself must be a valid layout (poses with the current yaws, the world does not
-  // rotate objects).
+  // The target itself must be a valid layout (the target's poses, its yaws included: the world
+  // turns an object on a move).
   TabletopScene goal = current;
   for (auto& o : goal.objects) {
     const TableObject& t = target.Get(o.id);
-    o.pose = Pose2{t.pose.x, t.pose.y, o.pose.yaw_rad};
+    o.pose = t.pose;
     o.on = t.on;
   }
   SPATIALCOT_RETURN_IF_ERROR(goal.Validate().WithContext("target scene"));
@@ -177,7 +186,8 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
   auto at_target = [&](const std::string& id) {
     const TableObject& s = state.Get(id);
     const TableObject& g = goal.Get(id);
-    return s.on == g.on && (s.pose.p() - g.pose.p()).norm() <= options.position_tolerance_m;
+    return s.on == g.on && (s.pose.p() - g.pose.p()).norm() <= options.position_tolerance_m &&
+           YawDifference(s, g.pose.yaw_rad) <= options.yaw_tolerance_rad;
   };
   auto placeable = [&](const std::string& id, const Pose2& pose,
                        const std::optional<std::string>& on) {
@@ -199,7 +209,7 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     m.object_id = id;
     m.from = state.Get(id).pose;
     m.from_on = state.Get(id).on;
-    m.to = Pose2{to.x, to.y, m.from.yaw_rad};
+    m.to = to;
     m.to_on = on;
     m.reason = std::move(reason);
     SPATIALCOT_RETURN_IF_ERROR(CheckMove(state, m, c));
@@ -274,7 +284,7 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
   auto clear_away = [&](const std::string& id, const std::optional<std::string>& freeing,
                         const std::string& why) -> Status {
     const TableObject& g = goal.Get(id);
-    const Pose2 tp{g.pose.x, g.pose.y, state.Get(id).pose.yaw_rad};
+    const Pose2 tp = g.pose;
     const bool support_ready = !g.on || (at_target(*g.on) && *g.on != id);
     if (!at_target(id) && support_ready && placeable(id, tp, g.on)) {
       return do_move(id, tp, g.on, "target (" + why + ")");
@@ -292,7 +302,7 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
       if (!state.ObjectsOn(id).empty()) continue;
       const TableObject& g = goal.Get(id);
       if (g.on && (!at_target(*g.on) || *g.on == id)) continue;
-      const Pose2 tp{g.pose.x, g.pose.y, state.Get(id).pose.yaw_rad};
+      const Pose2 tp = g.pose;
       if (placeable(id, tp, g.on)) {
         SPATIALCOT_RETURN_IF_ERROR(do_move(id, tp, g.on, "target"));
         moved = true;
@@ -312,7 +322,7 @@ Result<std::vector<PlannedMove>> SequenceRearrangement(const TabletopScene& curr
     for (const auto& id : todo) {
       const TableObject& g = goal.Get(id);
       if (g.on && !at_target(*g.on)) continue;  // its support comes first
-      const Pose2 tp{g.pose.x, g.pose.y, state.Get(id).pose.yaw_rad};
+      const Pose2 tp = g.pose;
       for (const auto& b : PlacementConflicts(state, id, tp, g.on, c)) {
         // One at its own target stays: the target layout keeps the two apart (checked above),
         // so what blocks is something else (moving it away would only bring it back).

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <tuple>
 
 #include "spatialcot/planner/tabletop_loop.h"
@@ -202,6 +203,63 @@ std::optional<Vector2> TopPoint(const vlm::ReasonerInput& in, const std::string&
         {o.footprint_pose_S.x, o.footprint_pose_S.y, o.height_m});
   }
   return std::nullopt;
+}
+
+// Proposes to turn the object of `category` a quarter turn where it stands ("move the book from
+// (x, y) to (x, y) rotated 90 degrees"); then done.
+class TurningReasoner : public OneCallReasoner {
+ public:
+  explicit TurningReasoner(std::string category) : category_(std::move(category)) {}
+  std::string name() const override { return "test"; }
+
+ protected:
+  Result<vlm::ReasonerOutput> First(const vlm::ReasonerInput& in) override {
+    for (const auto& o : in.scene_graph->objects) {
+      if (o.category != category_) continue;
+      vlm::ReasonerOutput out;
+      vlm::ImageMove m;
+      m.start_norm = *TopPoint(in, category_);
+      m.end_norm =
+          *in.camera->ProjectToNormalized({o.footprint_pose_S.x, o.footprint_pose_S.y, 0.0});
+      m.label = category_;
+      m.rotation_deg = 90.0;
+      out.action = vlm::ActionKind::kMove;
+      out.move = m;
+      out.raw_text = "Action: move the " + category_ + " rotated 90 degrees";
+      return out;
+    }
+    return NotFoundError("no " + category_ + " seen");
+  }
+
+ private:
+  std::string category_;
+};
+
+// A move that carries a turn is executed turned: the world's object ends a quarter turn from
+// where it started (modulo a half turn: a box's footprint is symmetric), without a collision.
+TEST(LoopTest, AMoveRotated90DegreesTurnsTheObjectInTheWorld) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 12 && checked < 4; ++seed) {
+    const TabletopTask task = SomeTask(1 + static_cast<int>(seed % 2), seed);
+    // A lone box clearly longer than wide, so that a quarter turn changes its footprint.
+    std::optional<TableObject> box;
+    for (const TableObject& o : LoneObjects(task.scene)) {
+      if (o.footprint().shape == ShapeType::kCylinder) continue;
+      const Vector2 size = o.size_m.head<2>();
+      if (size.maxCoeff() > 1.3 * size.minCoeff()) box = o;
+    }
+    if (!box) continue;
+    TurningReasoner reasoner(box->category);
+    const EpisodeRecord e = RunTabletopEpisode(task, reasoner, LoopOptions{});
+    EXPECT_FALSE(e.collided) << "seed " << seed << ": " << e.message;
+    if (e.moves == 0) continue;  // refused with a reason (no room to turn it there)
+    ++checked;
+    const double turned =
+        std::remainder(e.final_scene.Get(box->id).pose.yaw_rad - box->pose.yaw_rad, M_PI);
+    EXPECT_NEAR(std::abs(turned), M_PI / 2, 0.1)
+        << "seed " << seed << ": the " << box->category << " turned by " << turned << " rad";
+  }
+  EXPECT_GE(checked, 3);
 }
 
 // A stated relation between two named image points.

@@ -392,11 +392,14 @@ int KeepWhatAlreadyHolds(solvers::PlacementProblem& problem) {
 // from where they are, before the relations are dropped. `note` says what was given up.
 Result<solvers::PlacementSolution> SolveLayout(solvers::PlacementProblem& problem,
                                                size_t table_objects, const TabletopScene& target,
-                                               std::string* note) {
-  // Turn objects only when no fixed-yaw layout exists: measured on the loop's task sets, also
-  // turning where the fixed-yaw layout moves objects far (the solver's default) lost an episode
-  // (L4-dining, seed 1: a turned layout the later target check refused).
+                                               bool answer_turns, std::string* note) {
+  // Objects turn only when the answer turns one ("rotated N degrees"), and then only where no
+  // fixed-yaw layout exists. An answer without a turn keeps every yaw: with turning where the
+  // fixed-yaw layout fails, 6 seeds x 40 episodes lost episodes whose turned layout the move
+  // check then refused (a knife's turned footprint 8.8 mm off the table, repeated to the step
+  // limit), where the fixed-yaw fallback below (freeing named objects) had solved them.
   solvers::RefineOptions refine;
+  refine.rotation = answer_turns ? solvers::RotationMode::kAuto : solvers::RotationMode::kFixed;
   refine.rotation_trigger_move_m = std::numeric_limits<double>::infinity();
   auto solution = solvers::Refine(problem, refine);
   if (!solution.ok() && !problem.constraints.empty()) {
@@ -518,6 +521,9 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   SPATIALCOT_ASSIGN_OR_RETURN(const ResolvedPlan resolved,
                               ResolvePlan(graph, camera, perceived, plan, stated));
   TabletopScene target = TargetScene(perceived, resolved.moves);
+  const bool answer_turns =
+      std::any_of(resolved.moves.begin(), resolved.moves.end(),
+                  [](const ResolvedMove& m) { return std::abs(m.turn_rad) > 1e-9; });
 
   size_t table_objects = 0;
   solvers::PlacementProblem problem =
@@ -528,7 +534,7 @@ Result<Refined> RefineProposal(const SceneGraph& graph, const PinholeCamera& cam
   const int kept = out.relations.empty() ? 0 : KeepWhatAlreadyHolds(problem);
   std::string note;
   SPATIALCOT_ASSIGN_OR_RETURN(const solvers::PlacementSolution solution,
-                              SolveLayout(problem, table_objects, target, &note));
+                              SolveLayout(problem, table_objects, target, answer_turns, &note));
   const double shift = ApplyLayout(problem, solution, resolved.moved, options, target);
 
   SPATIALCOT_ASSIGN_OR_RETURN(Refined refined,

@@ -31,10 +31,14 @@ struct SequencerOptions {
   double clearance_m = 0.01;
   /// Upper bound on the plan length (error kInfeasible when exceeded).
   int max_moves = 60;
-  /// An object within this of its target position (and on the target support) is not moved.
-  /// Moves never rotate an object (the world keeps the yaw on a pick-and-place): `to.yaw_rad` is
-  /// the object's current yaw and target yaws are ignored.
+  /// An object within this of its target position (and on the target support, and within
+  /// yaw_tolerance_rad of its target yaw) is not moved.
   double position_tolerance_m = 0.005;
+  /// A move to the target carries the target's yaw (the world turns the object on the way:
+  /// TabletopWorld::Move's turn); a yaw within this of the target's is no turn. A box's yaw
+  /// counts modulo a half turn, a disc's not at all (the footprint is the same). Buffer moves
+  /// keep the yaw. 0.01 rad: far below a perceived yaw's noise, far above rounding.
+  double yaw_tolerance_rad = 0.01;
   /// A stacked object must have its footprint centre over its support's footprint, shrunk by
   /// this margin (0 = anywhere over it).
   double support_margin_m = 0.0;
