@@ -686,9 +686,9 @@ TEST(BuildSceneGraph, DepthFilterLeavesExactSlantedFacesInPlace) {
 }
 
 // Flat boxes 2 cm tall near and far on a table seen with 4 mm depth noise: the 99th-percentile
-// top stands out of the true top by about 2.3 sigmas of the noise; the noise-aware top (less
-// top_noise_sigmas of the table's noise beside each box) reads them closer to 2 cm, and never
-// below their median height.
+// top stands out of the true top by about 2.3 sigmas of the noise; the noise-aware top
+// (top_noise_sigmas = 2.326 of the table's noise beside each box; off by default) reads them
+// closer to 2 cm, and never below their median height.
 TEST(BuildSceneGraph, NoiseAwareTopReadsFlatObjectsNearTheirHeight) {
   const double kTop = 0.02;
   std::vector<Box> boxes;
@@ -713,7 +713,7 @@ TEST(BuildSceneGraph, NoiseAwareTopReadsFlatObjectsNearTheirHeight) {
     return g->objects.empty() ? std::numeric_limits<double>::infinity()
                               : sum / static_cast<double>(g->objects.size());
   };
-  const double plain = mean_error(0.0), aware = mean_error(BuilderOptions{}.top_noise_sigmas);
+  const double plain = mean_error(0.0), aware = mean_error(2.326);
   EXPECT_GT(plain, 0.004) << "the plain percentile top should stand out by the noise";
   EXPECT_LT(aware, 0.5 * plain) << "plain " << plain << " m, noise-aware " << aware << " m";
 }

@@ -101,8 +101,11 @@ struct BuilderOptions {
   /// by this many sigmas of the height noise of the support beside it (measured from the support
   /// points below the plane), never below the median height: on a flat top the 99th percentile
   /// stands 2.326 sigmas above the surface (a napkin at the far end of a simulated table read
-  /// 1-2 cm tall). 0 = the plain 99th percentile.
-  double top_noise_sigmas = 2.326;
+  /// 1-2 cm tall); 2.326 undoes that. 0 (the default) = the plain 99th percentile: with 2.326
+  /// the labels-perception loop lost 9 and 5 of 240 episodes at sigma 0 / 0.05 (6 seeds x 40,
+  /// 2026-12-22; docs/planner.md, "Geometric perception"), and the geometric one gained 1-2 of
+  /// 144, within the noise.
+  double top_noise_sigmas = 0.0;
 
   // --- relations ---
   /// Sensor position in the cloud frame F (orients the normal, defines left/right/front/behind).
