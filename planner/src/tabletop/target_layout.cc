@@ -394,10 +394,10 @@ Result<solvers::PlacementSolution> SolveLayout(solvers::PlacementProblem& proble
                                                size_t table_objects, const TabletopScene& target,
                                                bool answer_turns, std::string* note) {
   // Objects turn only when the answer turns one ("rotated N degrees"), and then only where no
-  // fixed-yaw layout exists. An answer without a turn keeps every yaw: with turning where the
-  // fixed-yaw layout fails, 6 seeds x 40 episodes lost episodes whose turned layout the move
-  // check then refused (a knife's turned footprint 8.8 mm off the table, repeated to the step
-  // limit), where the fixed-yaw fallback below (freeing named objects) had solved them.
+  // fixed-yaw layout exists. With turning for every answer, 5 of 480 episodes turned an object
+  // (6 seeds x 40, sigma 0 / 0.05): one more succeeded, one was lost to a turned layout the move
+  // check then refused (a knife's footprint 8.8 mm off the eroded table) where the fixed-yaw
+  // fallback below solves it (docs/solvers.md, Rotation).
   solvers::RefineOptions refine;
   refine.rotation = answer_turns ? solvers::RotationMode::kAuto : solvers::RotationMode::kFixed;
   refine.rotation_trigger_move_m = std::numeric_limits<double>::infinity();
