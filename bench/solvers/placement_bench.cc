@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "spatialcot/core/io.h"
 #include "spatialcot/core/random.h"
 #include "spatialcot/solvers/placement.h"
@@ -30,26 +31,11 @@ using namespace spatialcot::solvers;
 
 namespace {
 
-std::vector<std::string> Split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(item);
-  return out;
-}
-
-// CPU time of this thread, ms (the machine is shared: wall time would measure the load).
-double CpuMs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
-}
+using spatialcot::bench::CpuMs;
+using spatialcot::bench::Mean;
+using spatialcot::bench::MeanMoved;
+using spatialcot::bench::Percentile;
+using spatialcot::bench::Split;
 
 // Problem i of a size: even i "normal" (15-35 % covered, candidates 0-5 cm off), odd i "hard"
 // (40-50 % covered, candidates 10-15 cm off); 10 % infeasible by construction.
@@ -76,23 +62,6 @@ struct Stats {
   // Mean distance of the movable objects from their candidates, per exactly solved problem.
   std::vector<double> moved_m;
 };
-
-double MeanMoved(const PlacementProblem& problem, const std::vector<Pose2>& poses) {
-  double sum = 0.0;
-  int n = 0;
-  for (size_t k = 0; k < problem.objects.size(); ++k) {
-    if (!problem.objects[k].movable) continue;
-    sum += (poses[k].p() - problem.objects[k].candidate_pose.p()).norm();
-    ++n;
-  }
-  return n > 0 ? sum / n : 0.0;
-}
-
-double Mean(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / v.size();
-}
 
 }  // namespace
 

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "spatialcot/core/io.h"
 #include "spatialcot/core/random.h"
 #include "spatialcot/solvers/placement.h"
@@ -27,42 +28,11 @@ using namespace spatialcot::solvers;
 
 namespace {
 
-std::vector<std::string> Split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, sep)) out.push_back(item);
-  return out;
-}
-
-double CpuMs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
-}
-
-double Mean(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / v.size();
-}
-
-double MeanMoved(const PlacementProblem& problem, const std::vector<Pose2>& poses) {
-  double sum = 0.0;
-  int n = 0;
-  for (size_t k = 0; k < problem.objects.size(); ++k) {
-    if (!problem.objects[k].movable) continue;
-    sum += (poses[k].p() - problem.objects[k].candidate_pose.p()).norm();
-    ++n;
-  }
-  return n > 0 ? sum / n : 0.0;
-}
+using spatialcot::bench::CpuMs;
+using spatialcot::bench::Mean;
+using spatialcot::bench::MeanMoved;
+using spatialcot::bench::Percentile;
+using spatialcot::bench::Split;
 
 uint64_t Fnv(const std::string& s) {
   uint64_t h = 1469598103934665603ull;

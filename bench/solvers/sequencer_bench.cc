@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "spatialcot/core/random.h"
 #include "spatialcot/solvers/placement.h"
 #include "spatialcot/solvers/sequencer.h"
@@ -25,24 +26,15 @@ using namespace spatialcot::solvers;
 
 namespace {
 
+using spatialcot::bench::CpuMs;
+using spatialcot::bench::Percentile;
+
 std::vector<int> SplitInts(const std::string& s) {
   std::vector<int> out;
   std::stringstream ss(s);
   std::string item;
   while (std::getline(ss, item, ',')) out.push_back(std::stoi(item));
   return out;
-}
-
-double CpuMs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
 }
 
 // Target: a generated ground-truth layout (40-50 % of the table covered). Current: the target
@@ -73,8 +65,7 @@ bool MakeScene(int size, int i, uint64_t seed, double scramble, TabletopScene* c
   const auto [lo, hi] = PolygonBounds(current->table.polygon_T);
   const int moves = static_cast<int>(scramble * size + 0.5);
   for (int m = 0; m < moves; ++m) {
-    TableObject& obj =
-        current->objects[static_cast<size_t>(rng.UniformInt(0, size - 1))];
+    TableObject& obj = current->objects[static_cast<size_t>(rng.UniformInt(0, size - 1))];
     for (int attempt = 0; attempt < 200; ++attempt) {
       PlannedMove mv;
       mv.object_id = obj.id;
@@ -166,8 +157,10 @@ int main(int argc, char** argv) {
     std::printf("| %d | %d | %d | %d | %.2f | %d | %.1f | %.3f | %.3f | %.3f |\n", size, problems,
                 sequenced, replay_ok, sequenced ? double(moves_total) / sequenced : 0.0, buffers,
                 buffers ? 1e3 * buffer_travel / buffers : 0.0, Percentile(times, 0.5),
-                Percentile(times, 0.9), times.empty() ? 0.0 : *std::max_element(times.begin(), times.end()));
-    for (const auto& f : failures) std::fprintf(stderr, "  %d objects, not sequenced: %s\n", size, f.c_str());
+                Percentile(times, 0.9),
+                times.empty() ? 0.0 : *std::max_element(times.begin(), times.end()));
+    for (const auto& f : failures)
+      std::fprintf(stderr, "  %d objects, not sequenced: %s\n", size, f.c_str());
   }
   return 0;
 }

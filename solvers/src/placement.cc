@@ -24,16 +24,6 @@ Vector2 AabbHalf(const Footprint& f, double yaw) {
   return FootprintHalfExtents(f, {0.0, 0.0, yaw});
 }
 
-bool IsConvexCcw(const Polygon2& poly) {
-  const size_t n = poly.size();
-  for (size_t i = 0; i < n; ++i) {
-    const Vector2 a = poly[(i + 1) % n] - poly[i];
-    const Vector2 b = poly[(i + 2) % n] - poly[(i + 1) % n];
-    if (a.x() * b.y() - a.y() * b.x() < -1e-12) return false;
-  }
-  return true;
-}
-
 std::vector<std::pair<Vector2, double>> HalfPlanes(const Polygon2& ccw) {
   std::vector<std::pair<Vector2, double>> out;
   for (size_t i = 0; i < ccw.size(); ++i) {
@@ -694,6 +684,16 @@ bool GreedyConstruct(const Model& model, std::vector<Vector2>* p, const RefineOp
     order.insert(order.begin(), failed);
   }
   return false;
+}
+
+bool IsConvexCcw(const Polygon2& poly) {
+  const size_t n = poly.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vector2 a = poly[(i + 1) % n] - poly[i];
+    const Vector2 b = poly[(i + 2) % n] - poly[(i + 1) % n];
+    if (a.x() * b.y() - a.y() * b.x() < -1e-12) return false;
+  }
+  return true;
 }
 
 }  // namespace internal

@@ -12,6 +12,9 @@
 
 namespace spatialcot::solvers::internal {
 
+/// Whether `poly` is convex and counter-clockwise (turns below -1e-12 count as straight).
+bool IsConvexCcw(const Polygon2& poly);
+
 struct ObjInfo {
   std::string id;
   Footprint footprint;

@@ -14,16 +14,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // radians), so the exact check passes.
 constexpr double kAngleMarginRad = 1e-4;
 
-bool ConvexCcw(const Polygon2& poly) {
-  const size_t n = poly.size();
-  for (size_t i = 0; i < n; ++i) {
-    const Vector2 a = poly[(i + 1) % n] - poly[i];
-    const Vector2 b = poly[(i + 2) % n] - poly[(i + 1) % n];
-    if (a.x() * b.y() - a.y() * b.x() < -1e-12) return false;
-  }
-  return true;
-}
-
 // Rows keeping every point of object k inside the convex CCW polygon (outward normals).
 void AddContainmentRows(const Se2Model& m, int k, const Polygon2& ccw, std::vector<Se2Row>* out) {
   const Se2Object& o = m.objs[k];
@@ -118,7 +108,7 @@ Status AddRelationRows(const PlacementProblem& problem, const Predicate& pred, S
     }
     case Relation::kInside: {
       const Polygon2 ccw = MakeCounterClockwise(pred.region_T);
-      if (!ConvexCcw(ccw)) {
+      if (!IsConvexCcw(ccw)) {
         return FailedPreconditionError("inside a non-convex region is not modelled in SE(2)");
       }
       for (int k : subjects) {
@@ -434,7 +424,7 @@ Result<Se2Model> BuildSe2Model(const PlacementProblem& problem, const RefineOpti
   }
   m.num_object_vars = nx;
   const Polygon2 region = MakeCounterClockwise(problem.region);
-  if (!ConvexCcw(region)) {
+  if (!IsConvexCcw(region)) {
     return FailedPreconditionError("a non-convex region is not modelled in SE(2)");
   }
   for (size_t k = 0; k < m.objs.size(); ++k) {
